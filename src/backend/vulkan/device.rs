@@ -1,0 +1,364 @@
+//! Physical device selection, the logical device, its queue, allocator and deferred destruction.
+
+use std::ffi::CString;
+use std::mem::ManuallyDrop;
+use std::sync::Mutex;
+use std::sync::atomic::{AtomicU64, Ordering};
+
+use ash::{ext::debug_utils, khr, vk};
+use gpu_allocator::vulkan::{Allocator, AllocatorCreateDesc};
+
+use super::buffer::RawBuffer;
+use super::command::OneShot;
+use super::image::RawImage;
+use super::instance::Instance;
+use super::pipeline::RawPipeline;
+use super::validation::ValidationCounts;
+use crate::error::{Error, Result, VkResultExt};
+
+/// Optional features lucerna turns on when the device has them.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct DeviceFeatures {
+    /// `fillModeNonSolid`: wireframe pipelines.
+    pub fill_mode_non_solid: bool,
+    /// `samplerAnisotropy`, and the device's maximum.
+    pub max_anisotropy: Option<f32>,
+    /// 4× MSAA on colour and depth attachments.
+    pub msaa_4x: bool,
+}
+
+/// What the selection saw of one physical device.
+#[derive(Debug, Clone)]
+pub struct Candidate {
+    /// `deviceName`.
+    pub name: String,
+    /// Discrete, integrated, virtual, CPU or other.
+    pub device_type: vk::PhysicalDeviceType,
+    /// `Err(reason)` when it lacks something lucerna needs.
+    pub suitable: std::result::Result<(), String>,
+}
+
+/// Picks a device: `wanted` (a case-insensitive substring of the name) if given, else the best
+/// type (discrete > integrated > virtual > CPU > other). Returns the index into `candidates`.
+pub fn pick_device(candidates: &[Candidate], wanted: Option<&str>) -> Result<usize> {
+    let found: Vec<String> = candidates
+        .iter()
+        .map(|c| match &c.suitable {
+            Ok(()) => format!("{} ({:?})", c.name, c.device_type),
+            Err(why) => format!("{} ({:?}, unsuitable: {why})", c.name, c.device_type),
+        })
+        .collect();
+    let rank = |t: vk::PhysicalDeviceType| match t {
+        vk::PhysicalDeviceType::DISCRETE_GPU => 0,
+        vk::PhysicalDeviceType::INTEGRATED_GPU => 1,
+        vk::PhysicalDeviceType::VIRTUAL_GPU => 2,
+        vk::PhysicalDeviceType::CPU => 3,
+        _ => 4,
+    };
+    let mut usable: Vec<usize> = (0..candidates.len()).filter(|&i| candidates[i].suitable.is_ok()).collect();
+    if let Some(wanted) = wanted.filter(|w| !w.is_empty()) {
+        let needle = wanted.to_lowercase();
+        usable.retain(|&i| candidates[i].name.to_lowercase().contains(&needle));
+        if usable.is_empty() {
+            return Err(Error::NoDevice { reason: format!("LUCERNA_DEVICE={wanted:?} matches no suitable device"), found });
+        }
+    }
+    usable.sort_by_key(|&i| rank(candidates[i].device_type));
+    usable.first().copied().ok_or_else(|| Error::NoDevice {
+        reason: if candidates.is_empty() { "the loader reports no Vulkan device".into() } else { "none supports Vulkan 1.3 with dynamic rendering and synchronization2".into() },
+        found,
+    })
+}
+
+/// Something whose destruction waits until the GPU has finished the frames that used it.
+pub enum Garbage {
+    /// A buffer and its memory.
+    Buffer(RawBuffer),
+    /// An image, its view and its memory.
+    Image(RawImage),
+    /// A pipeline and its layout.
+    Pipeline(RawPipeline),
+}
+
+/// The logical device and everything shared by the resources made from it.
+///
+/// Owns the [`Instance`], so an `Arc<Device>` held by a resource keeps the whole chain alive.
+pub struct Device {
+    /// The device functions.
+    pub raw: ash::Device,
+    /// The physical device in use.
+    pub physical: vk::PhysicalDevice,
+    /// Its properties (name, limits).
+    pub properties: vk::PhysicalDeviceProperties,
+    /// Optional features that are on.
+    pub features: DeviceFeatures,
+    /// The graphics (and present) queue.
+    pub queue: vk::Queue,
+    /// Its family index.
+    pub queue_family: u32,
+    /// Swapchain functions, when the device was made for a window.
+    pub swapchain_fn: Option<khr::swapchain::Device>,
+    allocator: ManuallyDrop<Mutex<Allocator>>,
+    debug_utils: Option<debug_utils::Device>,
+    pub(crate) one_shot: Mutex<OneShot>,
+    garbage: Mutex<Vec<(u64, Garbage)>>,
+    /// Serial of the last frame begun; garbage is tagged with it.
+    frame_serial: AtomicU64,
+    /// The instance; dropped last.
+    pub instance: ManuallyDrop<Instance>,
+}
+
+impl Device {
+    /// Selects a physical device (honouring `LUCERNA_DEVICE`) and creates the logical device.
+    /// With `surface`, the queue must be able to present to it and the swapchain extension is on.
+    pub fn new(instance: Instance, surface: Option<(&khr::surface::Instance, vk::SurfaceKHR)>) -> Result<Self> {
+        let (physical, queue_family) = select_physical(&instance, surface)?;
+        let raw_instance = &instance.raw;
+        // SAFETY: `physical` came from this instance.
+        let properties = unsafe { raw_instance.get_physical_device_properties(physical) };
+        let supported = unsafe { raw_instance.get_physical_device_features(physical) };
+        let limits = &properties.limits;
+        let msaa_4x = limits.framebuffer_color_sample_counts.contains(vk::SampleCountFlags::TYPE_4)
+            && limits.framebuffer_depth_sample_counts.contains(vk::SampleCountFlags::TYPE_4);
+        let features = DeviceFeatures {
+            fill_mode_non_solid: supported.fill_mode_non_solid == vk::TRUE,
+            max_anisotropy: (supported.sampler_anisotropy == vk::TRUE).then_some(limits.max_sampler_anisotropy),
+            msaa_4x,
+        };
+        let core = vk::PhysicalDeviceFeatures::default()
+            .fill_mode_non_solid(features.fill_mode_non_solid)
+            .sampler_anisotropy(features.max_anisotropy.is_some());
+        let mut v13 = vk::PhysicalDeviceVulkan13Features::default().dynamic_rendering(true).synchronization2(true);
+        let priorities = [1.0f32];
+        let queue_info = [vk::DeviceQueueCreateInfo::default().queue_family_index(queue_family).queue_priorities(&priorities)];
+        let mut extensions = Vec::new();
+        if surface.is_some() {
+            extensions.push(khr::swapchain::NAME.as_ptr());
+        }
+        let info = vk::DeviceCreateInfo::default()
+            .queue_create_infos(&queue_info)
+            .enabled_extension_names(&extensions)
+            .enabled_features(&core)
+            .push_next(&mut v13);
+        let name = device_name(&properties);
+        // SAFETY: valid physical device and create info.
+        let raw = unsafe { raw_instance.create_device(physical, &info, None) }.vk("vkCreateDevice", &name)?;
+        // SAFETY: family and index 0 were requested above.
+        let queue = unsafe { raw.get_device_queue(queue_family, 0) };
+        let debug_utils = instance.validation_enabled().then(|| debug_utils::Device::new(raw_instance, &raw));
+        let swapchain_fn = surface.is_some().then(|| khr::swapchain::Device::new(raw_instance, &raw));
+        let allocator = Allocator::new(&AllocatorCreateDesc {
+            instance: raw_instance.clone(),
+            device: raw.clone(),
+            physical_device: physical,
+            debug_settings: Default::default(),
+            buffer_device_address: false,
+            allocation_sizes: Default::default(),
+        })
+        .map_err(|source| Error::Allocation { object: "allocator".into(), source })?;
+        let one_shot = match OneShot::new(&raw, queue_family) {
+            Ok(o) => o,
+            Err(e) => {
+                drop(allocator);
+                // SAFETY: nothing else was created from the device.
+                unsafe { raw.destroy_device(None) };
+                return Err(e);
+            }
+        };
+        let device = Device {
+            raw,
+            physical,
+            properties,
+            features,
+            queue,
+            queue_family,
+            swapchain_fn,
+            allocator: ManuallyDrop::new(Mutex::new(allocator)),
+            debug_utils,
+            one_shot: Mutex::new(one_shot),
+            garbage: Mutex::new(Vec::new()),
+            frame_serial: AtomicU64::new(0),
+            instance: ManuallyDrop::new(instance),
+        };
+        device.set_name(device.queue, "graphics queue");
+        log::info!("lucerna: using {name} ({:?})", properties.device_type);
+        Ok(device)
+    }
+
+    /// The device's name, e.g. `llvmpipe (LLVM 15.0.6, 256 bits)`.
+    pub fn name(&self) -> String {
+        device_name(&self.properties)
+    }
+
+    /// Names a Vulkan object for validation messages and debuggers (no-op without validation).
+    pub fn set_name<H: vk::Handle>(&self, handle: H, name: &str) {
+        let Some(debug_utils) = &self.debug_utils else { return };
+        let Ok(name) = CString::new(name) else { return };
+        let info = vk::DebugUtilsObjectNameInfoEXT::default().object_handle(handle).object_name(&name);
+        // SAFETY: the handle belongs to this device. Naming failures are harmless, so ignored.
+        let _ = unsafe { debug_utils.set_debug_utils_object_name(&info) };
+    }
+
+    /// Validation counts of this device's instance.
+    pub fn validation_counts(&self) -> ValidationCounts {
+        self.instance.validation_counts()
+    }
+
+    pub(crate) fn allocator(&self) -> std::sync::MutexGuard<'_, Allocator> {
+        // A poisoned lock means a panic elsewhere mid-allocation; the allocator is still usable.
+        self.allocator.lock().unwrap_or_else(|e| e.into_inner())
+    }
+
+    /// Starts a new frame serial (called by the frame ring when it begins a frame).
+    pub fn begin_frame_serial(&self) -> u64 {
+        self.frame_serial.fetch_add(1, Ordering::AcqRel) + 1
+    }
+
+    /// Destroys `garbage` once every frame begun so far has finished on the GPU.
+    pub fn defer_destroy(&self, garbage: Garbage) {
+        let serial = self.frame_serial.load(Ordering::Acquire);
+        self.garbage.lock().unwrap_or_else(|e| e.into_inner()).push((serial, garbage));
+    }
+
+    /// Frees deferred garbage of frames up to and including `completed_serial`.
+    pub fn collect_garbage(&self, completed_serial: u64) {
+        let ready: Vec<Garbage> = {
+            let mut list = self.garbage.lock().unwrap_or_else(|e| e.into_inner());
+            let (ready, keep): (Vec<_>, Vec<_>) = list.drain(..).partition(|(s, _)| *s <= completed_serial);
+            *list = keep;
+            ready.into_iter().map(|(_, g)| g).collect()
+        };
+        for garbage in ready {
+            // SAFETY: the frames that could use it are complete.
+            unsafe { self.destroy_now(garbage) };
+        }
+    }
+
+    /// Destroys a resource immediately.
+    ///
+    /// # Safety
+    /// The GPU must no longer use it.
+    pub unsafe fn destroy_now(&self, garbage: Garbage) {
+        match garbage {
+            Garbage::Buffer(b) => unsafe { self.destroy_buffer(b) },
+            Garbage::Image(i) => unsafe { self.destroy_image(i) },
+            Garbage::Pipeline(p) => unsafe { self.destroy_pipeline(p) },
+        }
+    }
+
+    /// Waits until the device is idle.
+    pub fn wait_idle(&self) -> Result<()> {
+        // SAFETY: plain wait.
+        unsafe { self.raw.device_wait_idle() }.vk("vkDeviceWaitIdle", "device")
+    }
+}
+
+impl Drop for Device {
+    fn drop(&mut self) {
+        // SAFETY: every resource holding this device is gone (they hold an Arc); wait, free the
+        // garbage, then tear down in reverse creation order.
+        unsafe {
+            let _ = self.raw.device_wait_idle();
+            self.collect_garbage(u64::MAX);
+            self.one_shot.get_mut().unwrap_or_else(|e| e.into_inner()).destroy(&self.raw);
+            ManuallyDrop::drop(&mut self.allocator);
+            self.raw.destroy_device(None);
+            ManuallyDrop::drop(&mut self.instance);
+        }
+    }
+}
+
+fn device_name(properties: &vk::PhysicalDeviceProperties) -> String {
+    properties.device_name_as_c_str().map(|n| n.to_string_lossy().into_owned()).unwrap_or_else(|_| "unnamed device".into())
+}
+
+fn select_physical(instance: &Instance, surface: Option<(&khr::surface::Instance, vk::SurfaceKHR)>) -> Result<(vk::PhysicalDevice, u32)> {
+    let raw = &instance.raw;
+    // SAFETY: plain queries on a valid instance.
+    let physicals = unsafe { raw.enumerate_physical_devices() }.vk("vkEnumeratePhysicalDevices", "instance")?;
+    let mut candidates = Vec::new();
+    let mut families = Vec::new();
+    for &pd in &physicals {
+        let props = unsafe { raw.get_physical_device_properties(pd) };
+        let family = graphics_family(raw, pd, surface);
+        let suitable = check_suitable(raw, pd, &props, family);
+        candidates.push(Candidate { name: device_name(&props), device_type: props.device_type, suitable });
+        families.push(family.unwrap_or(0));
+    }
+    let wanted = std::env::var("LUCERNA_DEVICE").ok();
+    let index = pick_device(&candidates, wanted.as_deref())?;
+    Ok((physicals[index], families[index]))
+}
+
+fn graphics_family(raw: &ash::Instance, pd: vk::PhysicalDevice, surface: Option<(&khr::surface::Instance, vk::SurfaceKHR)>) -> Option<u32> {
+    // SAFETY: plain queries.
+    let families = unsafe { raw.get_physical_device_queue_family_properties(pd) };
+    families.iter().enumerate().find_map(|(i, f)| {
+        let i = i as u32;
+        let graphics = f.queue_flags.contains(vk::QueueFlags::GRAPHICS);
+        let present = match surface {
+            Some((loader, s)) => unsafe { loader.get_physical_device_surface_support(pd, i, s) }.unwrap_or(false),
+            None => true,
+        };
+        (graphics && present).then_some(i)
+    })
+}
+
+fn check_suitable(raw: &ash::Instance, pd: vk::PhysicalDevice, props: &vk::PhysicalDeviceProperties, family: Option<u32>) -> std::result::Result<(), String> {
+    if props.api_version < vk::API_VERSION_1_3 {
+        return Err(format!(
+            "Vulkan {}.{} < 1.3",
+            vk::api_version_major(props.api_version),
+            vk::api_version_minor(props.api_version)
+        ));
+    }
+    let mut v13 = vk::PhysicalDeviceVulkan13Features::default();
+    let mut features = vk::PhysicalDeviceFeatures2::default().push_next(&mut v13);
+    // SAFETY: plain query on a 1.3 device.
+    unsafe { raw.get_physical_device_features2(pd, &mut features) };
+    if v13.dynamic_rendering != vk::TRUE || v13.synchronization2 != vk::TRUE {
+        return Err("no dynamicRendering / synchronization2".into());
+    }
+    if family.is_none() {
+        return Err("no queue family with graphics (and present) support".into());
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn c(name: &str, t: vk::PhysicalDeviceType, ok: bool) -> Candidate {
+        Candidate { name: name.into(), device_type: t, suitable: if ok { Ok(()) } else { Err("old".into()) } }
+    }
+
+    #[test]
+    fn prefers_discrete_then_integrated_then_cpu() {
+        let list = [
+            c("llvmpipe", vk::PhysicalDeviceType::CPU, true),
+            c("Intel UHD", vk::PhysicalDeviceType::INTEGRATED_GPU, true),
+            c("NVIDIA H100", vk::PhysicalDeviceType::DISCRETE_GPU, true),
+        ];
+        assert_eq!(pick_device(&list, None).ok(), Some(2));
+        assert_eq!(pick_device(&list[..2], None).ok(), Some(1));
+        assert_eq!(pick_device(&list[..1], None).ok(), Some(0));
+    }
+
+    #[test]
+    fn picks_by_case_insensitive_substring_and_lists_devices_on_no_match() {
+        let list = [c("llvmpipe (LLVM 15)", vk::PhysicalDeviceType::CPU, true), c("NVIDIA H100", vk::PhysicalDeviceType::DISCRETE_GPU, true)];
+        assert_eq!(pick_device(&list, Some("LLVMPIPE")).ok(), Some(0));
+        let err = pick_device(&list, Some("radeon")).err().map(|e| e.to_string()).unwrap_or_default();
+        assert!(err.contains("radeon") && err.contains("llvmpipe (LLVM 15)") && err.contains("NVIDIA H100"), "{err}");
+    }
+
+    #[test]
+    fn skips_unsuitable_devices_and_reports_why() {
+        let list = [c("old gpu", vk::PhysicalDeviceType::DISCRETE_GPU, false), c("llvmpipe", vk::PhysicalDeviceType::CPU, true)];
+        assert_eq!(pick_device(&list, None).ok(), Some(1));
+        let err = pick_device(&list[..1], None).err().map(|e| e.to_string()).unwrap_or_default();
+        assert!(err.contains("unsuitable: old"), "{err}");
+        assert!(pick_device(&[], None).is_err());
+    }
+}

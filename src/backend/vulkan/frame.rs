@@ -1,0 +1,162 @@
+//! Frames in flight: one [`FrameData`] per frame the CPU may record ahead of the GPU.
+//!
+//! Frame `n` uses slot `n % FRAMES_IN_FLIGHT`. Before recording into a slot the CPU waits for
+//! that slot's fence, i.e. for frame `n − FRAMES_IN_FLIGHT`; garbage dropped up to then is freed.
+//! The fence is reset only right before the submit, so a frame that is skipped after the wait
+//! (a minimized window) leaves the fence signalled and never deadlocks.
+
+use ash::vk;
+
+use super::device::Device;
+use crate::error::{Result, VkResultExt};
+
+/// How many frames the CPU may record while the GPU still works on earlier ones.
+pub const FRAMES_IN_FLIGHT: usize = 2;
+
+/// Everything one frame in flight owns.
+pub struct FrameData {
+    /// Pool of this frame's command buffer (reset each frame).
+    pub pool: vk::CommandPool,
+    /// The frame's command buffer.
+    pub cmd: vk::CommandBuffer,
+    /// Signalled by swapchain acquire, waited by the submit.
+    pub acquire: vk::Semaphore,
+    /// Signalled when the frame's submit has executed.
+    pub fence: vk::Fence,
+    /// Serial of the frame last recorded in this slot (0: none yet).
+    pub serial: u64,
+}
+
+/// The ring of frames in flight.
+pub struct FrameRing {
+    frames: Vec<FrameData>,
+    current: usize,
+}
+
+impl FrameRing {
+    /// Creates `FRAMES_IN_FLIGHT` frames, their fences signalled.
+    pub fn new(device: &Device) -> Result<Self> {
+        let mut ring = FrameRing { frames: Vec::new(), current: 0 };
+        for i in 0..FRAMES_IN_FLIGHT {
+            match create_frame(device, i) {
+                Ok(f) => ring.frames.push(f),
+                Err(e) => {
+                    // SAFETY: nothing was submitted with these yet.
+                    unsafe { ring.destroy(device) };
+                    return Err(e);
+                }
+            }
+        }
+        Ok(ring)
+    }
+
+    /// Waits for the current slot's previous frame, frees garbage up to it, starts a new serial.
+    pub fn wait_current(&mut self, device: &Device) -> Result<&mut FrameData> {
+        let frame = &mut self.frames[self.current];
+        // SAFETY: the fence belongs to this device.
+        unsafe { device.raw.wait_for_fences(&[frame.fence], true, u64::MAX) }.vk("vkWaitForFences", "frame fence")?;
+        device.collect_garbage(frame.serial);
+        Ok(frame)
+    }
+
+    /// Resets the current slot's command buffer and begins recording. Returns the command buffer.
+    pub fn begin(&mut self, device: &Device) -> Result<vk::CommandBuffer> {
+        let frame = &mut self.frames[self.current];
+        frame.serial = device.begin_frame_serial();
+        // SAFETY: the slot's previous submit finished (wait_current).
+        unsafe {
+            device.raw.reset_command_pool(frame.pool, vk::CommandPoolResetFlags::empty()).vk("vkResetCommandPool", "frame pool")?;
+            let info = vk::CommandBufferBeginInfo::default().flags(vk::CommandBufferUsageFlags::ONE_TIME_SUBMIT);
+            device.raw.begin_command_buffer(frame.cmd, &info).vk("vkBeginCommandBuffer", "frame command buffer")?;
+        }
+        Ok(frame.cmd)
+    }
+
+    /// The current slot.
+    pub fn current(&self) -> &FrameData {
+        &self.frames[self.current]
+    }
+
+    /// Ends recording and submits: waits `wait` (at colour output), signals `signal` and the fence,
+    /// then moves to the next slot.
+    pub fn submit(&mut self, device: &Device, wait: Option<vk::Semaphore>, signal: Option<vk::Semaphore>) -> Result<()> {
+        let frame = &self.frames[self.current];
+        let waits: Vec<_> = wait
+            .iter()
+            .map(|&s| vk::SemaphoreSubmitInfo::default().semaphore(s).stage_mask(vk::PipelineStageFlags2::COLOR_ATTACHMENT_OUTPUT))
+            .collect();
+        let signals: Vec<_> = signal
+            .iter()
+            .map(|&s| vk::SemaphoreSubmitInfo::default().semaphore(s).stage_mask(vk::PipelineStageFlags2::ALL_COMMANDS))
+            .collect();
+        let cmds = [vk::CommandBufferSubmitInfo::default().command_buffer(frame.cmd)];
+        let submit = [vk::SubmitInfo2::default().wait_semaphore_infos(&waits).signal_semaphore_infos(&signals).command_buffer_infos(&cmds)];
+        // SAFETY: the command buffer is recording-complete after end; the fence is unsignalled
+        // only between reset and submit.
+        unsafe {
+            device.raw.end_command_buffer(frame.cmd).vk("vkEndCommandBuffer", "frame command buffer")?;
+            device.raw.reset_fences(&[frame.fence]).vk("vkResetFences", "frame fence")?;
+            device.raw.queue_submit2(device.queue, &submit, frame.fence).vk("vkQueueSubmit2", "frame")?;
+        }
+        self.current = (self.current + 1) % self.frames.len();
+        Ok(())
+    }
+
+    /// Waits for every frame in flight.
+    pub fn wait_all(&self, device: &Device) -> Result<()> {
+        let fences: Vec<_> = self.frames.iter().map(|f| f.fence).collect();
+        // SAFETY: the fences belong to this device.
+        unsafe { device.raw.wait_for_fences(&fences, true, u64::MAX) }.vk("vkWaitForFences", "frames in flight")
+    }
+
+    /// Destroys the frames.
+    ///
+    /// # Safety
+    /// No frame may still execute (call [`FrameRing::wait_all`] first).
+    pub unsafe fn destroy(&mut self, device: &Device) {
+        for f in self.frames.drain(..) {
+            unsafe {
+                device.raw.destroy_fence(f.fence, None);
+                device.raw.destroy_semaphore(f.acquire, None);
+                device.raw.destroy_command_pool(f.pool, None);
+            }
+        }
+    }
+}
+
+fn create_frame(device: &Device, i: usize) -> Result<FrameData> {
+    let raw = &device.raw;
+    let pool_info = vk::CommandPoolCreateInfo::default().queue_family_index(device.queue_family).flags(vk::CommandPoolCreateFlags::TRANSIENT);
+    // SAFETY: valid create infos; the caller destroys a partially built ring.
+    unsafe {
+        let pool = raw.create_command_pool(&pool_info, None).vk("vkCreateCommandPool", "frame pool")?;
+        device.set_name(pool, &format!("frame {i} pool"));
+        let alloc = vk::CommandBufferAllocateInfo::default().command_pool(pool).level(vk::CommandBufferLevel::PRIMARY).command_buffer_count(1);
+        let cmd = match raw.allocate_command_buffers(&alloc) {
+            Ok(c) => c[0],
+            Err(r) => {
+                raw.destroy_command_pool(pool, None);
+                return Err(r).vk("vkAllocateCommandBuffers", "frame command buffer");
+            }
+        };
+        device.set_name(cmd, &format!("frame {i} commands"));
+        let acquire = match raw.create_semaphore(&vk::SemaphoreCreateInfo::default(), None) {
+            Ok(s) => s,
+            Err(r) => {
+                raw.destroy_command_pool(pool, None);
+                return Err(r).vk("vkCreateSemaphore", "frame acquire semaphore");
+            }
+        };
+        device.set_name(acquire, &format!("frame {i} acquire"));
+        let fence = match raw.create_fence(&vk::FenceCreateInfo::default().flags(vk::FenceCreateFlags::SIGNALED), None) {
+            Ok(f) => f,
+            Err(r) => {
+                raw.destroy_semaphore(acquire, None);
+                raw.destroy_command_pool(pool, None);
+                return Err(r).vk("vkCreateFence", "frame fence");
+            }
+        };
+        device.set_name(fence, &format!("frame {i} fence"));
+        Ok(FrameData { pool, cmd, acquire, fence, serial: 0 })
+    }
+}

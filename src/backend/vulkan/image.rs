@@ -1,0 +1,148 @@
+//! 2D images with one view, and their memory.
+
+use ash::vk;
+use gpu_allocator::vulkan::{Allocation, AllocationCreateDesc, AllocationScheme};
+
+use super::buffer::MemoryIntent;
+use super::device::Device;
+use crate::error::{Error, Result, VkResultExt};
+
+/// Colour targets (offscreen and textures drawn to): 8-bit sRGB, lighting stays linear.
+pub const COLOR_FORMAT: vk::Format = vk::Format::R8G8B8A8_SRGB;
+/// Depth targets.
+pub const DEPTH_FORMAT: vk::Format = vk::Format::D32_SFLOAT;
+
+/// How to make an image.
+#[derive(Debug, Clone)]
+pub struct ImageDesc<'a> {
+    /// Debug name ("offscreen.color").
+    pub name: &'a str,
+    /// Width and height in pixels (each at least 1).
+    pub extent: vk::Extent2D,
+    /// Pixel format.
+    pub format: vk::Format,
+    /// What it is used as.
+    pub usage: vk::ImageUsageFlags,
+    /// Samples per pixel (1 or 4).
+    pub samples: vk::SampleCountFlags,
+}
+
+/// An image, its view and memory; destroyed explicitly or deferred.
+pub struct RawImage {
+    /// The image handle.
+    pub handle: vk::Image,
+    /// A view of the whole image.
+    pub view: vk::ImageView,
+    /// Size in pixels.
+    pub extent: vk::Extent2D,
+    /// Pixel format.
+    pub format: vk::Format,
+    /// Colour or depth.
+    pub aspect: vk::ImageAspectFlags,
+    /// Samples per pixel.
+    pub samples: vk::SampleCountFlags,
+    /// Debug name.
+    pub name: String,
+    allocation: Option<Allocation>,
+}
+
+/// The aspect of a format: depth for depth formats, colour otherwise.
+pub fn aspect_of(format: vk::Format) -> vk::ImageAspectFlags {
+    match format {
+        vk::Format::D32_SFLOAT | vk::Format::D16_UNORM | vk::Format::X8_D24_UNORM_PACK32 => vk::ImageAspectFlags::DEPTH,
+        vk::Format::D24_UNORM_S8_UINT | vk::Format::D32_SFLOAT_S8_UINT => vk::ImageAspectFlags::DEPTH | vk::ImageAspectFlags::STENCIL,
+        _ => vk::ImageAspectFlags::COLOR,
+    }
+}
+
+impl Device {
+    /// Creates a GPU-only 2D image with a view.
+    pub fn create_image(&self, desc: &ImageDesc<'_>) -> Result<RawImage> {
+        if desc.extent.width == 0 || desc.extent.height == 0 {
+            return Err(Error::InvalidArgument(format!("image {}: size {}x{} must be at least 1x1", desc.name, desc.extent.width, desc.extent.height)));
+        }
+        let info = vk::ImageCreateInfo::default()
+            .image_type(vk::ImageType::TYPE_2D)
+            .format(desc.format)
+            .extent(vk::Extent3D { width: desc.extent.width, height: desc.extent.height, depth: 1 })
+            .mip_levels(1)
+            .array_layers(1)
+            .samples(desc.samples)
+            .tiling(vk::ImageTiling::OPTIMAL)
+            .usage(desc.usage)
+            .sharing_mode(vk::SharingMode::EXCLUSIVE)
+            .initial_layout(vk::ImageLayout::UNDEFINED);
+        // SAFETY: valid create info; partial failures destroy what was made.
+        let handle = unsafe { self.raw.create_image(&info, None) }.vk("vkCreateImage", desc.name)?;
+        self.set_name(handle, desc.name);
+        let requirements = unsafe { self.raw.get_image_memory_requirements(handle) };
+        let allocation = match self.allocator().allocate(&AllocationCreateDesc {
+            name: desc.name,
+            requirements,
+            location: MemoryIntent::GpuOnly.location(),
+            linear: false,
+            allocation_scheme: AllocationScheme::GpuAllocatorManaged,
+        }) {
+            Ok(a) => a,
+            Err(source) => {
+                unsafe { self.raw.destroy_image(handle, None) };
+                return Err(Error::Allocation { object: desc.name.into(), source });
+            }
+        };
+        let mut image = RawImage {
+            handle,
+            view: vk::ImageView::null(),
+            extent: desc.extent,
+            format: desc.format,
+            aspect: aspect_of(desc.format),
+            samples: desc.samples,
+            name: desc.name.to_string(),
+            allocation: None,
+        };
+        let bound = unsafe { self.raw.bind_image_memory(handle, allocation.memory(), allocation.offset()) };
+        image.allocation = Some(allocation);
+        if let Err(result) = bound {
+            unsafe { self.destroy_image(image) };
+            return Err(Error::Vulkan { call: "vkBindImageMemory", object: desc.name.into(), result });
+        }
+        match self.create_view(handle, desc.format, &format!("{}.view", desc.name)) {
+            Ok(view) => image.view = view,
+            Err(e) => {
+                unsafe { self.destroy_image(image) };
+                return Err(e);
+            }
+        }
+        Ok(image)
+    }
+
+    /// Creates a 2D view of a whole single-level image.
+    pub fn create_view(&self, image: vk::Image, format: vk::Format, name: &str) -> Result<vk::ImageView> {
+        let info = vk::ImageViewCreateInfo::default()
+            .image(image)
+            .view_type(vk::ImageViewType::TYPE_2D)
+            .format(format)
+            .subresource_range(vk::ImageSubresourceRange { aspect_mask: aspect_of(format), base_mip_level: 0, level_count: 1, base_array_layer: 0, layer_count: 1 });
+        // SAFETY: `image` is a live image of this device.
+        let view = unsafe { self.raw.create_image_view(&info, None) }.vk("vkCreateImageView", name)?;
+        self.set_name(view, name);
+        Ok(view)
+    }
+
+    /// Destroys an image, its view and memory now.
+    ///
+    /// # Safety
+    /// The GPU must be done with it.
+    pub unsafe fn destroy_image(&self, mut image: RawImage) {
+        unsafe {
+            if image.view != vk::ImageView::null() {
+                self.raw.destroy_image_view(image.view, None);
+            }
+            self.raw.destroy_image(image.handle, None);
+        }
+        if let Some(allocation) = image.allocation.take() {
+            if let Err(e) = self.allocator().free(allocation) {
+                log::warn!("freeing {}: {e}", image.name);
+            }
+        }
+    }
+}

@@ -1,0 +1,42 @@
+//! The explicit Vulkan backend: instance, device, memory, swapchain, frames, pipelines.
+//!
+//! # Frames and synchronization
+//! The CPU records up to [`frame::FRAMES_IN_FLIGHT`] frames ahead of the GPU. Each frame slot
+//! owns a command pool, an acquire semaphore and a fence ([`frame::FrameData`]); presentation
+//! waits on a semaphore owned by the swapchain *image*. Image layouts change only through
+//! [`barrier::transition`] with states from [`barrier::ImageState`].
+//!
+//! # Lifetimes
+//! Inside the backend every object is destroyed explicitly (`Device::destroy_*`). Resources the
+//! user holds are RAII wrappers in `render`; their `Drop` hands the raw object to
+//! [`Device::defer_destroy`], which frees it once every frame begun before has finished.
+//!
+//! # Conventions
+//! Colour targets are `R8G8B8A8_SRGB` (swapchains: an sRGB format), depth `D32_SFLOAT`; the
+//! viewport is flipped so +Y is up and front faces are counter-clockwise in a right-handed world;
+//! depth runs 0..1. Read-backs return rows top-first.
+
+pub mod barrier;
+pub mod buffer;
+pub mod command;
+pub mod device;
+pub mod frame;
+pub mod image;
+pub mod instance;
+pub mod pipeline;
+pub mod shader;
+pub mod suppressions;
+pub mod swapchain;
+pub mod target;
+pub mod validation;
+
+pub use ash::vk;
+pub use buffer::{BufferDesc, MemoryIntent, RawBuffer};
+pub use device::{Device, Garbage};
+pub use frame::{FRAMES_IN_FLIGHT, FrameRing};
+pub use image::{COLOR_FORMAT, DEPTH_FORMAT, ImageDesc, RawImage};
+pub use instance::{Instance, InstanceDesc, ValidationMode};
+pub use pipeline::{Blend, GraphicsPipelineDesc, RawPipeline, VertexAttribute, VertexLayout};
+pub use swapchain::{Acquire, PresentMode, Surface, Swapchain};
+pub use target::{Attachments, FrameTarget, OffscreenTarget, Readback};
+pub use validation::ValidationCounts;

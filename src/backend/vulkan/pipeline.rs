@@ -1,0 +1,254 @@
+//! Graphics pipelines for dynamic rendering, checked against their shaders' reflection.
+
+use ash::vk;
+
+use super::device::Device;
+use super::shader::{Stage, reflect};
+use crate::error::{Error, Result, VkResultExt};
+
+/// One vertex attribute: shader `location`, source binding, format and byte offset.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct VertexAttribute {
+    /// `layout(location = N)` in the vertex shader.
+    pub location: u32,
+    /// Which vertex buffer binding it reads.
+    pub binding: u32,
+    /// Its format (e.g. `R32G32B32_SFLOAT` for a `vec3`).
+    pub format: vk::Format,
+    /// Byte offset within one vertex.
+    pub offset: u32,
+}
+
+/// Vertex buffer bindings (stride per binding, per-vertex) and attributes.
+#[derive(Debug, Clone, Default)]
+pub struct VertexLayout {
+    /// Stride in bytes of each binding, by binding index.
+    pub strides: Vec<u32>,
+    /// The attributes.
+    pub attributes: Vec<VertexAttribute>,
+}
+
+/// Blending of the colour attachment.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Blend {
+    /// Write the colour as is.
+    #[default]
+    Opaque,
+    /// `src·α + dst·(1−α)`.
+    Alpha,
+}
+
+/// How to make a graphics pipeline.
+#[derive(Debug, Clone)]
+pub struct GraphicsPipelineDesc<'a> {
+    /// Debug name ("triangle").
+    pub name: &'a str,
+    /// Vertex shader SPIR-V, entry point `main`.
+    pub vertex_spirv: &'a [u8],
+    /// Fragment shader SPIR-V, entry point `main`.
+    pub fragment_spirv: &'a [u8],
+    /// Vertex input.
+    pub vertex_layout: VertexLayout,
+    /// Primitive topology.
+    pub topology: vk::PrimitiveTopology,
+    /// Restart strips at index `0xFFFFFFFF`.
+    pub primitive_restart: bool,
+    /// Fill, or lines for wireframe.
+    pub polygon_mode: vk::PolygonMode,
+    /// Faces culled (front faces are counter-clockwise).
+    pub cull_mode: vk::CullModeFlags,
+    /// Test and write depth (`LESS`).
+    pub depth_test: bool,
+    /// Colour blending.
+    pub blend: Blend,
+    /// Bytes of push constants the host pushes (vertex + fragment stages).
+    pub push_constant_size: u32,
+    /// Descriptor set layouts, by set index.
+    pub set_layouts: &'a [vk::DescriptorSetLayout],
+    /// Colour attachment format.
+    pub color_format: vk::Format,
+    /// Depth attachment format, or `UNDEFINED` for none.
+    pub depth_format: vk::Format,
+    /// Samples per pixel of the attachments.
+    pub samples: vk::SampleCountFlags,
+}
+
+impl Default for GraphicsPipelineDesc<'_> {
+    fn default() -> Self {
+        GraphicsPipelineDesc {
+            name: "pipeline",
+            vertex_spirv: &[],
+            fragment_spirv: &[],
+            vertex_layout: VertexLayout::default(),
+            topology: vk::PrimitiveTopology::TRIANGLE_LIST,
+            primitive_restart: false,
+            polygon_mode: vk::PolygonMode::FILL,
+            cull_mode: vk::CullModeFlags::BACK,
+            depth_test: true,
+            blend: Blend::Opaque,
+            push_constant_size: 0,
+            set_layouts: &[],
+            color_format: super::image::COLOR_FORMAT,
+            depth_format: super::image::DEPTH_FORMAT,
+            samples: vk::SampleCountFlags::TYPE_1,
+        }
+    }
+}
+
+/// A pipeline and its layout.
+pub struct RawPipeline {
+    /// The pipeline.
+    pub handle: vk::Pipeline,
+    /// Its layout (push constants, set layouts).
+    pub layout: vk::PipelineLayout,
+    /// Push-constant bytes the layout declares.
+    pub push_constant_size: u32,
+    /// Debug name.
+    pub name: String,
+}
+
+/// Checks the shaders against the description: entry points, vertex inputs, push constants.
+pub fn check_shaders(desc: &GraphicsPipelineDesc<'_>) -> Result<()> {
+    let vs_name = format!("{}.vert", desc.name);
+    let fs_name = format!("{}.frag", desc.name);
+    let vs = reflect(&vs_name, desc.vertex_spirv)?;
+    let fs = reflect(&fs_name, desc.fragment_spirv)?;
+    let fail = |name: &str, reason: String| Err(Error::Shader { name: name.into(), reason });
+    if !vs.entry_points.iter().any(|(s, n)| *s == Stage::Vertex && n == "main") {
+        return fail(&vs_name, "no vertex entry point `main`".into());
+    }
+    if !fs.entry_points.iter().any(|(s, n)| *s == Stage::Fragment && n == "main") {
+        return fail(&fs_name, "no fragment entry point `main`".into());
+    }
+    for location in &vs.inputs {
+        if !desc.vertex_layout.attributes.iter().any(|a| a.location == *location) {
+            return fail(&vs_name, format!("reads vertex input location {location}, which the vertex layout does not provide"));
+        }
+    }
+    for (shader, info) in [(&vs_name, &vs), (&fs_name, &fs)] {
+        if info.push_constant_size > desc.push_constant_size {
+            return fail(shader, format!("declares {} bytes of push constants but the pipeline provides {}", info.push_constant_size, desc.push_constant_size));
+        }
+    }
+    Ok(())
+}
+
+impl Device {
+    /// Creates a graphics pipeline for dynamic rendering, with dynamic viewport and scissor.
+    pub fn create_graphics_pipeline(&self, desc: &GraphicsPipelineDesc<'_>) -> Result<RawPipeline> {
+        check_shaders(desc)?;
+        let max_push = self.properties.limits.max_push_constants_size;
+        if desc.push_constant_size > max_push {
+            return Err(Error::InvalidArgument(format!("pipeline {}: {} bytes of push constants exceed the device's {max_push}", desc.name, desc.push_constant_size)));
+        }
+        let vs = self.create_shader_module(&format!("{}.vert", desc.name), desc.vertex_spirv)?;
+        let fs = match self.create_shader_module(&format!("{}.frag", desc.name), desc.fragment_spirv) {
+            Ok(m) => m,
+            Err(e) => {
+                unsafe { self.raw.destroy_shader_module(vs, None) };
+                return Err(e);
+            }
+        };
+        let result = self.build_pipeline(desc, vs, fs);
+        // SAFETY: modules may be destroyed once the pipeline exists (or failed).
+        unsafe {
+            self.raw.destroy_shader_module(vs, None);
+            self.raw.destroy_shader_module(fs, None);
+        }
+        result
+    }
+
+    fn build_pipeline(&self, desc: &GraphicsPipelineDesc<'_>, vs: vk::ShaderModule, fs: vk::ShaderModule) -> Result<RawPipeline> {
+        let ranges = [vk::PushConstantRange { stage_flags: vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::FRAGMENT, offset: 0, size: desc.push_constant_size }];
+        let mut layout_info = vk::PipelineLayoutCreateInfo::default().set_layouts(desc.set_layouts);
+        if desc.push_constant_size > 0 {
+            layout_info = layout_info.push_constant_ranges(&ranges);
+        }
+        // SAFETY: valid create info.
+        let layout = unsafe { self.raw.create_pipeline_layout(&layout_info, None) }.vk("vkCreatePipelineLayout", desc.name)?;
+        self.set_name(layout, &format!("{}.layout", desc.name));
+
+        let stages = [
+            vk::PipelineShaderStageCreateInfo::default().stage(vk::ShaderStageFlags::VERTEX).module(vs).name(c"main"),
+            vk::PipelineShaderStageCreateInfo::default().stage(vk::ShaderStageFlags::FRAGMENT).module(fs).name(c"main"),
+        ];
+        let bindings: Vec<_> = desc
+            .vertex_layout
+            .strides
+            .iter()
+            .enumerate()
+            .map(|(i, &stride)| vk::VertexInputBindingDescription { binding: i as u32, stride, input_rate: vk::VertexInputRate::VERTEX })
+            .collect();
+        let attributes: Vec<_> = desc
+            .vertex_layout
+            .attributes
+            .iter()
+            .map(|a| vk::VertexInputAttributeDescription { location: a.location, binding: a.binding, format: a.format, offset: a.offset })
+            .collect();
+        let vertex_input = vk::PipelineVertexInputStateCreateInfo::default().vertex_binding_descriptions(&bindings).vertex_attribute_descriptions(&attributes);
+        let input_assembly = vk::PipelineInputAssemblyStateCreateInfo::default().topology(desc.topology).primitive_restart_enable(desc.primitive_restart);
+        let viewport = vk::PipelineViewportStateCreateInfo::default().viewport_count(1).scissor_count(1);
+        let raster = vk::PipelineRasterizationStateCreateInfo::default()
+            .polygon_mode(desc.polygon_mode)
+            .cull_mode(desc.cull_mode)
+            .front_face(vk::FrontFace::COUNTER_CLOCKWISE)
+            .line_width(1.0);
+        let multisample = vk::PipelineMultisampleStateCreateInfo::default().rasterization_samples(desc.samples);
+        let depth = vk::PipelineDepthStencilStateCreateInfo::default()
+            .depth_test_enable(desc.depth_test)
+            .depth_write_enable(desc.depth_test)
+            .depth_compare_op(vk::CompareOp::LESS);
+        let attachment = match desc.blend {
+            Blend::Opaque => vk::PipelineColorBlendAttachmentState::default().color_write_mask(vk::ColorComponentFlags::RGBA),
+            Blend::Alpha => vk::PipelineColorBlendAttachmentState::default()
+                .color_write_mask(vk::ColorComponentFlags::RGBA)
+                .blend_enable(true)
+                .src_color_blend_factor(vk::BlendFactor::SRC_ALPHA)
+                .dst_color_blend_factor(vk::BlendFactor::ONE_MINUS_SRC_ALPHA)
+                .color_blend_op(vk::BlendOp::ADD)
+                .src_alpha_blend_factor(vk::BlendFactor::ONE)
+                .dst_alpha_blend_factor(vk::BlendFactor::ONE_MINUS_SRC_ALPHA)
+                .alpha_blend_op(vk::BlendOp::ADD),
+        };
+        let attachments = [attachment];
+        let blend = vk::PipelineColorBlendStateCreateInfo::default().attachments(&attachments);
+        let dynamic_states = [vk::DynamicState::VIEWPORT, vk::DynamicState::SCISSOR];
+        let dynamic = vk::PipelineDynamicStateCreateInfo::default().dynamic_states(&dynamic_states);
+        let color_formats = [desc.color_format];
+        let mut rendering = vk::PipelineRenderingCreateInfo::default().color_attachment_formats(&color_formats).depth_attachment_format(desc.depth_format);
+        let info = vk::GraphicsPipelineCreateInfo::default()
+            .stages(&stages)
+            .vertex_input_state(&vertex_input)
+            .input_assembly_state(&input_assembly)
+            .viewport_state(&viewport)
+            .rasterization_state(&raster)
+            .multisample_state(&multisample)
+            .depth_stencil_state(&depth)
+            .color_blend_state(&blend)
+            .dynamic_state(&dynamic)
+            .layout(layout)
+            .push_next(&mut rendering);
+        // SAFETY: every pointer in `info` outlives the call.
+        match unsafe { self.raw.create_graphics_pipelines(vk::PipelineCache::null(), &[info], None) } {
+            Ok(pipelines) => {
+                self.set_name(pipelines[0], desc.name);
+                Ok(RawPipeline { handle: pipelines[0], layout, push_constant_size: desc.push_constant_size, name: desc.name.to_string() })
+            }
+            Err((_, result)) => {
+                unsafe { self.raw.destroy_pipeline_layout(layout, None) };
+                Err(Error::Vulkan { call: "vkCreateGraphicsPipelines", object: desc.name.into(), result })
+            }
+        }
+    }
+
+    /// Destroys a pipeline and its layout now.
+    ///
+    /// # Safety
+    /// The GPU must be done with it.
+    pub unsafe fn destroy_pipeline(&self, pipeline: RawPipeline) {
+        unsafe {
+            self.raw.destroy_pipeline(pipeline.handle, None);
+            self.raw.destroy_pipeline_layout(pipeline.layout, None);
+        }
+    }
+}

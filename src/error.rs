@@ -1,0 +1,95 @@
+//! The one error type of lucerna, and the `Result` alias every fallible call returns.
+
+use std::path::PathBuf;
+
+use ash::vk;
+
+/// Everything that can go wrong in lucerna, with enough context to say what, where and why.
+#[derive(Debug, thiserror::Error)]
+pub enum Error {
+    /// A Vulkan call failed. `object` names what it was working on ("cube.vertices").
+    #[error("{call} failed on {object}: {result}")]
+    Vulkan {
+        /// The Vulkan entry point, e.g. `vkCreateBuffer`.
+        call: &'static str,
+        /// The debug name of the object involved.
+        object: String,
+        /// The driver's result code.
+        result: vk::Result,
+    },
+    /// The Vulkan loader (libvulkan.so.1) could not be loaded.
+    #[error("cannot load the Vulkan loader: {0} (install libvulkan1 and mesa-vulkan-drivers: scripts/install-deps.sh)")]
+    Loader(String),
+    /// Validation was forced on (`LUCERNA_VALIDATION=1` or the test harness) but the layer is missing.
+    #[error(
+        "the Khronos validation layer (VK_LAYER_KHRONOS_validation) is not installed, but validation was requested (install vulkan-validationlayers, or set LUCERNA_VALIDATION=0)"
+    )]
+    ValidationLayerMissing,
+    /// No physical device fits: none at all, none with Vulkan 1.3 features, or none matching `LUCERNA_DEVICE`.
+    #[error("no suitable Vulkan device: {reason}; devices found: [{}]", found.join(", "))]
+    NoDevice {
+        /// Why none was picked.
+        reason: String,
+        /// The names of every device the loader reported.
+        found: Vec<String>,
+    },
+    /// gpu-allocator refused an allocation.
+    #[error("allocating memory for {object}: {source}")]
+    Allocation {
+        /// The debug name of the resource.
+        object: String,
+        /// The allocator's reason.
+        source: gpu_allocator::AllocationError,
+    },
+    /// Creating or using the window (winit) failed.
+    #[error("window: {0}")]
+    Window(String),
+    /// A file could not be read or written.
+    #[error("{}: {source}", path.display())]
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// The operating system's reason.
+        source: std::io::Error,
+    },
+    /// Encoding or decoding an image file failed.
+    #[error("{}: {source}", path.display())]
+    Image {
+        /// The image file.
+        path: PathBuf,
+        /// The codec's reason.
+        source: image::ImageError,
+    },
+    /// A shader module is malformed or does not match what the host expects.
+    #[error("shader {name}: {reason}")]
+    Shader {
+        /// The shader's name (file name for built-in ones).
+        name: String,
+        /// What is wrong.
+        reason: String,
+    },
+    /// A caller passed an invalid value (bad command-line argument, out-of-range setting).
+    #[error("{0}")]
+    InvalidArgument(String),
+}
+
+/// `Result` with lucerna's [`Error`].
+pub type Result<T, E = Error> = std::result::Result<T, E>;
+
+/// Turns `ash` results into [`Error::Vulkan`] naming the call and the object.
+pub(crate) trait VkResultExt<T> {
+    /// Attaches the Vulkan entry point and the object's name to a failure.
+    fn vk(self, call: &'static str, object: &str) -> Result<T>;
+}
+
+impl<T> VkResultExt<T> for std::result::Result<T, vk::Result> {
+    fn vk(self, call: &'static str, object: &str) -> Result<T> {
+        self.map_err(|result| Error::Vulkan { call, object: object.to_string(), result })
+    }
+}
+
+impl Error {
+    pub(crate) fn io(path: impl Into<PathBuf>, source: std::io::Error) -> Self {
+        Error::Io { path: path.into(), source }
+    }
+}
