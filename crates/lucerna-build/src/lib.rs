@@ -11,7 +11,8 @@
 //!
 //! Every `*.vert`, `*.frag` and `*.comp` below the folder is compiled to
 //! `$OUT_DIR/shaders/<relative path>.spv`, `#include "file.glsl"` resolves next to the including
-//! file and then in `<folder>/include/`, and `$OUT_DIR/shaders.rs` lists them all:
+//! file and then in `<folder>/include/`, and `$OUT_DIR/shaders.rs` lists them all
+//! ([`compile_shaders_to_or_exit`] picks another name than `shaders`):
 //!
 //! ```ignore
 //! include!(concat!(env!("OUT_DIR"), "/shaders.rs"));
@@ -80,23 +81,29 @@ pub struct Options {
     pub optimize: bool,
 }
 
-/// Compiles every shader below `src_dir` into `out_dir/shaders/`, and writes `out_dir/shaders.rs`.
-pub fn compile_dir(src_dir: &Path, out_dir: &Path, options: &Options) -> Result<Vec<CompiledShader>, BuildError> {
+/// Compiles every shader below `src_dir` into `out_dir/<name>/`, and writes the index
+/// `out_dir/<name>.rs` (a `SHADERS` constant of names and SPIR-V bytes).
+pub fn compile_dir(src_dir: &Path, out_dir: &Path, name: &str, options: &Options) -> Result<Vec<CompiledShader>, BuildError> {
     let compiler = shaderc::Compiler::new().map_err(|e| BuildError::Compiler(e.to_string()))?;
     let mut sources = Vec::new();
     collect_sources(src_dir, &mut sources)?;
     sources.sort();
     let mut compiled = Vec::new();
     for path in &sources {
-        compiled.push(compile_one(&compiler, src_dir, path, out_dir, options)?);
+        compiled.push(compile_one(&compiler, src_dir, path, &out_dir.join(name), options)?);
     }
-    write_index(out_dir, &compiled)?;
+    write_index(&out_dir.join(format!("{name}.rs")), &compiled)?;
     Ok(compiled)
 }
 
 /// For a build script: compiles `src_dir` (relative to the crate) into `$OUT_DIR`, prints the
 /// `rerun-if-changed` lines, and on a GLSL error prints file, line and message and exits 1.
 pub fn compile_shaders_or_exit(src_dir: impl AsRef<Path>) {
+    compile_shaders_to_or_exit(src_dir, "shaders");
+}
+
+/// Like [`compile_shaders_or_exit`], with outputs in `$OUT_DIR/<name>/` and index `$OUT_DIR/<name>.rs`.
+pub fn compile_shaders_to_or_exit(src_dir: impl AsRef<Path>, name: &str) {
     let src_dir = src_dir.as_ref();
     let Some(out_dir) = std::env::var_os("OUT_DIR").map(PathBuf::from) else {
         eprintln!("lucerna-build: OUT_DIR is not set; call this from a build script");
@@ -107,7 +114,7 @@ pub fn compile_shaders_or_exit(src_dir: impl AsRef<Path>) {
         optimize: std::env::var("PROFILE").is_ok_and(|p| p == "release"),
         ..Options::default()
     };
-    match compile_dir(src_dir, &out_dir, &options) {
+    match compile_dir(src_dir, &out_dir, name, &options) {
         Ok(compiled) => {
             for shader in &compiled {
                 for dep in &shader.dependencies {
@@ -189,7 +196,7 @@ fn compile_one(
             println!("cargo:warning={line}");
         }
     }
-    let spv_path = out_dir.join("shaders").join(format!("{name}.spv"));
+    let spv_path = out_dir.join(format!("{name}.spv"));
     if let Some(parent) = spv_path.parent() {
         fs::create_dir_all(parent).map_err(|source| BuildError::Io { path: parent.to_path_buf(), source })?;
     }
@@ -207,13 +214,12 @@ fn relative_name(src_dir: &Path, path: &Path) -> String {
         .join("/")
 }
 
-fn write_index(out_dir: &Path, compiled: &[CompiledShader]) -> Result<(), BuildError> {
+fn write_index(path: &Path, compiled: &[CompiledShader]) -> Result<(), BuildError> {
     let mut text = String::from("/// Every compiled shader: (name relative to the shader folder, SPIR-V bytes).\n");
     text.push_str("pub const SHADERS: &[(&str, &[u8])] = &[\n");
     for shader in compiled {
         text.push_str(&format!("    ({:?}, include_bytes!({:?})),\n", shader.name, shader.spv_path.display().to_string()));
     }
     text.push_str("];\n");
-    let path = out_dir.join("shaders.rs");
-    fs::write(&path, text).map_err(|source| BuildError::Io { path, source })
+    fs::write(path, text).map_err(|source| BuildError::Io { path: path.to_path_buf(), source })
 }

@@ -110,79 +110,21 @@ pub struct Device {
 
 impl Device {
     /// Selects a physical device (honouring `LUCERNA_DEVICE`) and creates the logical device.
-    /// With `surface`, the queue must be able to present to it and the swapchain extension is on.
-    pub fn new(instance: Instance, surface: Option<(&khr::surface::Instance, vk::SurfaceKHR)>) -> Result<Self> {
-        let (physical, queue_family) = select_physical(&instance, surface)?;
-        let raw_instance = &instance.raw;
-        // SAFETY: `physical` came from this instance.
-        let properties = unsafe { raw_instance.get_physical_device_properties(physical) };
-        let supported = unsafe { raw_instance.get_physical_device_features(physical) };
-        let limits = &properties.limits;
-        let msaa_4x = limits.framebuffer_color_sample_counts.contains(vk::SampleCountFlags::TYPE_4)
-            && limits.framebuffer_depth_sample_counts.contains(vk::SampleCountFlags::TYPE_4);
-        let features = DeviceFeatures {
-            fill_mode_non_solid: supported.fill_mode_non_solid == vk::TRUE,
-            max_anisotropy: (supported.sampler_anisotropy == vk::TRUE).then_some(limits.max_sampler_anisotropy),
-            msaa_4x,
-        };
-        let core = vk::PhysicalDeviceFeatures::default()
-            .fill_mode_non_solid(features.fill_mode_non_solid)
-            .sampler_anisotropy(features.max_anisotropy.is_some());
-        let mut v13 = vk::PhysicalDeviceVulkan13Features::default().dynamic_rendering(true).synchronization2(true);
-        let priorities = [1.0f32];
-        let queue_info = [vk::DeviceQueueCreateInfo::default().queue_family_index(queue_family).queue_priorities(&priorities)];
-        let mut extensions = Vec::new();
-        if surface.is_some() {
-            extensions.push(khr::swapchain::NAME.as_ptr());
-        }
-        let info = vk::DeviceCreateInfo::default()
-            .queue_create_infos(&queue_info)
-            .enabled_extension_names(&extensions)
-            .enabled_features(&core)
-            .push_next(&mut v13);
-        let name = device_name(&properties);
-        // SAFETY: valid physical device and create info.
-        let raw = unsafe { raw_instance.create_device(physical, &info, None) }.vk("vkCreateDevice", &name)?;
-        // SAFETY: family and index 0 were requested above.
-        let queue = unsafe { raw.get_device_queue(queue_family, 0) };
-        let debug_utils = instance.validation_enabled().then(|| debug_utils::Device::new(raw_instance, &raw));
-        let swapchain_fn = surface.is_some().then(|| khr::swapchain::Device::new(raw_instance, &raw));
-        let allocator = Allocator::new(&AllocatorCreateDesc {
-            instance: raw_instance.clone(),
-            device: raw.clone(),
-            physical_device: physical,
-            debug_settings: Default::default(),
-            buffer_device_address: false,
-            allocation_sizes: Default::default(),
-        })
-        .map_err(|source| Error::Allocation { object: "allocator".into(), source })?;
-        let one_shot = match OneShot::new(&raw, queue_family) {
-            Ok(o) => o,
+    /// With `surface`, the queue must be able to present to it and the swapchain extension is
+    /// on; if creation fails the surface is destroyed before the instance.
+    pub fn new(instance: Instance, surface: Option<vk::SurfaceKHR>) -> Result<Self> {
+        let loader = surface.map(|_| khr::surface::Instance::new(&instance.entry, &instance.raw));
+        let surface_pair = loader.as_ref().zip(surface);
+        match Parts::create(&instance, surface_pair) {
+            Ok(parts) => Ok(parts.into_device(instance)),
             Err(e) => {
-                drop(allocator);
-                // SAFETY: nothing else was created from the device.
-                unsafe { raw.destroy_device(None) };
-                return Err(e);
+                if let Some((loader, s)) = surface_pair {
+                    // SAFETY: no swapchain was made for it.
+                    unsafe { loader.destroy_surface(s, None) };
+                }
+                Err(e)
             }
-        };
-        let device = Device {
-            raw,
-            physical,
-            properties,
-            features,
-            queue,
-            queue_family,
-            swapchain_fn,
-            allocator: ManuallyDrop::new(Mutex::new(allocator)),
-            debug_utils,
-            one_shot: Mutex::new(one_shot),
-            garbage: Mutex::new(Vec::new()),
-            frame_serial: AtomicU64::new(0),
-            instance: ManuallyDrop::new(instance),
-        };
-        device.set_name(device.queue, "graphics queue");
-        log::info!("lucerna: using {name} ({:?})", properties.device_type);
-        Ok(device)
+        }
     }
 
     /// The device's name, e.g. `llvmpipe (LLVM 15.0.6, 256 bits)`.
@@ -197,6 +139,11 @@ impl Device {
         let info = vk::DebugUtilsObjectNameInfoEXT::default().object_handle(handle).object_name(&name);
         // SAFETY: the handle belongs to this device. Naming failures are harmless, so ignored.
         let _ = unsafe { debug_utils.set_debug_utils_object_name(&info) };
+    }
+
+    /// The validation counter of this device's instance; it outlives the device.
+    pub fn validation_counter(&self) -> std::sync::Arc<super::validation::ValidationCounter> {
+        self.instance.validation_counter()
     }
 
     /// Validation counts of this device's instance.
@@ -265,6 +212,105 @@ impl Drop for Device {
             self.raw.destroy_device(None);
             ManuallyDrop::drop(&mut self.instance);
         }
+    }
+}
+
+/// A device under construction: everything but the instance that owns it.
+struct Parts {
+    raw: ash::Device,
+    physical: vk::PhysicalDevice,
+    properties: vk::PhysicalDeviceProperties,
+    features: DeviceFeatures,
+    queue: vk::Queue,
+    queue_family: u32,
+    swapchain_fn: Option<khr::swapchain::Device>,
+    allocator: Allocator,
+    debug_utils: Option<debug_utils::Device>,
+    one_shot: OneShot,
+}
+
+impl Parts {
+    fn create(instance: &Instance, surface: Option<(&khr::surface::Instance, vk::SurfaceKHR)>) -> Result<Self> {
+        let (physical, queue_family) = select_physical(instance, surface)?;
+        let raw_instance = &instance.raw;
+        // SAFETY: `physical` came from this instance.
+        let properties = unsafe { raw_instance.get_physical_device_properties(physical) };
+        let supported = unsafe { raw_instance.get_physical_device_features(physical) };
+        let limits = &properties.limits;
+        let msaa_4x = limits.framebuffer_color_sample_counts.contains(vk::SampleCountFlags::TYPE_4)
+            && limits.framebuffer_depth_sample_counts.contains(vk::SampleCountFlags::TYPE_4);
+        let features = DeviceFeatures {
+            fill_mode_non_solid: supported.fill_mode_non_solid == vk::TRUE,
+            max_anisotropy: (supported.sampler_anisotropy == vk::TRUE).then_some(limits.max_sampler_anisotropy),
+            msaa_4x,
+        };
+        let core = vk::PhysicalDeviceFeatures::default()
+            .fill_mode_non_solid(features.fill_mode_non_solid)
+            .sampler_anisotropy(features.max_anisotropy.is_some());
+        let mut v13 = vk::PhysicalDeviceVulkan13Features::default().dynamic_rendering(true).synchronization2(true);
+        let priorities = [1.0f32];
+        let queue_info = [vk::DeviceQueueCreateInfo::default().queue_family_index(queue_family).queue_priorities(&priorities)];
+        let mut extensions = Vec::new();
+        if surface.is_some() {
+            extensions.push(khr::swapchain::NAME.as_ptr());
+        }
+        let info = vk::DeviceCreateInfo::default()
+            .queue_create_infos(&queue_info)
+            .enabled_extension_names(&extensions)
+            .enabled_features(&core)
+            .push_next(&mut v13);
+        let name = device_name(&properties);
+        // SAFETY: valid physical device and create info.
+        let raw = unsafe { raw_instance.create_device(physical, &info, None) }.vk("vkCreateDevice", &name)?;
+        // SAFETY: family and index 0 were requested above.
+        let queue = unsafe { raw.get_device_queue(queue_family, 0) };
+        let debug_utils = instance.validation_enabled().then(|| debug_utils::Device::new(raw_instance, &raw));
+        let swapchain_fn = surface.is_some().then(|| khr::swapchain::Device::new(raw_instance, &raw));
+        let allocator = match Allocator::new(&AllocatorCreateDesc {
+            instance: raw_instance.clone(),
+            device: raw.clone(),
+            physical_device: physical,
+            debug_settings: Default::default(),
+            buffer_device_address: false,
+            allocation_sizes: Default::default(),
+        }) {
+            Ok(a) => a,
+            Err(source) => {
+                unsafe { raw.destroy_device(None) };
+                return Err(Error::Allocation { object: "allocator".into(), source });
+            }
+        };
+        let one_shot = match OneShot::new(&raw, queue_family) {
+            Ok(o) => o,
+            Err(e) => {
+                drop(allocator);
+                // SAFETY: nothing else was created from the device.
+                unsafe { raw.destroy_device(None) };
+                return Err(e);
+            }
+        };
+        log::info!("lucerna: using {name} ({:?})", properties.device_type);
+        Ok(Parts { raw, physical, properties, features, queue, queue_family, swapchain_fn, allocator, debug_utils, one_shot })
+    }
+
+    fn into_device(self, instance: Instance) -> Device {
+        let device = Device {
+            raw: self.raw,
+            physical: self.physical,
+            properties: self.properties,
+            features: self.features,
+            queue: self.queue,
+            queue_family: self.queue_family,
+            swapchain_fn: self.swapchain_fn,
+            allocator: ManuallyDrop::new(Mutex::new(self.allocator)),
+            debug_utils: self.debug_utils,
+            one_shot: Mutex::new(self.one_shot),
+            garbage: Mutex::new(Vec::new()),
+            frame_serial: AtomicU64::new(0),
+            instance: ManuallyDrop::new(instance),
+        };
+        device.set_name(device.queue, "graphics queue");
+        device
     }
 }
 

@@ -1,6 +1,7 @@
 //! The Vulkan instance: loader, validation layer and debug messenger.
 
 use std::ffi::{CStr, CString, c_char};
+use std::sync::Arc;
 
 use ash::{ext::debug_utils, vk};
 
@@ -54,8 +55,9 @@ pub struct Instance {
     /// The instance functions.
     pub raw: ash::Instance,
     debug_utils: Option<(debug_utils::Instance, vk::DebugUtilsMessengerEXT)>,
-    // Boxed so its address, handed to the messenger as user data, never moves.
-    counter: Box<ValidationCounter>,
+    // Shared so its address, handed to the messenger as user data, never moves, and so the
+    // counts can still be read after the instance (and its destruction messages) are gone.
+    counter: Arc<ValidationCounter>,
 }
 
 impl Instance {
@@ -76,7 +78,7 @@ impl Instance {
             }
             None => false,
         };
-        let counter = Box::new(if validation { ValidationCounter::for_instance() } else { ValidationCounter::detached() });
+        let counter = Arc::new(if validation { ValidationCounter::for_instance() } else { ValidationCounter::detached() });
 
         let app_name = CString::new(desc.app_name).unwrap_or_default();
         let app_info = vk::ApplicationInfo::default()
@@ -127,6 +129,11 @@ impl Instance {
     /// This instance's validation message counts.
     pub fn validation_counts(&self) -> ValidationCounts {
         self.counter.counts()
+    }
+
+    /// The counter itself, readable after the instance is destroyed.
+    pub fn validation_counter(&self) -> Arc<ValidationCounter> {
+        self.counter.clone()
     }
 
     /// The process-wide counts (all instances).

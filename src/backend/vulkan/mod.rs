@@ -39,4 +39,4 @@ pub use instance::{Instance, InstanceDesc, ValidationMode};
 pub use pipeline::{Blend, GraphicsPipelineDesc, RawPipeline, VertexAttribute, VertexLayout};
 pub use swapchain::{Acquire, PresentMode, Surface, Swapchain};
 pub use target::{Attachments, FrameTarget, OffscreenTarget, Readback};
-pub use validation::ValidationCounts;
+pub use validation::{ValidationCounter, ValidationCounts};

@@ -64,7 +64,8 @@ impl Attachments {
     }
 }
 
-/// The attachments of one frame: where colour ends up, plus depth and MSAA.
+/// The colour image one frame ends up in.
+#[derive(Debug, Clone, Copy)]
 pub struct FrameTarget {
     /// The final colour image (swapchain image or offscreen colour).
     pub image: vk::Image,
@@ -74,6 +75,13 @@ pub struct FrameTarget {
     pub format: vk::Format,
     /// Its size.
     pub extent: vk::Extent2D,
+}
+
+impl FrameTarget {
+    /// A copy (the type is `Copy`; this reads better at call sites that keep the original).
+    pub fn clone_target(&self) -> FrameTarget {
+        *self
+    }
 }
 
 /// Records the start of rendering: transitions the attachments (discarding old contents) and

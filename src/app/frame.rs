@@ -1,0 +1,128 @@
+//! `Context` (what `tick` and `render` can read and ask for) and `Frame` (one displayed frame).
+
+use std::ops::{Deref, DerefMut};
+use std::path::PathBuf;
+use std::sync::Arc;
+
+use super::clock::FpsMeter;
+use super::input::Input;
+use crate::render::Pass;
+
+/// The app's view of the running engine, in `tick` and (through [`Frame`]) in `render`.
+pub struct Context {
+    pub(crate) input: Input,
+    pub(crate) quit: bool,
+    pub(crate) fps: FpsMeter,
+    pub(crate) window: Option<Arc<winit::window::Window>>,
+    pub(crate) frame_index: u64,
+    pub(crate) time: f64,
+    pub(crate) dt: f64,
+    pub(crate) screenshot: Option<PathBuf>,
+}
+
+impl Context {
+    pub(crate) fn new(window: Option<Arc<winit::window::Window>>) -> Self {
+        Context { input: Input::default(), quit: false, fps: FpsMeter::default(), window, frame_index: 0, time: 0.0, dt: 0.0, screenshot: None }
+    }
+
+    /// Keyboard and mouse state.
+    pub fn input(&self) -> &Input {
+        &self.input
+    }
+
+    /// Ends the run after the current frame.
+    pub fn quit(&mut self) {
+        self.quit = true;
+    }
+
+    /// Frames per second, measured over the last half second of real time.
+    pub fn fps(&self) -> f64 {
+        self.fps.fps()
+    }
+
+    /// Smoothed frame time in milliseconds.
+    pub fn frame_ms(&self) -> f64 {
+        self.fps.frame_ms()
+    }
+
+    /// The window, when not headless (resize it, change its title…).
+    pub fn window(&self) -> Option<&winit::window::Window> {
+        self.window.as_deref()
+    }
+
+    /// True in a headless run.
+    pub fn is_headless(&self) -> bool {
+        self.window.is_none()
+    }
+
+    /// Number of frames displayed before this one.
+    pub fn frame_index(&self) -> u64 {
+        self.frame_index
+    }
+
+    /// Time of the current frame in seconds since the start (virtual time k/60 when headless).
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+
+    /// Seconds since the previous frame (1/60 when headless).
+    pub fn dt(&self) -> f64 {
+        self.dt
+    }
+
+    /// Writes the frame being rendered (or the next one, from `tick`) to `path` as PNG.
+    pub fn screenshot(&mut self, path: impl Into<PathBuf>) {
+        self.screenshot = Some(path.into());
+    }
+}
+
+/// One displayed frame: draw calls (through [`Pass`], which it dereferences to) plus the context.
+pub struct Frame<'a> {
+    pub(crate) pass: Pass<'a>,
+    pub(crate) ctx: &'a mut Context,
+}
+
+impl<'a> Frame<'a> {
+    /// The context (input, fps, window, quit).
+    pub fn ctx(&mut self) -> &mut Context {
+        self.ctx
+    }
+
+    /// Keyboard and mouse state.
+    pub fn input(&self) -> &Input {
+        &self.ctx.input
+    }
+
+    /// Time of this frame in seconds (virtual k/60 when headless).
+    pub fn time(&self) -> f64 {
+        self.ctx.time
+    }
+
+    /// Seconds since the previous frame.
+    pub fn dt(&self) -> f64 {
+        self.ctx.dt
+    }
+
+    /// Frames per second.
+    pub fn fps(&self) -> f64 {
+        self.ctx.fps()
+    }
+
+    /// Writes this frame to `path` as PNG once the GPU has finished it.
+    pub fn screenshot(&mut self, path: impl Into<PathBuf>) {
+        self.ctx.screenshot(path);
+    }
+}
+
+impl<'a> Deref for Frame<'a> {
+    type Target = Pass<'a>;
+    fn deref(&self) -> &Pass<'a> {
+        &self.pass
+    }
+}
+
+impl DerefMut for Frame<'_> {
+    fn deref_mut(&mut self) -> &mut Self::Target {
+        &mut self.pass
+    }
+}

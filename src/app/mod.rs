@@ -1,0 +1,104 @@
+//! The user API: `lucerna::run(settings, |gfx| MyApp::new(gfx))`, the `App` trait, input,
+//! the fixed-step clock, headless and windowed loops.
+//!
+//! A run calls `tick(ctx, time, dt)` at a fixed rate (default 100 Hz: every tick due at or before
+//! a frame's time runs first) and `render(frame)` once per displayed frame. Headless runs use
+//! virtual time (frame k at k/60 s), so frame N is the same image on every run.
+
+pub mod args;
+pub mod clock;
+pub mod frame;
+pub mod headless;
+pub mod input;
+mod logger;
+pub mod settings;
+pub mod window;
+
+use std::process::ExitCode;
+
+pub use args::Args;
+pub use frame::{Context, Frame};
+pub use headless::{HeadlessReport, run_headless};
+pub use input::{Input, Key, MouseButton};
+pub use settings::Settings;
+
+use clock::FixedStep;
+
+use crate::error::Result;
+use crate::render::{Gfx, Pass, save_png};
+
+/// An application: state updated at a fixed rate, drawn once per frame.
+pub trait App {
+    /// Advances the simulation by `dt` seconds (fixed) at simulation time `time`.
+    fn tick(&mut self, ctx: &mut Context, time: f64, dt: f64) {
+        let _ = (ctx, time, dt);
+    }
+
+    /// Records this frame's draws. An error ends the run with that error.
+    fn render(&mut self, frame: &mut Frame<'_>) -> Result<()>;
+}
+
+/// Runs an app: in a window, or headless when `settings.headless` or `LUCERNA_HEADLESS=1`
+/// (then the last of `settings.frames` frames is written to `settings.out`, if set).
+pub fn run<A: App, F: FnOnce(&mut Gfx) -> Result<A>>(settings: Settings, init: F) -> Result<()> {
+    if settings.is_headless() {
+        let report = run_headless(&settings, init)?;
+        if let Some(out) = &settings.out {
+            save_png(&report.image, out)?;
+            let shown = std::fs::canonicalize(out).unwrap_or_else(|_| out.clone());
+            println!("lucerna: wrote {} ({}x{}, frame {})", shown.display(), report.image.width(), report.image.height(), report.frames);
+        }
+        Ok(())
+    } else {
+        window::run_windowed(settings, init)
+    }
+}
+
+/// `main` for examples and small programs: parses `--headless --frames N --out PATH --size WxH`
+/// into `settings`, runs, and turns any error into a message on stderr and exit code 1.
+pub fn run_main<A: App, F: FnOnce(&mut Gfx) -> Result<A>>(mut settings: Settings, init: F) -> ExitCode {
+    logger::install();
+    let program = args::program_name();
+    let args = match Args::parse(std::env::args().skip(1)) {
+        Ok(a) => a,
+        Err(e) => return fail(&program, &e),
+    };
+    if args.help {
+        println!("{program}: {}", args::USAGE);
+        return ExitCode::SUCCESS;
+    }
+    args.apply(&mut settings, &program);
+    match run(settings, init) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => fail(&program, &e),
+    }
+}
+
+fn fail(program: &str, error: &crate::Error) -> ExitCode {
+    eprintln!("{program}: error: {error}");
+    ExitCode::FAILURE
+}
+
+/// One frame: due ticks, then render into the target, then submit. Returns the frame's pixels
+/// when `capture` is set or a screenshot was asked for (written to its path here).
+pub(crate) fn step<A: App>(app: &mut A, gfx: &mut Gfx, ctx: &mut Context, clock: &mut FixedStep, time: f64, capture: bool) -> Result<Option<image::RgbaImage>> {
+    clock.advance(time, |t, dt| app.tick(ctx, t, dt));
+    ctx.time = time;
+    let Some(recording) = gfx.begin_frame()? else {
+        return Ok(None); // minimized: nothing to draw into
+    };
+    let pass = Pass::new(gfx, recording.cmd, recording.target.clone_target());
+    let mut frame = Frame { pass, ctx: &mut *ctx };
+    let rendered = app.render(&mut frame);
+    drop(frame);
+    let screenshot = ctx.screenshot.take();
+    // The frame is always submitted, even after a render error, so the frame ring stays valid.
+    let image = gfx.end_frame(recording, capture || screenshot.is_some())?;
+    rendered?;
+    if let (Some(path), Some(image)) = (&screenshot, &image) {
+        save_png(image, path)?;
+    }
+    ctx.input.end_frame();
+    ctx.frame_index += 1;
+    Ok(image)
+}

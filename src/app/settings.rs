@@ -1,0 +1,79 @@
+//! `Settings`: everything `lucerna::run` is configured with.
+
+use std::path::PathBuf;
+
+use super::input::Key;
+use crate::backend::vulkan::{PresentMode, ValidationMode};
+use crate::render::{GfxDesc, Msaa};
+
+/// How to run an app. Start from `Settings { title: "…".into(), ..Default::default() }`.
+#[derive(Debug, Clone)]
+pub struct Settings {
+    /// Window title (and the instance's application name).
+    pub title: String,
+    /// Window width in logical pixels (scaled by the window's scale factor), or the headless
+    /// target's width in pixels.
+    pub width: u32,
+    /// Window height, see `width`.
+    pub height: u32,
+    /// Hide and capture the cursor (mouse look): `Confined` grab plus raw motion.
+    pub hide_cursor: bool,
+    /// Render offscreen with a virtual clock; no window or event loop is created.
+    /// `LUCERNA_HEADLESS=1` forces it.
+    pub headless: bool,
+    /// Headless: frames to render (frame k at virtual time k/60 s); the last one is written to `out`.
+    pub frames: u32,
+    /// Headless: where the last frame is written as PNG (`None`: nowhere).
+    pub out: Option<PathBuf>,
+    /// Clear colour, sRGB, alpha.
+    pub clear_color: [f32; 4],
+    /// Multisampling (1× or 4×).
+    pub msaa: Msaa,
+    /// Presentation (windowed).
+    pub present_mode: PresentMode,
+    /// Fixed-step `tick` rate in Hz (the thesis engine used 100).
+    pub tick_rate: f64,
+    /// The key that closes the window (default Escape; `None` disables it).
+    pub quit_key: Option<Key>,
+    /// Validation policy (default: `LUCERNA_VALIDATION`, else on in debug builds).
+    pub validation: ValidationMode,
+}
+
+impl Default for Settings {
+    fn default() -> Self {
+        Settings {
+            title: "lucerna".into(),
+            width: 800,
+            height: 600,
+            hide_cursor: false,
+            headless: false,
+            frames: 1,
+            out: None,
+            clear_color: [0.0, 0.0, 0.0, 1.0],
+            msaa: Msaa::X1,
+            present_mode: PresentMode::Vsync,
+            tick_rate: 100.0,
+            quit_key: Some(Key::Escape),
+            validation: ValidationMode::Auto,
+        }
+    }
+}
+
+impl Settings {
+    /// True when this run is headless (`headless`, or `LUCERNA_HEADLESS=1`).
+    pub fn is_headless(&self) -> bool {
+        self.headless || std::env::var("LUCERNA_HEADLESS").is_ok_and(|v| v == "1" || v == "true")
+    }
+
+    pub(crate) fn gfx_desc(&self, width: u32, height: u32) -> GfxDesc {
+        GfxDesc {
+            name: self.title.clone(),
+            width,
+            height,
+            msaa: self.msaa,
+            clear_color: self.clear_color,
+            present_mode: self.present_mode,
+            validation: self.validation,
+        }
+    }
+}

@@ -1,0 +1,370 @@
+//! `Gfx`: the device, the frames in flight and the target a frame draws into.
+
+use std::path::Path;
+use std::sync::Arc;
+
+use ash::vk;
+use bytemuck::Pod;
+use raw_window_handle::{HasDisplayHandle, HasWindowHandle};
+
+use super::resources::{Buffer, Pipeline};
+use crate::backend::vulkan::barrier::{ImageState, image_barrier, transition};
+use crate::backend::vulkan::target::begin_rendering;
+use crate::backend::vulkan::{
+    Acquire, Attachments, Device, FrameRing, FrameTarget, GraphicsPipelineDesc, Instance, InstanceDesc, OffscreenTarget, PresentMode, Readback, Surface,
+    Swapchain, ValidationCounts, ValidationMode,
+};
+use crate::error::{Error, Result, VkResultExt};
+
+/// Samples per pixel.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Msaa {
+    /// No multisampling.
+    #[default]
+    X1,
+    /// 4× multisampling, resolved at the end of the pass.
+    X4,
+}
+
+/// What [`Gfx`] is created with (the app layer fills it from `Settings`).
+#[derive(Debug, Clone)]
+pub struct GfxDesc {
+    /// Application name (instance, debug names).
+    pub name: String,
+    /// Target size in pixels (headless) or the window's initial physical size.
+    pub width: u32,
+    /// See `width`.
+    pub height: u32,
+    /// Multisampling.
+    pub msaa: Msaa,
+    /// Clear colour, sRGB (as colour pickers show it), alpha linear.
+    pub clear_color: [f32; 4],
+    /// Windowed presentation.
+    pub present_mode: PresentMode,
+    /// Validation policy.
+    pub validation: ValidationMode,
+}
+
+impl Default for GfxDesc {
+    fn default() -> Self {
+        GfxDesc {
+            name: "lucerna".into(),
+            width: 800,
+            height: 600,
+            msaa: Msaa::X1,
+            clear_color: [0.0, 0.0, 0.0, 1.0],
+            present_mode: PresentMode::Vsync,
+            validation: ValidationMode::Auto,
+        }
+    }
+}
+
+enum Target {
+    Offscreen(OffscreenTarget),
+    Window(WindowTarget),
+}
+
+struct WindowTarget {
+    surface: Surface,
+    swapchain: Swapchain,
+    attachments: Attachments,
+    window_extent: vk::Extent2D,
+}
+
+/// A frame being recorded: what `Gfx::begin_frame` hands to `Gfx::end_frame`.
+pub(crate) struct Recording {
+    pub cmd: vk::CommandBuffer,
+    pub target: FrameTarget,
+    image_index: Option<u32>,
+}
+
+/// The graphics context: device, frames in flight, render target. Create resources with it.
+pub struct Gfx {
+    // Declared first so they drop before the device: Drop waits and destroys explicitly.
+    frames: FrameRing,
+    target: Option<Target>,
+    readback: Option<Readback>,
+    samples: vk::SampleCountFlags,
+    clear: [f32; 4],
+    frames_submitted: u64,
+    device: Arc<Device>,
+}
+
+impl Gfx {
+    /// A context rendering into an offscreen image of `desc.width × desc.height` pixels.
+    pub fn headless(desc: &GfxDesc) -> Result<Self> {
+        let instance = Instance::new(&InstanceDesc { app_name: &desc.name, validation: desc.validation, surface_extensions: &[] })?;
+        let device = Arc::new(Device::new(instance, None)?);
+        let samples = sample_count(&device, desc.msaa)?;
+        let extent = extent_of(desc.width, desc.height)?;
+        let offscreen = OffscreenTarget::new(&device, "offscreen", extent, samples)?;
+        Gfx::assemble(device, Target::Offscreen(offscreen), samples, desc)
+    }
+
+    /// A context presenting to `window`, whose physical size is `desc.width × desc.height`.
+    pub fn windowed(desc: &GfxDesc, window: &(impl HasDisplayHandle + HasWindowHandle)) -> Result<Self> {
+        let display = window.display_handle().map_err(|e| Error::Window(e.to_string()))?.as_raw();
+        let handle = window.window_handle().map_err(|e| Error::Window(e.to_string()))?.as_raw();
+        let extensions = ash_window::enumerate_required_extensions(display).vk("ash_window::enumerate_required_extensions", "window")?;
+        let instance = Instance::new(&InstanceDesc { app_name: &desc.name, validation: desc.validation, surface_extensions: extensions })?;
+        // SAFETY: the window outlives the surface (the app layer drops Gfx before the window).
+        let surface = unsafe { ash_window::create_surface(&instance.entry, &instance.raw, display, handle, None) }.vk("vkCreate*SurfaceKHR", "window surface")?;
+        let loader = ash::khr::surface::Instance::new(&instance.entry, &instance.raw);
+        let device = Arc::new(Device::new(instance, Some(surface))?);
+        let surface = Surface { loader, handle: surface };
+        let window_extent = vk::Extent2D { width: desc.width, height: desc.height };
+        let built = (|| {
+            let samples = sample_count(&device, desc.msaa)?;
+            let swapchain = Swapchain::new(&device, &surface, window_extent, desc.present_mode)?;
+            let attachments_extent = vk::Extent2D { width: swapchain.extent.width.max(1), height: swapchain.extent.height.max(1) };
+            let attachments = Attachments::new(&device, "window", attachments_extent, swapchain.format, samples)?;
+            Ok((samples, swapchain, attachments))
+        })();
+        match built {
+            Ok((samples, swapchain, attachments)) => Gfx::assemble(device.clone(), Target::Window(WindowTarget { surface, swapchain, attachments, window_extent }), samples, desc),
+            Err(e) => {
+                // SAFETY: nothing was submitted.
+                unsafe { surface.destroy() };
+                Err(e)
+            }
+        }
+    }
+
+    fn assemble(device: Arc<Device>, target: Target, samples: vk::SampleCountFlags, desc: &GfxDesc) -> Result<Self> {
+        let frames = FrameRing::new(&device)?;
+        let c = desc.clear_color;
+        let clear = [srgb_to_linear(c[0]), srgb_to_linear(c[1]), srgb_to_linear(c[2]), c[3]];
+        Ok(Gfx { frames, target: Some(target), readback: None, samples, clear, frames_submitted: 0, device })
+    }
+
+    /// The backend device (escape hatch to raw Vulkan).
+    pub fn device(&self) -> &Arc<Device> {
+        &self.device
+    }
+
+    /// Size of the target in pixels.
+    pub fn size(&self) -> (u32, u32) {
+        let e = self.extent();
+        (e.width, e.height)
+    }
+
+    fn extent(&self) -> vk::Extent2D {
+        match &self.target {
+            Some(Target::Offscreen(o)) => o.color.extent,
+            Some(Target::Window(w)) => w.swapchain.extent,
+            None => vk::Extent2D::default(),
+        }
+    }
+
+    /// The colour format pipelines must be made for.
+    pub fn color_format(&self) -> vk::Format {
+        match &self.target {
+            Some(Target::Window(w)) => w.swapchain.format,
+            _ => crate::backend::vulkan::COLOR_FORMAT,
+        }
+    }
+
+    /// Samples per pixel of the target.
+    pub fn samples(&self) -> vk::SampleCountFlags {
+        self.samples
+    }
+
+    /// This context's validation counts (zero when validation is off).
+    pub fn validation_counts(&self) -> ValidationCounts {
+        self.device.validation_counts()
+    }
+
+    /// Frames submitted so far.
+    pub fn frames_submitted(&self) -> u64 {
+        self.frames_submitted
+    }
+
+    /// A GPU-only vertex buffer holding `vertices` (uploaded through a staging buffer).
+    pub fn create_vertex_buffer<T: Pod>(&self, name: &str, vertices: &[T]) -> Result<Buffer> {
+        self.create_buffer(name, vk::BufferUsageFlags::VERTEX_BUFFER, bytemuck::cast_slice(vertices), vertices.len())
+    }
+
+    /// A GPU-only `u32` index buffer.
+    pub fn create_index_buffer(&self, name: &str, indices: &[u32]) -> Result<Buffer> {
+        self.create_buffer(name, vk::BufferUsageFlags::INDEX_BUFFER, bytemuck::cast_slice(indices), indices.len())
+    }
+
+    fn create_buffer(&self, name: &str, usage: vk::BufferUsageFlags, bytes: &[u8], len: usize) -> Result<Buffer> {
+        if bytes.is_empty() {
+            return Err(Error::InvalidArgument(format!("buffer {name}: no data (a buffer needs at least one element)")));
+        }
+        let len = u32::try_from(len).map_err(|_| Error::InvalidArgument(format!("buffer {name}: {len} elements exceed u32")))?;
+        let raw = self.device.create_buffer_with_data(name, usage, bytes)?;
+        Ok(Buffer { raw: Some(raw), device: self.device.clone(), len })
+    }
+
+    /// A graphics pipeline for this target. `color_format`, `depth_format` and `samples` of
+    /// `desc` are replaced by the target's.
+    pub fn create_pipeline(&self, desc: &GraphicsPipelineDesc<'_>) -> Result<Pipeline> {
+        let desc = GraphicsPipelineDesc {
+            color_format: self.color_format(),
+            depth_format: crate::backend::vulkan::DEPTH_FORMAT,
+            samples: self.samples,
+            ..desc.clone()
+        };
+        let raw = self.device.create_graphics_pipeline(&desc)?;
+        Ok(Pipeline { raw: Some(raw), device: self.device.clone() })
+    }
+
+    /// Tells the context the window's new physical size (the swapchain follows on the next frame).
+    pub fn resize(&mut self, width: u32, height: u32) {
+        if let Some(Target::Window(w)) = &mut self.target {
+            w.window_extent = vk::Extent2D { width, height };
+            w.swapchain.mark_stale();
+        }
+    }
+
+    /// Waits for a frame slot, acquires the target and begins rendering (cleared).
+    /// `None`: nothing to draw into this frame (minimized window).
+    pub(crate) fn begin_frame(&mut self) -> Result<Option<Recording>> {
+        let device = self.device.clone();
+        let acquire_semaphore = self.frames.wait_current(&device)?.acquire;
+        let Some(target) = self.target.as_mut() else { return Ok(None) };
+        let (frame_target, from, image_index) = match target {
+            Target::Offscreen(o) => (o.frame_target(), o.color_state, None),
+            Target::Window(w) => {
+                let index = loop {
+                    match w.swapchain.acquire(&device, &w.surface, w.window_extent, acquire_semaphore)? {
+                        Acquire::Ready(i) => break i,
+                        Acquire::Skip => return Ok(None),
+                        Acquire::Resized => {
+                            // The swapchain recreation idled the device: the old attachments are free.
+                            let extent = w.swapchain.extent;
+                            let fresh = Attachments::new(&device, "window", extent, w.swapchain.format, self.samples)?;
+                            let old = std::mem::replace(&mut w.attachments, fresh);
+                            unsafe { old.destroy(&device) };
+                        }
+                    }
+                };
+                let i = index as usize;
+                let ft = FrameTarget { image: w.swapchain.images[i], view: w.swapchain.views[i], format: w.swapchain.format, extent: w.swapchain.extent };
+                (ft, ImageState::Present, Some(index))
+            }
+        };
+        let cmd = self.frames.begin(&device)?;
+        let attachments = match target {
+            Target::Offscreen(o) => &mut o.attachments,
+            Target::Window(w) => &mut w.attachments,
+        };
+        // SAFETY: cmd is recording; `from` is the state the image was left in.
+        unsafe { begin_rendering(&device, cmd, &frame_target, attachments, from, self.clear) };
+        Ok(Some(Recording { cmd, target: frame_target, image_index }))
+    }
+
+    /// Ends rendering, submits (and presents). With `capture`, copies the frame to the CPU and
+    /// returns it once the GPU has finished it.
+    pub(crate) fn end_frame(&mut self, recording: Recording, capture: bool) -> Result<Option<image::RgbaImage>> {
+        let device = self.device.clone();
+        let cmd = recording.cmd;
+        // SAFETY: cmd is recording inside the rendering begun by begin_frame.
+        unsafe { device.raw.cmd_end_rendering(cmd) };
+        let mut state = ImageState::ColorAttachment;
+        if capture {
+            let extent = recording.target.extent;
+            let format = recording.target.format;
+            let reuse = self.readback.as_ref().is_some_and(|r| r.extent == extent && r.format == format);
+            if !reuse {
+                if let Some(old) = self.readback.take() {
+                    // Read-backs are waited for right after their frame, so it is idle.
+                    unsafe { old.destroy(&device) };
+                }
+                self.readback = Some(Readback::new(&device, "frame readback", extent, format)?);
+            }
+            if let Some(readback) = &self.readback {
+                unsafe { readback.record_copy(&device, cmd, recording.target.image, state) };
+            }
+            state = ImageState::TransferSrc;
+        }
+        let fence = self.frames.current().fence;
+        match (&mut self.target, recording.image_index) {
+            (Some(Target::Window(w)), Some(index)) => {
+                unsafe { transition(&device.raw, cmd, &[image_barrier(recording.target.image, vk::ImageAspectFlags::COLOR, state, ImageState::Present)]) };
+                let acquire = self.frames.current().acquire;
+                let present = w.swapchain.present_semaphores[index as usize];
+                self.frames.submit(&device, Some(acquire), Some(present))?;
+                w.swapchain.present(&device, index)?;
+            }
+            (Some(Target::Offscreen(o)), _) => {
+                o.color_state = state;
+                self.frames.submit(&device, None, None)?;
+            }
+            _ => self.frames.submit(&device, None, None)?,
+        }
+        self.frames_submitted += 1;
+        if !capture && self.frames_submitted > 1 {
+            return Ok(None);
+        }
+        // The first frame is waited for too, so "first frame finished" is a measured time.
+        unsafe { device.raw.wait_for_fences(&[fence], true, u64::MAX) }.vk("vkWaitForFences", "captured frame")?;
+        match (&self.readback, capture) {
+            (Some(readback), true) => readback.to_rgba().map(Some),
+            _ => Ok(None),
+        }
+    }
+
+    /// Waits until the GPU has finished every submitted frame.
+    pub fn wait_idle(&self) -> Result<()> {
+        self.frames.wait_all(&self.device)?;
+        self.device.wait_idle()
+    }
+}
+
+impl Drop for Gfx {
+    fn drop(&mut self) {
+        let device = self.device.clone();
+        let _ = device.wait_idle();
+        // SAFETY: the device is idle.
+        unsafe {
+            self.frames.destroy(&device);
+            if let Some(r) = self.readback.take() {
+                r.destroy(&device);
+            }
+            match self.target.take() {
+                Some(Target::Offscreen(o)) => o.destroy(&device),
+                Some(Target::Window(mut w)) => {
+                    w.attachments.destroy(&device);
+                    w.swapchain.destroy(&device);
+                    w.surface.destroy();
+                }
+                None => {}
+            }
+        }
+    }
+}
+
+/// Writes an RGBA8 image as a PNG (sRGB, alpha forced to 255), naming the file on failure.
+pub fn save_png(image: &image::RgbaImage, path: &Path) -> Result<()> {
+    let mut opaque = image.clone();
+    for px in opaque.pixels_mut() {
+        px.0[3] = 255;
+    }
+    if let Some(parent) = path.parent().filter(|p| !p.as_os_str().is_empty()) {
+        std::fs::create_dir_all(parent).map_err(|e| Error::io(parent, e))?;
+    }
+    opaque.save_with_format(path, image::ImageFormat::Png).map_err(|source| Error::Image { path: path.to_path_buf(), source })
+}
+
+fn sample_count(device: &Device, msaa: Msaa) -> Result<vk::SampleCountFlags> {
+    match msaa {
+        Msaa::X1 => Ok(vk::SampleCountFlags::TYPE_1),
+        Msaa::X4 if device.features.msaa_4x => Ok(vk::SampleCountFlags::TYPE_4),
+        Msaa::X4 => Err(Error::InvalidArgument(format!("{} does not support 4x MSAA for colour and depth", device.name()))),
+    }
+}
+
+fn extent_of(width: u32, height: u32) -> Result<vk::Extent2D> {
+    if width == 0 || height == 0 || width > 16384 || height > 16384 {
+        return Err(Error::InvalidArgument(format!("target size {width}x{height}: each side must be 1..=16384 pixels")));
+    }
+    Ok(vk::Extent2D { width, height })
+}
+
+/// The sRGB transfer function, inverse (IEC 61966-2-1).
+pub fn srgb_to_linear(c: f32) -> f32 {
+    if c <= 0.04045 { c / 12.92 } else { ((c + 0.055) / 1.055).powf(2.4) }
+}

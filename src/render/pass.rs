@@ -1,0 +1,109 @@
+//! `Pass`: the draw calls of one frame, recorded into the frame's command buffer.
+
+use std::ops::Range;
+
+use ash::vk;
+use bytemuck::Pod;
+
+use super::gfx::Gfx;
+use super::resources::{Buffer, Pipeline};
+use crate::backend::vulkan::{Device, FrameTarget};
+
+/// Raw access to the frame being recorded, for users who record Vulkan commands themselves.
+/// Rendering is active (dynamic rendering, viewport flipped to +Y up, scissor full).
+pub struct RawFrame<'a> {
+    /// The backend device (`device.raw` is the `ash::Device`).
+    pub device: &'a Device,
+    /// The command buffer, recording.
+    pub command_buffer: vk::CommandBuffer,
+    /// The colour image frames end up in, its view, format and size.
+    pub target: &'a FrameTarget,
+    /// Samples per pixel of the attachments (pipelines must match).
+    pub samples: vk::SampleCountFlags,
+}
+
+/// Records draws into the current frame. Obtained through the app layer's `Frame`.
+pub struct Pass<'a> {
+    gfx: &'a Gfx,
+    cmd: vk::CommandBuffer,
+    target: FrameTarget,
+    bound: vk::Pipeline,
+}
+
+impl<'a> Pass<'a> {
+    pub(crate) fn new(gfx: &'a Gfx, cmd: vk::CommandBuffer, target: FrameTarget) -> Self {
+        Pass { gfx, cmd, target, bound: vk::Pipeline::null() }
+    }
+
+    /// The graphics context (create resources mid-frame).
+    pub fn gfx(&self) -> &Gfx {
+        self.gfx
+    }
+
+    /// Size of the target in pixels.
+    pub fn size(&self) -> (u32, u32) {
+        (self.target.extent.width, self.target.extent.height)
+    }
+
+    /// Width divided by height.
+    pub fn aspect(&self) -> f32 {
+        self.target.extent.width as f32 / self.target.extent.height.max(1) as f32
+    }
+
+    /// Draws `vertices` of `vertex_buffers` with `pipeline`.
+    pub fn draw(&mut self, pipeline: &Pipeline, vertex_buffers: &[&Buffer], vertices: Range<u32>) {
+        self.bind(pipeline, vertex_buffers);
+        unsafe { self.gfx.device().raw.cmd_draw(self.cmd, vertices.len() as u32, 1, vertices.start, 0) };
+    }
+
+    /// Draws with `pipeline` after pushing `constants` (a `#[repr(C)]` Pod struct matching the
+    /// shader's push-constant block).
+    pub fn draw_with<T: Pod>(&mut self, pipeline: &Pipeline, vertex_buffers: &[&Buffer], vertices: Range<u32>, constants: &T) {
+        self.bind(pipeline, vertex_buffers);
+        self.push(pipeline, constants);
+        unsafe { self.gfx.device().raw.cmd_draw(self.cmd, vertices.len() as u32, 1, vertices.start, 0) };
+    }
+
+    /// Draws `indices` of `index_buffer` (u32) after pushing `constants`.
+    pub fn draw_indexed<T: Pod>(&mut self, pipeline: &Pipeline, vertex_buffers: &[&Buffer], index_buffer: &Buffer, indices: Range<u32>, constants: &T) {
+        self.bind(pipeline, vertex_buffers);
+        self.push(pipeline, constants);
+        let raw = &self.gfx.device().raw;
+        unsafe {
+            raw.cmd_bind_index_buffer(self.cmd, index_buffer.handle(), 0, vk::IndexType::UINT32);
+            raw.cmd_draw_indexed(self.cmd, indices.len() as u32, 1, indices.start, 0, 0);
+        }
+    }
+
+    /// Raw Vulkan access to this frame (the escape hatch).
+    pub fn raw(&self) -> RawFrame<'_> {
+        RawFrame { device: self.gfx.device(), command_buffer: self.cmd, target: &self.target, samples: self.gfx.samples() }
+    }
+
+    fn bind(&mut self, pipeline: &Pipeline, vertex_buffers: &[&Buffer]) {
+        let raw = &self.gfx.device().raw;
+        if self.bound != pipeline.handle() {
+            unsafe { raw.cmd_bind_pipeline(self.cmd, vk::PipelineBindPoint::GRAPHICS, pipeline.handle()) };
+            self.bound = pipeline.handle();
+        }
+        if !vertex_buffers.is_empty() {
+            let handles: Vec<vk::Buffer> = vertex_buffers.iter().map(|b| b.handle()).collect();
+            let offsets = vec![0u64; handles.len()];
+            unsafe { raw.cmd_bind_vertex_buffers(self.cmd, 0, &handles, &offsets) };
+        }
+    }
+
+    fn push<T: Pod>(&mut self, pipeline: &Pipeline, constants: &T) {
+        let bytes = bytemuck::bytes_of(constants);
+        assert!(
+            bytes.len() as u32 <= pipeline.push_constant_size(),
+            "pipeline {} declares {} bytes of push constants but {} were pushed: set GraphicsPipelineDesc::push_constant_size",
+            pipeline.name(),
+            pipeline.push_constant_size(),
+            bytes.len()
+        );
+        unsafe {
+            self.gfx.device().raw.cmd_push_constants(self.cmd, pipeline.layout(), vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::FRAGMENT, 0, bytes)
+        };
+    }
+}

@@ -1,0 +1,1 @@
+//! Reference-image tests.
