@@ -1,0 +1,115 @@
+//! The showcase (`make demo`): the thesis' coloured triangle beside a spinning vertex-coloured
+//! cube, drawn with the engine's built-in "colored" material. Grows with the engine.
+//!
+//! With a display it opens a window (Escape quits, F12 takes a screenshot, the title shows FPS);
+//! with `--headless` it writes `showcase.png`.
+
+use bytemuck::{Pod, Zeroable};
+use glam::{Mat4, Vec3};
+use lucerna::prelude::*;
+use lucerna::render::shaders::builtin;
+
+/// Position and sRGB colour, the layout of `shaders/colored.vert`.
+#[repr(C)]
+#[derive(Clone, Copy, Pod, Zeroable)]
+struct ColoredVertex {
+    position: [f32; 3],
+    color: [f32; 3],
+}
+
+/// A unit cube: 4 vertices per face (so each face has its own colour), counter-clockwise outside.
+fn cube() -> (Vec<ColoredVertex>, Vec<u32>) {
+    // (normal, up, colour) per face; the face's corners are normal ± right ± up.
+    let faces: [([f32; 3], [f32; 3], [f32; 3]); 6] = [
+        ([1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.90, 0.30, 0.25]),
+        ([-1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.25, 0.75, 0.90]),
+        ([0.0, 1.0, 0.0], [0.0, 0.0, -1.0], [0.95, 0.85, 0.30]),
+        ([0.0, -1.0, 0.0], [0.0, 0.0, 1.0], [0.45, 0.35, 0.85]),
+        ([0.0, 0.0, 1.0], [0.0, 1.0, 0.0], [0.35, 0.85, 0.45]),
+        ([0.0, 0.0, -1.0], [0.0, 1.0, 0.0], [0.95, 0.55, 0.20]),
+    ];
+    let mut vertices = Vec::new();
+    let mut indices = Vec::new();
+    for (normal, up, color) in faces {
+        let (n, u) = (Vec3::from(normal), Vec3::from(up));
+        let r = u.cross(n); // right, so that (right, up) is counter-clockwise seen from outside
+        let base = vertices.len() as u32;
+        for (sr, su) in [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)] {
+            let p = (n + r * sr + u * su) * 0.5;
+            vertices.push(ColoredVertex { position: p.to_array(), color });
+        }
+        indices.extend_from_slice(&[base, base + 1, base + 2, base, base + 2, base + 3]);
+    }
+    (vertices, indices)
+}
+
+/// The showcase scene.
+pub struct Showcase {
+    pipeline: Pipeline,
+    cube: (Buffer, Buffer),
+    triangle: Buffer,
+    title_updated: f64,
+}
+
+impl Showcase {
+    /// Uploads the meshes and builds the colored pipeline.
+    pub fn new(gfx: &mut Gfx) -> lucerna::Result<Self> {
+        let (vertices, indices) = cube();
+        let cube = (gfx.create_vertex_buffer("cube.vertices", &vertices)?, gfx.create_index_buffer("cube.indices", &indices)?);
+        let triangle = gfx.create_vertex_buffer(
+            "triangle.vertices",
+            &[
+                ColoredVertex { position: [-0.5, -0.5, 0.0], color: [1.0, 0.0, 0.0] },
+                ColoredVertex { position: [0.5, -0.5, 0.0], color: [0.0, 1.0, 0.0] },
+                ColoredVertex { position: [0.0, 0.5, 0.0], color: [0.0, 0.0, 1.0] },
+            ],
+        )?;
+        let shader = |name| builtin(name).ok_or_else(|| lucerna::Error::Shader { name: name.into(), reason: "not built in".into() });
+        let pipeline = gfx.create_pipeline(&GraphicsPipelineDesc {
+            name: "colored",
+            vertex_spirv: shader("colored.vert")?,
+            fragment_spirv: shader("colored.frag")?,
+            vertex_layout: VertexLayout::interleaved(&[vk::Format::R32G32B32_SFLOAT, vk::Format::R32G32B32_SFLOAT]),
+            push_constant_size: 64,
+            ..Default::default()
+        })?;
+        Ok(Showcase { pipeline, cube, triangle, title_updated: 0.0 })
+    }
+}
+
+impl App for Showcase {
+    fn render(&mut self, frame: &mut Frame<'_>) -> lucerna::Result<()> {
+        let t = frame.time() as f32;
+        let projection = Mat4::perspective_rh(45f32.to_radians(), frame.aspect(), 0.1, 100.0);
+        let view = Mat4::look_at_rh(Vec3::new(0.0, 1.2, 4.0), Vec3::new(0.0, 0.2, 0.0), Vec3::Y);
+        let view_projection = projection * view;
+
+        let spin = Mat4::from_translation(Vec3::new(0.9, 0.3, 0.0)) * Mat4::from_rotation_y(t * 0.9) * Mat4::from_rotation_x(0.5 + t * 0.4);
+        let (vertices, indices) = &self.cube;
+        frame.draw_indexed(&self.pipeline, &[vertices], indices, 0..indices.len, &(view_projection * spin));
+
+        let left = Mat4::from_translation(Vec3::new(-1.1, 0.2, 0.0)) * Mat4::from_scale(Vec3::splat(1.4));
+        frame.draw_with(&self.pipeline, &[&self.triangle], 0..3, &(view_projection * left));
+
+        // Live FPS goes to the window title only: headless images stay reproducible.
+        let now = frame.time();
+        if now - self.title_updated >= 1.0 {
+            self.title_updated = now;
+            let text = format!("lucerna showcase: {:.0} fps, {:.2} ms", frame.fps(), frame.ctx().frame_ms());
+            if let Some(window) = frame.ctx().window() {
+                window.set_title(&text);
+            }
+        }
+        Ok(())
+    }
+}
+
+/// The showcase's window.
+pub fn settings() -> Settings {
+    Settings { title: "lucerna showcase".into(), clear_color: [0.06, 0.07, 0.09, 1.0], msaa: Msaa::X4, ..Default::default() }
+}
+
+#[allow(dead_code)] // unused when tests include this file as a module
+fn main() -> std::process::ExitCode {
+    lucerna::run_main(settings(), Showcase::new)
+}
