@@ -99,8 +99,11 @@ mod tests {
         assert_eq!(times, vec![0.0]);
         clock.advance(1.0 / 60.0, |t, _| times.push(t));
         assert_eq!(times.len(), 2); // 0.00 and 0.01
-        clock.advance(1.0, |t, _| times.push(t));
-        assert_eq!(times.len(), 101); // ticks 0..=100
+        for frame in 2..=60 {
+            clock.advance(f64::from(frame) / 60.0, |t, _| times.push(t));
+        }
+        assert_eq!(times.len(), 101); // ticks 0..=100, none twice
+        assert!(times.windows(2).all(|w| (w[1] - w[0] - 0.01).abs() < 1e-12));
         assert!((times[100] - 1.0).abs() < 1e-12);
     }
 

@@ -1,0 +1,76 @@
+//! The examples as users run them: arguments, output files, exit codes and the validation line.
+
+use std::path::PathBuf;
+use std::process::{Command, Output};
+
+fn example(name: &str) -> PathBuf {
+    // tests run from target/<profile>/deps/; cargo builds examples into target/<profile>/examples/.
+    let exe = std::env::current_exe().unwrap_or_default();
+    let profile_dir = exe.parent().and_then(|p| p.parent()).map(PathBuf::from).unwrap_or_default();
+    profile_dir.join("examples").join(name)
+}
+
+fn run(name: &str, args: &[&str], env: &[(&str, &str)]) -> Output {
+    let mut cmd = Command::new(example(name));
+    cmd.args(args).env("LUCERNA_VALIDATION", "1").env_remove("LUCERNA_HEADLESS");
+    for (k, v) in env {
+        cmd.env(k, v);
+    }
+    cmd.output().unwrap_or_else(|e| panic!("cannot run example {name} ({}): {e}", example(name).display()))
+}
+
+fn last_stderr_line(out: &Output) -> String {
+    String::from_utf8_lossy(&out.stderr).lines().last().unwrap_or_default().to_string()
+}
+
+#[test]
+fn triangle_headless_writes_a_png_and_ends_with_the_validation_line() {
+    let dir = std::env::temp_dir().join(format!("lucerna-cli-{}", std::process::id()));
+    let out_path = dir.join("t.png");
+    let out = run("triangle", &["--headless", "--out", out_path.to_str().unwrap_or_default(), "--size", "64x48", "--frames", "2"], &[]);
+    assert_eq!(out.status.code(), Some(0), "stderr: {}", String::from_utf8_lossy(&out.stderr));
+    assert_eq!(last_stderr_line(&out), "lucerna: validation: 0 errors, 0 warnings");
+    let image = lucerna::testing::load_png(&out_path).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(image.dimensions(), (64, 48));
+    assert!(image.pixels().all(|p| p.0[3] == 255), "PNGs are written opaque");
+    let _ = std::fs::remove_dir_all(dir);
+}
+
+#[test]
+fn bad_arguments_exit_1_with_a_message_not_a_panic() {
+    for args in [&["--size", "huge"][..], &["--frames", "-3"], &["--what"], &["--out"]] {
+        let out = run("triangle", args, &[]);
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(1), "{args:?}: {stderr}");
+        assert!(stderr.contains("error:") && !stderr.contains("panicked"), "{args:?}: {stderr}");
+    }
+}
+
+#[test]
+fn an_unknown_device_name_lists_the_devices_found() {
+    let out = run("triangle", &["--headless", "--size", "8x8", "--out", "/dev/null"], &[("LUCERNA_DEVICE", "no-such-gpu")]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{stderr}");
+    assert!(stderr.contains("no-such-gpu") && stderr.contains("devices found: ["), "{stderr}");
+    assert_eq!(last_stderr_line(&out), "lucerna: validation: 0 errors, 0 warnings", "error exits end with the line too");
+}
+
+#[test]
+fn an_unwritable_output_path_is_an_error_naming_it() {
+    let out = run("triangle", &["--headless", "--size", "8x8", "--out", "/proc/lucerna/nope.png"], &[]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{stderr}");
+    assert!(stderr.contains("/proc/lucerna"), "{stderr}");
+}
+
+#[test]
+fn triangle_raw_writes_the_same_picture() {
+    let dir = std::env::temp_dir().join(format!("lucerna-cli-raw-{}", std::process::id()));
+    let (a, b) = (dir.join("engine.png"), dir.join("raw.png"));
+    let engine = run("triangle", &["--headless", "--size", "96x64", "--out", a.to_str().unwrap_or_default()], &[]);
+    let raw = run("triangle_raw", &["--size", "96x64", "--out", b.to_str().unwrap_or_default()], &[]);
+    assert_eq!((engine.status.code(), raw.status.code()), (Some(0), Some(0)));
+    let (a, b) = (lucerna::testing::load_png(&a), lucerna::testing::load_png(&b));
+    assert!(matches!((&a, &b), (Ok(x), Ok(y)) if x == y), "the two paths differ");
+    let _ = std::fs::remove_dir_all(dir);
+}

@@ -1,0 +1,94 @@
+//! Bad input gets a clear error, never a panic: pipelines that do not fit their shaders,
+//! empty buffers, impossible sizes.
+
+#[allow(dead_code)]
+#[path = "../examples/triangle.rs"]
+mod triangle;
+
+use lucerna::prelude::*;
+use lucerna::testing::render_scene;
+
+struct Probe<F: Fn(&mut Gfx) -> lucerna::Result<()>>(F);
+
+impl<F: Fn(&mut Gfx) -> lucerna::Result<()>> App for Probe<F> {
+    fn render(&mut self, _frame: &mut Frame<'_>) -> lucerna::Result<()> {
+        Ok(())
+    }
+}
+
+/// Runs `check` with a live Gfx and returns its error message.
+fn error_of(check: impl Fn(&mut Gfx) -> lucerna::Result<()>) -> String {
+    let settings = Settings { width: 16, height: 16, ..Default::default() };
+    match render_scene(&settings, |gfx| check(gfx).map(|()| Probe(|_: &mut Gfx| Ok(())))) {
+        Ok(_) => String::from("no error"),
+        Err(e) => e.to_string(),
+    }
+}
+
+fn colored(name: &str) -> &'static [u8] {
+    lucerna::render::shaders::builtin(name).unwrap_or(&[])
+}
+
+#[test]
+fn a_vertex_layout_missing_a_shader_input_is_an_error_naming_the_shader() {
+    let msg = error_of(|gfx| {
+        gfx.create_pipeline(&GraphicsPipelineDesc {
+            name: "cube",
+            vertex_spirv: colored("colored.vert"),
+            fragment_spirv: colored("colored.frag"),
+            vertex_layout: VertexLayout::interleaved(&[vk::Format::R32G32B32_SFLOAT]),
+            push_constant_size: 64,
+            ..Default::default()
+        })
+        .map(drop)
+    });
+    assert!(msg.contains("cube.vert") && msg.contains("location 1"), "{msg}");
+}
+
+#[test]
+fn too_few_push_constant_bytes_is_an_error() {
+    let msg = error_of(|gfx| {
+        gfx.create_pipeline(&GraphicsPipelineDesc {
+            name: "cube",
+            vertex_spirv: colored("colored.vert"),
+            fragment_spirv: colored("colored.frag"),
+            vertex_layout: VertexLayout::interleaved(&[vk::Format::R32G32B32_SFLOAT, vk::Format::R32G32B32_SFLOAT]),
+            push_constant_size: 16,
+            ..Default::default()
+        })
+        .map(drop)
+    });
+    assert!(msg.contains("64 bytes of push constants") && msg.contains("provides 16"), "{msg}");
+}
+
+#[test]
+fn garbage_spirv_is_an_error() {
+    let msg = error_of(|gfx| gfx.create_pipeline(&GraphicsPipelineDesc { name: "junk", vertex_spirv: b"not spirv!!!", fragment_spirv: b"nope", ..Default::default() }).map(drop));
+    assert!(msg.contains("junk.vert"), "{msg}");
+}
+
+#[test]
+fn an_empty_buffer_is_an_error_naming_it() {
+    let msg = error_of(|gfx| gfx.create_vertex_buffer::<f32>("empty.vertices", &[]).map(drop));
+    assert!(msg.contains("empty.vertices"), "{msg}");
+}
+
+#[test]
+fn impossible_target_sizes_are_errors() {
+    let settings = Settings { width: 0, height: 10, ..Default::default() };
+    let msg = render_scene(&settings, triangle::Triangle::new).err().map(|e| e.to_string()).unwrap_or_default();
+    assert!(msg.contains("0x10"), "{msg}");
+}
+
+#[test]
+fn a_failing_render_callback_ends_the_run_with_its_error() {
+    struct Failing;
+    impl App for Failing {
+        fn render(&mut self, _: &mut Frame<'_>) -> lucerna::Result<()> {
+            Err(lucerna::Error::InvalidArgument("scene exploded".into()))
+        }
+    }
+    let settings = Settings { width: 8, height: 8, frames: 3, ..Default::default() };
+    let result = render_scene(&settings, |_| Ok(Failing));
+    assert_eq!(result.err().map(|e| e.to_string()), Some("scene exploded".to_string()));
+}

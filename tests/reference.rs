@@ -1,0 +1,84 @@
+//! Reference-image tests of the examples, rendered headless on lavapipe with validation on.
+//!
+//! Tolerance: `Tolerance::default()` (±2 per channel on all but 0.1 % of pixels) unless stated.
+
+#[allow(dead_code)]
+#[path = "../examples/triangle.rs"]
+mod triangle;
+
+#[allow(dead_code)]
+#[path = "../examples/triangle_raw.rs"]
+mod triangle_raw;
+
+#[allow(dead_code)]
+#[path = "../examples/showcase.rs"]
+mod showcase;
+
+use lucerna::ValidationMode;
+use lucerna::testing::{Tolerance, assert_reference, assert_scene, compare, render_scene};
+use lucerna::{Msaa, Settings};
+
+const W: u32 = 160;
+const H: u32 = 120;
+
+fn small(settings: Settings, frames: u32) -> Settings {
+    Settings { width: W, height: H, frames, ..settings }
+}
+
+#[test]
+fn triangle_matches_its_reference() {
+    let image = assert_scene("triangle", &small(triangle::settings(), 1), triangle::Triangle::new, Tolerance::default());
+    // Sanity of the reference itself: background in the corner, the vertex colours near the corners.
+    let px = |x: u32, y: u32| image.get_pixel(x, y).0;
+    let corner = px(0, 0);
+    assert!((25..=26).contains(&corner[0]) && corner[0] == corner[2], "sRGB 0.1 clear colour round-trips to 25.5/255: {corner:?}");
+    assert!(px(W / 2, 34)[2] > 200, "blue apex at the top (+Y up): {:?}", px(W / 2, 34));
+    let bottom_left = px(W / 4 + 3, H * 3 / 4 - 2);
+    assert!(bottom_left[0] > 200 && bottom_left[2] < 60, "red at the bottom left: {bottom_left:?}");
+}
+
+#[test]
+fn triangle_raw_matches_the_same_reference_and_the_engine_exactly() {
+    let raw = match triangle_raw::render(W, H, 3, ValidationMode::On) {
+        Ok(r) => r,
+        Err(e) => panic!("triangle_raw failed: {e}"),
+    };
+    assert_reference("triangle", &raw.image, Tolerance::default());
+    let engine = render_scene(&small(triangle::settings(), 3), triangle::Triangle::new).map(|r| r.image);
+    let engine = engine.unwrap_or_else(|e| panic!("engine triangle failed: {e}"));
+    let same = compare(&raw.image, &engine, Tolerance::EXACT).map(|c| c.bad_pixels);
+    assert_eq!(same, Ok(0), "the raw and engine paths must produce identical pixels");
+}
+
+#[test]
+fn triangle_with_4x_msaa_matches_its_reference() {
+    let settings = Settings { msaa: Msaa::X4, ..small(triangle::settings(), 1) };
+    let image = assert_scene("triangle_msaa4", &settings, triangle::Triangle::new, Tolerance::default());
+    // Resolved edges hold blends of triangle and background that 1x cannot produce.
+    let plain = render_scene(&small(triangle::settings(), 1), triangle::Triangle::new).map(|r| r.image);
+    let differs = plain.map(|p| compare(&image, &p, Tolerance::EXACT).map(|c| c.bad_pixels));
+    assert!(matches!(differs, Ok(Ok(n)) if n > 20), "MSAA must change edge pixels: {differs:?}");
+}
+
+#[test]
+fn showcase_frame_30_matches_its_reference() {
+    assert_scene("showcase", &small(showcase::settings(), 30), showcase::Showcase::new, Tolerance::default());
+}
+
+#[test]
+fn headless_frames_are_deterministic() {
+    let settings = small(showcase::settings(), 12);
+    let first = render_scene(&settings, showcase::Showcase::new).map(|r| r.image.into_raw()).ok();
+    let second = render_scene(&settings, showcase::Showcase::new).map(|r| r.image.into_raw()).ok();
+    assert!(first.is_some(), "render failed");
+    assert!(first == second, "frame 12 differs between two runs");
+    // And the animation moves: a different frame is a different image.
+    let other = render_scene(&small(showcase::settings(), 13), showcase::Showcase::new).map(|r| r.image.into_raw()).ok();
+    assert!(other.is_some() && other != first, "frame 13 should differ from frame 12");
+}
+
+#[test]
+fn validation_is_on_and_clean_for_every_render_here() {
+    let report = render_scene(&small(triangle::settings(), 2), triangle::Triangle::new).map(|r| r.validation);
+    assert_eq!(report.map(|v| (v.errors, v.warnings)).ok(), Some((0, 0)));
+}
