@@ -27,7 +27,8 @@ mod shaders {
 #[derive(Clone, Copy, Pod, Zeroable)]
 struct Vertex([f32; 2], [f32; 3]);
 
-const VERTICES: [Vertex; 3] = [Vertex([-0.5, -0.5], [1.0, 0.0, 0.0]), Vertex([0.5, -0.5], [0.0, 1.0, 0.0]), Vertex([0.0, 0.5], [0.0, 0.0, 1.0])];
+const VERTICES: [Vertex; 3] =
+    [Vertex([-0.5, -0.5], [1.0, 0.0, 0.0]), Vertex([0.5, -0.5], [0.0, 1.0, 0.0]), Vertex([0.0, 0.5], [0.0, 0.0, 1.0])];
 
 /// Background: sRGB 0.1 grey, as a linear clear value.
 const CLEAR_LINEAR: [f32; 4] = [0.010_022_826, 0.010_022_826, 0.010_022_826, 1.0];
@@ -88,7 +89,11 @@ pub fn render(width: u32, height: u32, frames: u32, validation: ValidationMode) 
         ring.submit(&device, None, None)?;
         if k == 0 {
             // SAFETY: the fence was just submitted.
-            unsafe { device.raw.wait_for_fences(&[fence], true, u64::MAX) }.map_err(|result| lucerna::Error::Vulkan { call: "vkWaitForFences", object: "raw frame".into(), result })?;
+            unsafe { device.raw.wait_for_fences(&[fence], true, u64::MAX) }.map_err(|result| lucerna::Error::Vulkan {
+                call: "vkWaitForFences",
+                object: "raw frame".into(),
+                result,
+            })?;
             first_frame = start.elapsed();
             steady = (Instant::now(), lucerna::app::clock::thread_cpu_time());
         }

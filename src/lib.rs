@@ -41,7 +41,7 @@ pub use {ash, bytemuck, glam, image, log, winit};
 /// The names most programs need: `use lucerna::prelude::*;`.
 pub mod prelude {
     pub use crate::app::{App, Context, Frame, Input, Key, MouseButton, Settings};
-    pub use crate::backend::vulkan::{GraphicsPipelineDesc, VertexLayout, vk};
+    pub use crate::backend::vulkan::{GraphicsPipelineDesc, PresentMode, VertexLayout, vk};
     pub use crate::render::{Buffer, Gfx, Msaa, Pipeline};
     pub use glam::{Mat4, Quat, Vec2, Vec3, Vec4};
 }

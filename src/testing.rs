@@ -72,7 +72,13 @@ impl Comparison {
 /// `Err` when the sizes differ.
 pub fn compare(actual: &RgbaImage, expected: &RgbaImage, tolerance: Tolerance) -> std::result::Result<Comparison, String> {
     if actual.dimensions() != expected.dimensions() {
-        return Err(format!("size {}x{} differs from the reference's {}x{}", actual.width(), actual.height(), expected.width(), expected.height()));
+        return Err(format!(
+            "size {}x{} differs from the reference's {}x{}",
+            actual.width(),
+            actual.height(),
+            expected.width(),
+            expected.height()
+        ));
     }
     let mut diff = RgbaImage::new(actual.width(), actual.height());
     let mut bad_pixels = 0;
@@ -176,7 +182,12 @@ pub fn assert_scene<A: App>(name: &str, settings: &Settings, init: impl FnOnce(&
         Ok(r) => r,
         Err(e) => panic!("{name}: rendering failed: {e}"),
     };
-    assert_eq!(report.validation.errors + report.validation.warnings, 0, "{name}: validation reported {} (see the messages above)", report.validation);
+    assert_eq!(
+        report.validation.errors + report.validation.warnings,
+        0,
+        "{name}: validation reported {} (see the messages above)",
+        report.validation
+    );
     assert_reference(name, &report.image, tolerance);
     report.image
 }

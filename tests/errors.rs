@@ -63,7 +63,15 @@ fn too_few_push_constant_bytes_is_an_error() {
 
 #[test]
 fn garbage_spirv_is_an_error() {
-    let msg = error_of(|gfx| gfx.create_pipeline(&GraphicsPipelineDesc { name: "junk", vertex_spirv: b"not spirv!!!", fragment_spirv: b"nope", ..Default::default() }).map(drop));
+    let msg = error_of(|gfx| {
+        gfx.create_pipeline(&GraphicsPipelineDesc {
+            name: "junk",
+            vertex_spirv: b"not spirv!!!",
+            fragment_spirv: b"nope",
+            ..Default::default()
+        })
+        .map(drop)
+    });
     assert!(msg.contains("junk.vert"), "{msg}");
 }
 

@@ -1,1 +1,140 @@
-fn main(){}
+//! Windowed run under X11 (Xvfb in `make test`): open a window, render, resize it several
+//! times (waiting for each new size with a timeout, never sleeping), take a screenshot of the
+//! swapchain image, close. Its own process (`harness = false`): winit allows one event loop per
+//! process, on the main thread.
+
+#[allow(dead_code)]
+#[path = "../examples/triangle.rs"]
+mod triangle;
+
+use std::cell::RefCell;
+use std::path::PathBuf;
+use std::process::ExitCode;
+use std::rc::Rc;
+use std::time::{Duration, Instant};
+
+use lucerna::prelude::*;
+use lucerna::winit::dpi::PhysicalSize;
+
+const SIZES: [(u32, u32); 4] = [(320, 240), (500, 300), (200, 400), (640, 480)];
+const TIMEOUT: Duration = Duration::from_secs(10);
+
+#[derive(Default)]
+struct Outcome {
+    sizes_seen: Vec<(u32, u32)>,
+    frames: u64,
+    error: Option<String>,
+    screenshot: Option<PathBuf>,
+}
+
+struct Resizer {
+    triangle: triangle::Triangle,
+    next: usize,
+    waiting_since: Option<Instant>,
+    screenshot_frame: Option<u64>,
+    outcome: Rc<RefCell<Outcome>>,
+    screenshot_path: PathBuf,
+}
+
+impl App for Resizer {
+    fn render(&mut self, frame: &mut Frame<'_>) -> lucerna::Result<()> {
+        self.triangle.render(frame)?;
+        let size = frame.size();
+        let index = frame.ctx().frame_index();
+        let mut outcome = self.outcome.borrow_mut();
+        outcome.frames = index + 1;
+        if let Some(since) = self.waiting_since {
+            if size == SIZES[self.next] {
+                outcome.sizes_seen.push(size);
+                self.waiting_since = None;
+                self.next += 1;
+            } else if since.elapsed() > TIMEOUT {
+                outcome.error = Some(format!("no resize to {:?} within {TIMEOUT:?} (still {size:?})", SIZES[self.next]));
+                frame.ctx().quit();
+            }
+        } else if self.next < SIZES.len() {
+            let (w, h) = SIZES[self.next];
+            if let Some(window) = frame.ctx().window() {
+                let _ = window.request_inner_size(PhysicalSize::new(w, h));
+            }
+            self.waiting_since = Some(Instant::now());
+        } else if let Some(shot_frame) = self.screenshot_frame {
+            if index > shot_frame {
+                outcome.screenshot = Some(self.screenshot_path.clone());
+                frame.ctx().quit();
+            }
+        } else {
+            frame.screenshot(self.screenshot_path.clone());
+            self.screenshot_frame = Some(index);
+        }
+        Ok(())
+    }
+}
+
+fn main() -> ExitCode {
+    if std::env::var_os("DISPLAY").is_none() {
+        if std::env::var("LUCERNA_REQUIRE_DISPLAY").is_ok_and(|v| v == "1") {
+            eprintln!("windowed: DISPLAY is unset but LUCERNA_REQUIRE_DISPLAY=1");
+            return ExitCode::FAILURE;
+        }
+        println!("windowed: skipped, no DISPLAY (make test runs this under Xvfb)");
+        return ExitCode::SUCCESS;
+    }
+    let outcome = Rc::new(RefCell::new(Outcome::default()));
+    let screenshot_path = std::env::temp_dir().join(format!("lucerna-windowed-{}.png", std::process::id()));
+    let settings = Settings {
+        title: "lucerna windowed test".into(),
+        width: 256,
+        height: 192,
+        present_mode: PresentMode::Immediate,
+        validation: lucerna::ValidationMode::On,
+        ..triangle::settings()
+    };
+    let shared = outcome.clone();
+    let path = screenshot_path.clone();
+    let result = lucerna::run(settings, move |gfx| {
+        Ok(Resizer {
+            triangle: triangle::Triangle::new(gfx)?,
+            next: 0,
+            waiting_since: None,
+            screenshot_frame: None,
+            outcome: shared,
+            screenshot_path: path,
+        })
+    });
+
+    let outcome = outcome.borrow();
+    let mut failures = Vec::new();
+    if let Err(e) = result {
+        failures.push(format!("run failed: {e}"));
+    }
+    if let Some(e) = &outcome.error {
+        failures.push(e.clone());
+    }
+    if outcome.sizes_seen != SIZES {
+        failures.push(format!("sizes seen {:?}, wanted {SIZES:?}", outcome.sizes_seen));
+    }
+    match outcome.screenshot.as_ref().map(|p| lucerna::testing::load_png(p)) {
+        Some(Ok(image)) => {
+            let (w, h) = SIZES[SIZES.len() - 1];
+            let corner = image.get_pixel(0, 0).0;
+            let centre = image.get_pixel(w / 2, h / 2).0;
+            if image.dimensions() != (w, h) || !(25..=26).contains(&corner[0]) || corner[0] != corner[2] || centre == corner {
+                failures.push(format!("screenshot {}x{}: corner {corner:?}, centre {centre:?}", image.width(), image.height()));
+            }
+        }
+        Some(Err(e)) => failures.push(format!("screenshot: {e}")),
+        None => failures.push("no screenshot taken".into()),
+    }
+    let _ = std::fs::remove_file(&screenshot_path);
+    let counts = lucerna::backend::vulkan::validation::process_counts();
+    if counts.errors + counts.warnings > 0 {
+        failures.push(format!("validation: {counts}"));
+    }
+    println!("windowed: {} frames, sizes {:?}", outcome.frames, outcome.sizes_seen);
+    for f in &failures {
+        eprintln!("windowed: FAILED: {f}");
+    }
+    println!("windowed: {} passed, {} failed", usize::from(failures.is_empty()), usize::from(!failures.is_empty()));
+    if failures.is_empty() { ExitCode::SUCCESS } else { ExitCode::FAILURE }
+}

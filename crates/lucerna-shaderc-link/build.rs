@@ -3,17 +3,8 @@
 use std::path::{Path, PathBuf};
 
 /// In link order: glslang's front end first, SPIRV-Tools last (each uses the ones after it).
-const ARCHIVES: &[&str] = &[
-    "glslang",
-    "MachineIndependent",
-    "OSDependent",
-    "GenericCodeGen",
-    "OGLCompiler",
-    "SPIRV",
-    "HLSL",
-    "SPIRV-Tools-opt",
-    "SPIRV-Tools",
-];
+const ARCHIVES: &[&str] =
+    &["glslang", "MachineIndependent", "OSDependent", "GenericCodeGen", "OGLCompiler", "SPIRV", "HLSL", "SPIRV-Tools-opt", "SPIRV-Tools"];
 
 fn main() {
     println!("cargo:rerun-if-env-changed=SHADERC_LIB_DIR");
@@ -42,12 +33,7 @@ fn library_dir() -> PathBuf {
         return PathBuf::from(dir);
     }
     let arch = std::env::var("CARGO_CFG_TARGET_ARCH").unwrap_or_default();
-    let candidates = [
-        format!("/usr/lib/{arch}-linux-gnu"),
-        "/usr/lib64".to_string(),
-        "/usr/lib".to_string(),
-        "/usr/local/lib".to_string(),
-    ];
+    let candidates = [format!("/usr/lib/{arch}-linux-gnu"), "/usr/lib64".to_string(), "/usr/lib".to_string(), "/usr/local/lib".to_string()];
     candidates
         .iter()
         .map(PathBuf::from)

@@ -7,7 +7,8 @@ use super::settings::Settings;
 use crate::error::{Error, Result};
 
 /// The usage line printed with argument errors.
-pub const USAGE: &str = "options: --headless  --frames N (default 1)  --out PATH.png (default <example>.png)  --size WxH (default 800x600)  --help";
+pub const USAGE: &str =
+    "options: --headless  --frames N (default 1)  --out PATH.png (default <example>.png)  --size WxH (default 800x600)  --help";
 
 /// Parsed example arguments.
 #[derive(Debug, Clone, PartialEq, Default)]

@@ -22,7 +22,16 @@ pub struct Context {
 
 impl Context {
     pub(crate) fn new(window: Option<Arc<winit::window::Window>>) -> Self {
-        Context { input: Input::default(), quit: false, fps: FpsMeter::default(), window, frame_index: 0, time: 0.0, dt: 0.0, screenshot: None }
+        Context {
+            input: Input::default(),
+            quit: false,
+            fps: FpsMeter::default(),
+            window,
+            frame_index: 0,
+            time: 0.0,
+            dt: 0.0,
+            screenshot: None,
+        }
     }
 
     /// Keyboard and mouse state.

@@ -76,6 +76,16 @@ pub fn run_headless<A: App>(settings: &Settings, init: impl FnOnce(&mut Gfx) -> 
     drop(gfx);
     // Read after teardown, so messages from destruction (leaks) are counted too.
     let validation = counter.counts();
-    let image = last.ok_or_else(|| Error::InvalidArgument(format!("the app quit after {frames} of {} frames, before the frame to write", settings.frames)))?;
-    Ok(HeadlessReport { image, validation, first_frame: first_frame.unwrap_or_default(), elapsed: start.elapsed(), frames, steady_time, steady_cpu_time })
+    let image = last.ok_or_else(|| {
+        Error::InvalidArgument(format!("the app quit after {frames} of {} frames, before the frame to write", settings.frames))
+    })?;
+    Ok(HeadlessReport {
+        image,
+        validation,
+        first_frame: first_frame.unwrap_or_default(),
+        elapsed: start.elapsed(),
+        frames,
+        steady_time,
+        steady_cpu_time,
+    })
 }

@@ -81,16 +81,23 @@ fn fail(program: &str, error: &crate::Error) -> ExitCode {
 
 /// One frame: due ticks, then render into the target, then submit. Returns the frame's pixels
 /// when `capture` is set or a screenshot was asked for (written to its path here).
-pub(crate) fn step<A: App>(app: &mut A, gfx: &mut Gfx, ctx: &mut Context, clock: &mut FixedStep, time: f64, capture: bool) -> Result<Option<image::RgbaImage>> {
+pub(crate) fn step<A: App>(
+    app: &mut A,
+    gfx: &mut Gfx,
+    ctx: &mut Context,
+    clock: &mut FixedStep,
+    time: f64,
+    capture: bool,
+) -> Result<Option<image::RgbaImage>> {
     clock.advance(time, |t, dt| app.tick(ctx, t, dt));
     ctx.time = time;
     let Some(recording) = gfx.begin_frame()? else {
         return Ok(None); // minimized: nothing to draw into
     };
-    let pass = Pass::new(gfx, recording.cmd, recording.target.clone_target());
-    let mut frame = Frame { pass, ctx: &mut *ctx };
-    let rendered = app.render(&mut frame);
-    drop(frame);
+    let rendered = {
+        let pass = Pass::new(gfx, recording.cmd, recording.target.clone_target());
+        app.render(&mut Frame { pass, ctx: &mut *ctx })
+    };
     let screenshot = ctx.screenshot.take();
     // The frame is always submitted, even after a render error, so the frame ring stays valid.
     let image = gfx.end_frame(recording, capture || screenshot.is_some())?;

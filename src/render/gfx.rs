@@ -11,8 +11,8 @@ use super::resources::{Buffer, Pipeline};
 use crate::backend::vulkan::barrier::{ImageState, image_barrier, transition};
 use crate::backend::vulkan::target::begin_rendering;
 use crate::backend::vulkan::{
-    Acquire, Attachments, Device, FrameRing, FrameTarget, GraphicsPipelineDesc, Instance, InstanceDesc, OffscreenTarget, PresentMode, Readback, Surface,
-    Swapchain, ValidationCounts, ValidationMode,
+    Acquire, Attachments, Device, FrameRing, FrameTarget, GraphicsPipelineDesc, Instance, InstanceDesc, OffscreenTarget, PresentMode,
+    Readback, Surface, Swapchain, ValidationCounts, ValidationMode,
 };
 use crate::error::{Error, Result, VkResultExt};
 
@@ -108,7 +108,8 @@ impl Gfx {
         let extensions = ash_window::enumerate_required_extensions(display).vk("ash_window::enumerate_required_extensions", "window")?;
         let instance = Instance::new(&InstanceDesc { app_name: &desc.name, validation: desc.validation, surface_extensions: extensions })?;
         // SAFETY: the window outlives the surface (the app layer drops Gfx before the window).
-        let surface = unsafe { ash_window::create_surface(&instance.entry, &instance.raw, display, handle, None) }.vk("vkCreate*SurfaceKHR", "window surface")?;
+        let surface = unsafe { ash_window::create_surface(&instance.entry, &instance.raw, display, handle, None) }
+            .vk("vkCreate*SurfaceKHR", "window surface")?;
         let loader = ash::khr::surface::Instance::new(&instance.entry, &instance.raw);
         let device = Arc::new(Device::new(instance, Some(surface))?);
         let surface = Surface { loader, handle: surface };
@@ -121,7 +122,12 @@ impl Gfx {
             Ok((samples, swapchain, attachments))
         })();
         match built {
-            Ok((samples, swapchain, attachments)) => Gfx::assemble(device.clone(), Target::Window(WindowTarget { surface, swapchain, attachments, window_extent }), samples, desc),
+            Ok((samples, swapchain, attachments)) => Gfx::assemble(
+                device.clone(),
+                Target::Window(WindowTarget { surface, swapchain, attachments, window_extent }),
+                samples,
+                desc,
+            ),
             Err(e) => {
                 // SAFETY: nothing was submitted.
                 unsafe { surface.destroy() };
@@ -242,7 +248,12 @@ impl Gfx {
                     }
                 };
                 let i = index as usize;
-                let ft = FrameTarget { image: w.swapchain.images[i], view: w.swapchain.views[i], format: w.swapchain.format, extent: w.swapchain.extent };
+                let ft = FrameTarget {
+                    image: w.swapchain.images[i],
+                    view: w.swapchain.views[i],
+                    format: w.swapchain.format,
+                    extent: w.swapchain.extent,
+                };
                 (ft, ImageState::Present, Some(index))
             }
         };
@@ -283,7 +294,13 @@ impl Gfx {
         let fence = self.frames.current().fence;
         match (&mut self.target, recording.image_index) {
             (Some(Target::Window(w)), Some(index)) => {
-                unsafe { transition(&device.raw, cmd, &[image_barrier(recording.target.image, vk::ImageAspectFlags::COLOR, state, ImageState::Present)]) };
+                unsafe {
+                    transition(
+                        &device.raw,
+                        cmd,
+                        &[image_barrier(recording.target.image, vk::ImageAspectFlags::COLOR, state, ImageState::Present)],
+                    )
+                };
                 let acquire = self.frames.current().acquire;
                 let present = w.swapchain.present_semaphores[index as usize];
                 self.frames.submit(&device, Some(acquire), Some(present))?;

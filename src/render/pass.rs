@@ -65,7 +65,14 @@ impl<'a> Pass<'a> {
     }
 
     /// Draws `indices` of `index_buffer` (u32) after pushing `constants`.
-    pub fn draw_indexed<T: Pod>(&mut self, pipeline: &Pipeline, vertex_buffers: &[&Buffer], index_buffer: &Buffer, indices: Range<u32>, constants: &T) {
+    pub fn draw_indexed<T: Pod>(
+        &mut self,
+        pipeline: &Pipeline,
+        vertex_buffers: &[&Buffer],
+        index_buffer: &Buffer,
+        indices: Range<u32>,
+        constants: &T,
+    ) {
         self.bind(pipeline, vertex_buffers);
         self.push(pipeline, constants);
         let raw = &self.gfx.device().raw;
@@ -103,7 +110,13 @@ impl<'a> Pass<'a> {
             bytes.len()
         );
         unsafe {
-            self.gfx.device().raw.cmd_push_constants(self.cmd, pipeline.layout(), vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::FRAGMENT, 0, bytes)
+            self.gfx.device().raw.cmd_push_constants(
+                self.cmd,
+                pipeline.layout(),
+                vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::FRAGMENT,
+                0,
+                bytes,
+            )
         };
     }
 }

@@ -3,10 +3,8 @@
 //! lucerna's own `build.rs` uses this crate, and so can yours:
 //!
 //! ```no_run
-//! // build.rs
-//! fn main() {
-//!     lucerna_build::compile_shaders_or_exit("shaders");
-//! }
+//! // in build.rs's `fn main`:
+//! lucerna_build::compile_shaders_or_exit("shaders");
 //! ```
 //!
 //! Every `*.vert`, `*.frag` and `*.comp` below the folder is compiled to
@@ -110,10 +108,7 @@ pub fn compile_shaders_to_or_exit(src_dir: impl AsRef<Path>, name: &str) {
         std::process::exit(1);
     };
     println!("cargo:rerun-if-changed={}", src_dir.display());
-    let options = Options {
-        optimize: std::env::var("PROFILE").is_ok_and(|p| p == "release"),
-        ..Options::default()
-    };
+    let options = Options { optimize: std::env::var("PROFILE").is_ok_and(|p| p == "release"), ..Options::default() };
     match compile_dir(src_dir, &out_dir, name, &options) {
         Ok(compiled) => {
             for shader in &compiled {
@@ -208,10 +203,7 @@ fn compile_one(
 
 fn relative_name(src_dir: &Path, path: &Path) -> String {
     let rel = path.strip_prefix(src_dir).unwrap_or(path);
-    rel.components()
-        .map(|c| c.as_os_str().to_string_lossy().into_owned())
-        .collect::<Vec<_>>()
-        .join("/")
+    rel.components().map(|c| c.as_os_str().to_string_lossy().into_owned()).collect::<Vec<_>>().join("/")
 }
 
 fn write_index(path: &Path, compiled: &[CompiledShader]) -> Result<(), BuildError> {

@@ -30,7 +30,9 @@ impl ImageState {
         use vk::{AccessFlags2 as A, ImageLayout as L, PipelineStageFlags2 as S};
         match self {
             ImageState::Undefined => (L::UNDEFINED, S::NONE, A::NONE),
-            ImageState::ColorAttachment => (L::COLOR_ATTACHMENT_OPTIMAL, S::COLOR_ATTACHMENT_OUTPUT, A::COLOR_ATTACHMENT_WRITE | A::COLOR_ATTACHMENT_READ),
+            ImageState::ColorAttachment => {
+                (L::COLOR_ATTACHMENT_OPTIMAL, S::COLOR_ATTACHMENT_OUTPUT, A::COLOR_ATTACHMENT_WRITE | A::COLOR_ATTACHMENT_READ)
+            }
             ImageState::DepthAttachment => (
                 L::DEPTH_ATTACHMENT_OPTIMAL,
                 S::EARLY_FRAGMENT_TESTS | S::LATE_FRAGMENT_TESTS,
@@ -61,7 +63,13 @@ pub fn image_barrier(image: vk::Image, aspect: vk::ImageAspectFlags, from: Image
         .src_access_mask(src_access)
         .dst_stage_mask(if to == ImageState::Present { vk::PipelineStageFlags2::NONE } else { dst_stage })
         .dst_access_mask(dst_access)
-        .subresource_range(vk::ImageSubresourceRange { aspect_mask: aspect, base_mip_level: 0, level_count: vk::REMAINING_MIP_LEVELS, base_array_layer: 0, layer_count: vk::REMAINING_ARRAY_LAYERS })
+        .subresource_range(vk::ImageSubresourceRange {
+            aspect_mask: aspect,
+            base_mip_level: 0,
+            level_count: vk::REMAINING_MIP_LEVELS,
+            base_array_layer: 0,
+            layer_count: vk::REMAINING_ARRAY_LAYERS,
+        })
 }
 
 /// Records image transitions.

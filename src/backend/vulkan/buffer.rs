@@ -121,7 +121,12 @@ impl Device {
     /// Copies `data` into `dst` at `offset` through a staging buffer and a one-shot submit.
     pub fn upload_to_buffer(&self, dst: &RawBuffer, offset: u64, data: &[u8]) -> Result<()> {
         if offset + data.len() as u64 > dst.size {
-            return Err(Error::InvalidArgument(format!("upload of {} bytes at {offset} overflows buffer {} ({} bytes)", data.len(), dst.name, dst.size)));
+            return Err(Error::InvalidArgument(format!(
+                "upload of {} bytes at {offset} overflows buffer {} ({} bytes)",
+                data.len(),
+                dst.name,
+                dst.size
+            )));
         }
         let staging_name = format!("{}.staging", dst.name);
         let mut staging = self.create_buffer(&BufferDesc {

@@ -20,7 +20,8 @@ impl OneShot {
         // SAFETY: valid device and create infos; partial failures destroy what was made.
         unsafe {
             let pool = device.create_command_pool(&pool_info, None).vk("vkCreateCommandPool", "one-shot pool")?;
-            let alloc = vk::CommandBufferAllocateInfo::default().command_pool(pool).level(vk::CommandBufferLevel::PRIMARY).command_buffer_count(1);
+            let alloc =
+                vk::CommandBufferAllocateInfo::default().command_pool(pool).level(vk::CommandBufferLevel::PRIMARY).command_buffer_count(1);
             let cmd = match device.allocate_command_buffers(&alloc) {
                 Ok(c) => c[0],
                 Err(r) => {

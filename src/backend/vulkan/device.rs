@@ -65,7 +65,11 @@ pub fn pick_device(candidates: &[Candidate], wanted: Option<&str>) -> Result<usi
     }
     usable.sort_by_key(|&i| rank(candidates[i].device_type));
     usable.first().copied().ok_or_else(|| Error::NoDevice {
-        reason: if candidates.is_empty() { "the loader reports no Vulkan device".into() } else { "none supports Vulkan 1.3 with dynamic rendering and synchronization2".into() },
+        reason: if candidates.is_empty() {
+            "the loader reports no Vulkan device".into()
+        } else {
+            "none supports Vulkan 1.3 with dynamic rendering and synchronization2".into()
+        },
         found,
     })
 }
@@ -350,13 +354,14 @@ fn graphics_family(raw: &ash::Instance, pd: vk::PhysicalDevice, surface: Option<
     })
 }
 
-fn check_suitable(raw: &ash::Instance, pd: vk::PhysicalDevice, props: &vk::PhysicalDeviceProperties, family: Option<u32>) -> std::result::Result<(), String> {
+fn check_suitable(
+    raw: &ash::Instance,
+    pd: vk::PhysicalDevice,
+    props: &vk::PhysicalDeviceProperties,
+    family: Option<u32>,
+) -> std::result::Result<(), String> {
     if props.api_version < vk::API_VERSION_1_3 {
-        return Err(format!(
-            "Vulkan {}.{} < 1.3",
-            vk::api_version_major(props.api_version),
-            vk::api_version_minor(props.api_version)
-        ));
+        return Err(format!("Vulkan {}.{} < 1.3", vk::api_version_major(props.api_version), vk::api_version_minor(props.api_version)));
     }
     let mut v13 = vk::PhysicalDeviceVulkan13Features::default();
     let mut features = vk::PhysicalDeviceFeatures2::default().push_next(&mut v13);
@@ -393,7 +398,8 @@ mod tests {
 
     #[test]
     fn picks_by_case_insensitive_substring_and_lists_devices_on_no_match() {
-        let list = [c("llvmpipe (LLVM 15)", vk::PhysicalDeviceType::CPU, true), c("NVIDIA H100", vk::PhysicalDeviceType::DISCRETE_GPU, true)];
+        let list =
+            [c("llvmpipe (LLVM 15)", vk::PhysicalDeviceType::CPU, true), c("NVIDIA H100", vk::PhysicalDeviceType::DISCRETE_GPU, true)];
         assert_eq!(pick_device(&list, Some("LLVMPIPE")).ok(), Some(0));
         let err = pick_device(&list, Some("radeon")).err().map(|e| e.to_string()).unwrap_or_default();
         assert!(err.contains("radeon") && err.contains("llvmpipe (LLVM 15)") && err.contains("NVIDIA H100"), "{err}");

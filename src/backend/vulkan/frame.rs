@@ -126,12 +126,14 @@ impl FrameRing {
 
 fn create_frame(device: &Device, i: usize) -> Result<FrameData> {
     let raw = &device.raw;
-    let pool_info = vk::CommandPoolCreateInfo::default().queue_family_index(device.queue_family).flags(vk::CommandPoolCreateFlags::TRANSIENT);
+    let pool_info =
+        vk::CommandPoolCreateInfo::default().queue_family_index(device.queue_family).flags(vk::CommandPoolCreateFlags::TRANSIENT);
     // SAFETY: valid create infos; the caller destroys a partially built ring.
     unsafe {
         let pool = raw.create_command_pool(&pool_info, None).vk("vkCreateCommandPool", "frame pool")?;
         device.set_name(pool, &format!("frame {i} pool"));
-        let alloc = vk::CommandBufferAllocateInfo::default().command_pool(pool).level(vk::CommandBufferLevel::PRIMARY).command_buffer_count(1);
+        let alloc =
+            vk::CommandBufferAllocateInfo::default().command_pool(pool).level(vk::CommandBufferLevel::PRIMARY).command_buffer_count(1);
         let cmd = match raw.allocate_command_buffers(&alloc) {
             Ok(c) => c[0],
             Err(r) => {

@@ -59,7 +59,10 @@ impl Device {
     /// Creates a GPU-only 2D image with a view.
     pub fn create_image(&self, desc: &ImageDesc<'_>) -> Result<RawImage> {
         if desc.extent.width == 0 || desc.extent.height == 0 {
-            return Err(Error::InvalidArgument(format!("image {}: size {}x{} must be at least 1x1", desc.name, desc.extent.width, desc.extent.height)));
+            return Err(Error::InvalidArgument(format!(
+                "image {}: size {}x{} must be at least 1x1",
+                desc.name, desc.extent.width, desc.extent.height
+            )));
         }
         let info = vk::ImageCreateInfo::default()
             .image_type(vk::ImageType::TYPE_2D)
@@ -117,11 +120,15 @@ impl Device {
 
     /// Creates a 2D view of a whole single-level image.
     pub fn create_view(&self, image: vk::Image, format: vk::Format, name: &str) -> Result<vk::ImageView> {
-        let info = vk::ImageViewCreateInfo::default()
-            .image(image)
-            .view_type(vk::ImageViewType::TYPE_2D)
-            .format(format)
-            .subresource_range(vk::ImageSubresourceRange { aspect_mask: aspect_of(format), base_mip_level: 0, level_count: 1, base_array_layer: 0, layer_count: 1 });
+        let info = vk::ImageViewCreateInfo::default().image(image).view_type(vk::ImageViewType::TYPE_2D).format(format).subresource_range(
+            vk::ImageSubresourceRange {
+                aspect_mask: aspect_of(format),
+                base_mip_level: 0,
+                level_count: 1,
+                base_array_layer: 0,
+                layer_count: 1,
+            },
+        );
         // SAFETY: `image` is a live image of this device.
         let view = unsafe { self.raw.create_image_view(&info, None) }.vk("vkCreateImageView", name)?;
         self.set_name(view, name);

@@ -72,7 +72,9 @@ impl Instance {
                     return Err(Error::ValidationLayerMissing);
                 }
                 if !present {
-                    log::warn!("validation requested by a debug build but VK_LAYER_KHRONOS_validation is not installed; running without it");
+                    log::warn!(
+                        "validation requested by a debug build but VK_LAYER_KHRONOS_validation is not installed; running without it"
+                    );
                 }
                 present
             }
@@ -93,10 +95,8 @@ impl Instance {
             layers.push(VALIDATION_LAYER.as_ptr());
         }
         let mut messenger_info = messenger_create_info(&counter);
-        let mut info = vk::InstanceCreateInfo::default()
-            .application_info(&app_info)
-            .enabled_extension_names(&extensions)
-            .enabled_layer_names(&layers);
+        let mut info =
+            vk::InstanceCreateInfo::default().application_info(&app_info).enabled_extension_names(&extensions).enabled_layer_names(&layers);
         if validation {
             // Chained too, so instance creation and destruction are validated as well.
             info = info.push_next(&mut messenger_info);

@@ -127,7 +127,13 @@ pub fn check_shaders(desc: &GraphicsPipelineDesc<'_>) -> Result<()> {
     }
     for (shader, info) in [(&vs_name, &vs), (&fs_name, &fs)] {
         if info.push_constant_size > desc.push_constant_size {
-            return fail(shader, format!("declares {} bytes of push constants but the pipeline provides {}", info.push_constant_size, desc.push_constant_size));
+            return fail(
+                shader,
+                format!(
+                    "declares {} bytes of push constants but the pipeline provides {}",
+                    info.push_constant_size, desc.push_constant_size
+                ),
+            );
         }
     }
     Ok(())
@@ -139,7 +145,10 @@ impl Device {
         check_shaders(desc)?;
         let max_push = self.properties.limits.max_push_constants_size;
         if desc.push_constant_size > max_push {
-            return Err(Error::InvalidArgument(format!("pipeline {}: {} bytes of push constants exceed the device's {max_push}", desc.name, desc.push_constant_size)));
+            return Err(Error::InvalidArgument(format!(
+                "pipeline {}: {} bytes of push constants exceed the device's {max_push}",
+                desc.name, desc.push_constant_size
+            )));
         }
         let vs = self.create_shader_module(&format!("{}.vert", desc.name), desc.vertex_spirv)?;
         let fs = match self.create_shader_module(&format!("{}.frag", desc.name), desc.fragment_spirv) {
@@ -159,7 +168,11 @@ impl Device {
     }
 
     fn build_pipeline(&self, desc: &GraphicsPipelineDesc<'_>, vs: vk::ShaderModule, fs: vk::ShaderModule) -> Result<RawPipeline> {
-        let ranges = [vk::PushConstantRange { stage_flags: vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::FRAGMENT, offset: 0, size: desc.push_constant_size }];
+        let ranges = [vk::PushConstantRange {
+            stage_flags: vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::FRAGMENT,
+            offset: 0,
+            size: desc.push_constant_size,
+        }];
         let mut layout_info = vk::PipelineLayoutCreateInfo::default().set_layouts(desc.set_layouts);
         if desc.push_constant_size > 0 {
             layout_info = layout_info.push_constant_ranges(&ranges);
@@ -185,8 +198,11 @@ impl Device {
             .iter()
             .map(|a| vk::VertexInputAttributeDescription { location: a.location, binding: a.binding, format: a.format, offset: a.offset })
             .collect();
-        let vertex_input = vk::PipelineVertexInputStateCreateInfo::default().vertex_binding_descriptions(&bindings).vertex_attribute_descriptions(&attributes);
-        let input_assembly = vk::PipelineInputAssemblyStateCreateInfo::default().topology(desc.topology).primitive_restart_enable(desc.primitive_restart);
+        let vertex_input = vk::PipelineVertexInputStateCreateInfo::default()
+            .vertex_binding_descriptions(&bindings)
+            .vertex_attribute_descriptions(&attributes);
+        let input_assembly =
+            vk::PipelineInputAssemblyStateCreateInfo::default().topology(desc.topology).primitive_restart_enable(desc.primitive_restart);
         let viewport = vk::PipelineViewportStateCreateInfo::default().viewport_count(1).scissor_count(1);
         let raster = vk::PipelineRasterizationStateCreateInfo::default()
             .polygon_mode(desc.polygon_mode)
@@ -215,7 +231,8 @@ impl Device {
         let dynamic_states = [vk::DynamicState::VIEWPORT, vk::DynamicState::SCISSOR];
         let dynamic = vk::PipelineDynamicStateCreateInfo::default().dynamic_states(&dynamic_states);
         let color_formats = [desc.color_format];
-        let mut rendering = vk::PipelineRenderingCreateInfo::default().color_attachment_formats(&color_formats).depth_attachment_format(desc.depth_format);
+        let mut rendering =
+            vk::PipelineRenderingCreateInfo::default().color_attachment_formats(&color_formats).depth_attachment_format(desc.depth_format);
         let info = vk::GraphicsPipelineCreateInfo::default()
             .stages(&stages)
             .vertex_input_state(&vertex_input)

@@ -111,7 +111,13 @@ pub fn reflect(name: &str, bytes: &[u8]) -> Result<ShaderInfo> {
         i += count;
     }
 
-    let layout = Layout { types: &types, constants: &constants, member_offsets: &member_offsets, member_matrix_stride: &member_matrix_stride, decorations: &decorations };
+    let layout = Layout {
+        types: &types,
+        constants: &constants,
+        member_offsets: &member_offsets,
+        member_matrix_stride: &member_matrix_stride,
+        decorations: &decorations,
+    };
     for &(pointer_type, id, storage) in &variables {
         let pointee = types.get(&pointer_type).and_then(|t| t.get(2)).copied();
         let is_builtin = builtins.contains(&id) || pointee.is_some_and(|t| builtins.contains(&t));

@@ -175,7 +175,8 @@ impl Swapchain {
         let loader = swapchain_fn(device)?;
         let pd = device.physical;
         // SAFETY: plain surface queries; the device is idled before old objects are destroyed.
-        let caps = unsafe { surface.loader.get_physical_device_surface_capabilities(pd, surface.handle) }.vk("vkGetPhysicalDeviceSurfaceCapabilitiesKHR", "surface")?;
+        let caps = unsafe { surface.loader.get_physical_device_surface_capabilities(pd, surface.handle) }
+            .vk("vkGetPhysicalDeviceSurfaceCapabilitiesKHR", "surface")?;
         let extent = if caps.current_extent.width != u32::MAX {
             caps.current_extent
         } else {
@@ -189,9 +190,11 @@ impl Swapchain {
             self.extent = extent;
             return Ok(());
         }
-        let formats = unsafe { surface.loader.get_physical_device_surface_formats(pd, surface.handle) }.vk("vkGetPhysicalDeviceSurfaceFormatsKHR", "surface")?;
+        let formats = unsafe { surface.loader.get_physical_device_surface_formats(pd, surface.handle) }
+            .vk("vkGetPhysicalDeviceSurfaceFormatsKHR", "surface")?;
         let format = choose_format(&formats).ok_or_else(|| Error::Window("the surface offers no formats".into()))?;
-        let modes = unsafe { surface.loader.get_physical_device_surface_present_modes(pd, surface.handle) }.vk("vkGetPhysicalDeviceSurfacePresentModesKHR", "surface")?;
+        let modes = unsafe { surface.loader.get_physical_device_surface_present_modes(pd, surface.handle) }
+            .vk("vkGetPhysicalDeviceSurfacePresentModesKHR", "surface")?;
         let mode = choose_present_mode(self.present_mode, &modes);
         let mut image_count = caps.min_image_count + 1;
         if caps.max_image_count > 0 {
@@ -201,7 +204,11 @@ impl Swapchain {
         if caps.supported_usage_flags.contains(vk::ImageUsageFlags::TRANSFER_SRC) {
             usage |= vk::ImageUsageFlags::TRANSFER_SRC; // screenshots (F12)
         }
-        let composite = if caps.supported_composite_alpha.contains(vk::CompositeAlphaFlagsKHR::OPAQUE) { vk::CompositeAlphaFlagsKHR::OPAQUE } else { vk::CompositeAlphaFlagsKHR::INHERIT };
+        let composite = if caps.supported_composite_alpha.contains(vk::CompositeAlphaFlagsKHR::OPAQUE) {
+            vk::CompositeAlphaFlagsKHR::OPAQUE
+        } else {
+            vk::CompositeAlphaFlagsKHR::INHERIT
+        };
         let info = vk::SwapchainCreateInfoKHR::default()
             .surface(surface.handle)
             .min_image_count(image_count)
@@ -232,7 +239,8 @@ impl Swapchain {
         for (i, &image) in self.images.iter().enumerate() {
             device.set_name(image, &format!("swapchain image {i}"));
             self.views.push(device.create_view(image, format.format, &format!("swapchain image {i}.view"))?);
-            let semaphore = unsafe { device.raw.create_semaphore(&vk::SemaphoreCreateInfo::default(), None) }.vk("vkCreateSemaphore", &format!("swapchain image {i} present"))?;
+            let semaphore = unsafe { device.raw.create_semaphore(&vk::SemaphoreCreateInfo::default(), None) }
+                .vk("vkCreateSemaphore", &format!("swapchain image {i} present"))?;
             device.set_name(semaphore, &format!("swapchain image {i} present"));
             self.present_semaphores.push(semaphore);
         }

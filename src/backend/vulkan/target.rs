@@ -90,14 +90,25 @@ impl FrameTarget {
 ///
 /// # Safety
 /// `cmd` must be recording; `from` is the state `target.image` was left in.
-pub unsafe fn begin_rendering(device: &Device, cmd: vk::CommandBuffer, target: &FrameTarget, attachments: &mut Attachments, from: ImageState, clear: [f32; 4]) {
+pub unsafe fn begin_rendering(
+    device: &Device,
+    cmd: vk::CommandBuffer,
+    target: &FrameTarget,
+    attachments: &mut Attachments,
+    from: ImageState,
+    clear: [f32; 4],
+) {
     let color_aspect = vk::ImageAspectFlags::COLOR;
     let mut barriers = vec![
         image_barrier(target.image, color_aspect, from, ImageState::ColorAttachment).old_layout(vk::ImageLayout::UNDEFINED),
-        image_barrier(attachments.depth.handle, vk::ImageAspectFlags::DEPTH, attachments.depth_state, ImageState::DepthAttachment).old_layout(vk::ImageLayout::UNDEFINED),
+        image_barrier(attachments.depth.handle, vk::ImageAspectFlags::DEPTH, attachments.depth_state, ImageState::DepthAttachment)
+            .old_layout(vk::ImageLayout::UNDEFINED),
     ];
     if let Some(msaa) = &attachments.msaa_color {
-        barriers.push(image_barrier(msaa.handle, color_aspect, attachments.msaa_state, ImageState::ColorAttachment).old_layout(vk::ImageLayout::UNDEFINED));
+        barriers.push(
+            image_barrier(msaa.handle, color_aspect, attachments.msaa_state, ImageState::ColorAttachment)
+                .old_layout(vk::ImageLayout::UNDEFINED),
+        );
     }
     attachments.depth_state = ImageState::DepthAttachment;
     attachments.msaa_state = ImageState::ColorAttachment;
@@ -139,7 +150,14 @@ pub unsafe fn begin_rendering(device: &Device, cmd: vk::CommandBuffer, target: &
 /// # Safety
 /// `cmd` must be recording.
 pub unsafe fn set_full_viewport(device: &Device, cmd: vk::CommandBuffer, extent: vk::Extent2D) {
-    let viewport = vk::Viewport { x: 0.0, y: extent.height as f32, width: extent.width as f32, height: -(extent.height as f32), min_depth: 0.0, max_depth: 1.0 };
+    let viewport = vk::Viewport {
+        x: 0.0,
+        y: extent.height as f32,
+        width: extent.width as f32,
+        height: -(extent.height as f32),
+        min_depth: 0.0,
+        max_depth: 1.0,
+    };
     let scissor = vk::Rect2D { offset: vk::Offset2D::default(), extent };
     unsafe {
         device.raw.cmd_set_viewport(cmd, 0, &[viewport]);
@@ -207,7 +225,8 @@ impl Readback {
     /// Creates a read-back buffer for an image of `extent` and `format`.
     pub fn new(device: &Device, name: &str, extent: vk::Extent2D, format: vk::Format) -> Result<Self> {
         let size = extent.width as u64 * extent.height as u64 * 4;
-        let buffer = device.create_buffer(&BufferDesc { name, size, usage: vk::BufferUsageFlags::TRANSFER_DST, intent: MemoryIntent::Readback })?;
+        let buffer =
+            device.create_buffer(&BufferDesc { name, size, usage: vk::BufferUsageFlags::TRANSFER_DST, intent: MemoryIntent::Readback })?;
         Ok(Readback { buffer, extent, format })
     }
 
@@ -235,15 +254,20 @@ impl Readback {
 
     /// The copied pixels as RGBA8, rows top-first. Call after the copy's submit has finished.
     pub fn to_rgba(&self) -> Result<image::RgbaImage> {
-        let bytes = self.buffer.mapped().ok_or_else(|| Error::InvalidArgument(format!("{}: read-back memory is not mapped", self.buffer.name)))?;
+        let bytes =
+            self.buffer.mapped().ok_or_else(|| Error::InvalidArgument(format!("{}: read-back memory is not mapped", self.buffer.name)))?;
         let mut pixels = bytes.to_vec();
         if matches!(self.format, vk::Format::B8G8R8A8_SRGB | vk::Format::B8G8R8A8_UNORM) {
             for px in pixels.chunks_exact_mut(4) {
                 px.swap(0, 2);
             }
         }
-        image::RgbaImage::from_raw(self.extent.width, self.extent.height, pixels)
-            .ok_or_else(|| Error::InvalidArgument(format!("{}: read-back size does not match {}x{}", self.buffer.name, self.extent.width, self.extent.height)))
+        image::RgbaImage::from_raw(self.extent.width, self.extent.height, pixels).ok_or_else(|| {
+            Error::InvalidArgument(format!(
+                "{}: read-back size does not match {}x{}",
+                self.buffer.name, self.extent.width, self.extent.height
+            ))
+        })
     }
 
     /// Destroys the buffer now.

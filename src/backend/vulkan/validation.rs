@@ -66,14 +66,17 @@ impl ValidationCounter {
 
     /// The counts so far.
     pub fn counts(&self) -> ValidationCounts {
-        ValidationCounts {
-            errors: self.errors.load(Ordering::Relaxed),
-            warnings: self.warnings.load(Ordering::Relaxed),
-        }
+        ValidationCounts { errors: self.errors.load(Ordering::Relaxed), warnings: self.warnings.load(Ordering::Relaxed) }
     }
 
     /// Classifies one message, logs it and counts it. Returns how it was counted.
-    pub fn record(&self, severity: vk::DebugUtilsMessageSeverityFlagsEXT, kind: vk::DebugUtilsMessageTypeFlagsEXT, id_name: &str, text: &str) -> Severity {
+    pub fn record(
+        &self,
+        severity: vk::DebugUtilsMessageSeverityFlagsEXT,
+        kind: vk::DebugUtilsMessageTypeFlagsEXT,
+        id_name: &str,
+        text: &str,
+    ) -> Severity {
         let is_validation = kind.contains(vk::DebugUtilsMessageTypeFlagsEXT::VALIDATION);
         if is_validation && suppressions::is_suppressed(id_name) {
             log::debug!(target: "lucerna::validation", "suppressed {id_name}: {text}");
