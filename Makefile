@@ -1,0 +1,52 @@
+# lucerna: the two commands of the README, and their parts.
+#   make demo   the showcase: a window if there is a display, else ./showcase.png (HEADLESS=1 forces it)
+#   make test   formatting, lints, every test (validation on), sync validation, soak, dependent crate
+# Each installs the Debian packages it needs first (scripts/install-deps.sh).
+
+CARGO ?= cargo
+SYNC_VALIDATION := VK_VALIDATION_FEATURE_ENABLE_SYNCHRONIZATION_VALIDATION_EXT
+
+.PHONY: demo test deps toolchain fmt clippy unit sync soak dependent bench
+
+deps:
+	@bash scripts/install-deps.sh
+
+toolchain:
+	@$(CARGO) fmt --version >/dev/null 2>&1 || rustup component add rustfmt
+	@$(CARGO) clippy --version >/dev/null 2>&1 || rustup component add clippy
+
+demo: deps
+	@if [ -n "$(HEADLESS)" ] || [ -z "$$DISPLAY$$WAYLAND_DISPLAY" ]; then \
+		$(CARGO) run --release --example showcase -- --headless --frames 60 --out showcase.png; \
+	else \
+		$(CARGO) run --release --example showcase; \
+	fi
+
+test: deps toolchain fmt clippy unit sync soak dependent
+	@echo "make test: all passed"
+
+fmt:
+	$(CARGO) fmt --all --check
+
+clippy:
+	$(CARGO) clippy --workspace --all-targets -- -D warnings
+
+# Every test with validation on, the windowed one under a private Xvfb when DISPLAY is unset.
+unit:
+	LUCERNA_VALIDATION=1 LUCERNA_REQUIRE_DISPLAY=1 bash scripts/with-display.sh $(CARGO) test --workspace
+
+# The GPU tests again with synchronization validation.
+sync:
+	VK_LAYER_ENABLES=$(SYNC_VALIDATION) LUCERNA_VALIDATION=1 LUCERNA_REQUIRE_DISPLAY=1 \
+		bash scripts/with-display.sh $(CARGO) test --tests
+
+soak:
+	LUCERNA_VALIDATION=1 $(CARGO) test --release --test soak -- --ignored --nocapture
+
+# A crate depending on lucerna builds with plain `cargo build` and renders headless.
+dependent:
+	cd tests/dependent && CARGO_TARGET_DIR=$(CURDIR)/target LUCERNA_VALIDATION=1 $(CARGO) run
+
+bench: deps
+	$(CARGO) run --release --example bench -- --scene triangle --frames 2000
+	$(CARGO) run --release --example bench -- --scene showcase --frames 300

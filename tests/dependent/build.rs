@@ -1,0 +1,3 @@
+fn main() {
+    lucerna_build::compile_shaders_or_exit("shaders");
+}
