@@ -27,6 +27,7 @@ test: deps toolchain fmt clippy unit sync soak dependent
 
 fmt:
 	$(CARGO) fmt --all --check
+	cd tests/dependent && $(CARGO) fmt --check
 
 clippy:
 	$(CARGO) clippy --workspace --all-targets -- -D warnings

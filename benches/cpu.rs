@@ -15,7 +15,9 @@ fn reference_compare(c: &mut Criterion) {
 
 fn shader_reflection(c: &mut Criterion) {
     c.bench_function("reflect built-in shaders", |bench| {
-        bench.iter(|| SHADERS.iter().map(|(name, bytes)| reflect(name, black_box(bytes)).map(|i| i.inputs.len()).unwrap_or(0)).sum::<usize>())
+        bench.iter(|| {
+            SHADERS.iter().map(|(name, bytes)| reflect(name, black_box(bytes)).map(|i| i.inputs.len()).unwrap_or(0)).sum::<usize>()
+        })
     });
 }
 
