@@ -7,7 +7,9 @@
 //! fps and ms_per_frame are over frames 2..=N (steady state); cpu_ms_per_frame is the calling
 //! thread's CPU time per frame (recording and submitting, waits excluded); first_frame_ms is from
 //! the start of that path's run (instance creation included) until its first frame had finished.
-//! Each path runs twice, interleaved (raw, engine, raw, engine), and the faster run is reported,
+//! For `triangle`, a last line gives the time from starting a fresh process until its first
+//! frame has finished: `scene=NAME process_start_to_first_frame_ms=F`.
+//! Each path runs three times, interleaved (raw, engine, raw, engine, …), and the fastest run is reported,
 //! so a burst of machine noise hurts neither side alone.
 
 #[allow(dead_code)]
@@ -29,6 +31,9 @@ use lucerna::app::Args;
 use lucerna::{Settings, ValidationMode};
 
 const SCENES: &str = "triangle, showcase";
+
+/// Interleaved runs per path; the fastest of each is reported.
+const ROUNDS: usize = 3;
 
 /// One path's figures.
 #[derive(Clone, Copy)]
@@ -86,7 +91,7 @@ fn run() -> lucerna::Result<()> {
         "triangle" => {
             let settings = Settings { clear_color: triangle::CLEAR, ..base };
             let (mut raw, mut eng) = (None, None);
-            for _ in 0..2 {
+            for _ in 0..ROUNDS {
                 let r = triangle_raw::render(width, height, frames, ValidationMode::Off)?;
                 raw = Some(best(raw, Figures::new(r.frames, r.steady_time, r.steady_cpu_time, r.first_frame)));
                 eng = Some(best(eng, engine(&settings, triangle::Triangle::new)?));
@@ -95,6 +100,7 @@ fn run() -> lucerna::Result<()> {
                 println!("{}", eng.line(&scene, "engine"));
                 println!("{}", raw.line(&scene, "raw"));
                 println!("scene={scene} ratio={:.3}", eng.fps / raw.fps);
+                println!("scene={scene} process_start_to_first_frame_ms={:.1}", process_start_to_first_frame()?.as_secs_f64() * 1000.0);
             }
         }
         "showcase" => {
@@ -108,8 +114,59 @@ fn run() -> lucerna::Result<()> {
     Ok(())
 }
 
+/// Argument that makes the bench a first-frame probe (see [`process_start_to_first_frame`]).
+const PROBE: &str = "--first-frame-probe";
+
+/// Wraps the triangle: when frame 2 starts rendering, frame 1 has finished on the GPU (headless
+/// runs wait for their first frame), so that is when the probe reports.
+struct Probe(triangle::Triangle);
+
+impl lucerna::App for Probe {
+    fn render(&mut self, frame: &mut lucerna::Frame<'_>) -> lucerna::Result<()> {
+        if frame.ctx().frame_index() == 1 {
+            use std::io::Write;
+            let mut out = std::io::stdout().lock();
+            let _ = writeln!(out, "first-frame-done");
+            let _ = out.flush();
+        }
+        self.0.render(frame)
+    }
+}
+
+/// Time from spawning a fresh process (this binary as a probe, engine path, 800×600, validation
+/// off) until it reports its first finished frame: exec, loader, instance, device and pipeline
+/// creation included.
+fn process_start_to_first_frame() -> lucerna::Result<Duration> {
+    use std::io::BufRead;
+    let exe = std::env::current_exe().map_err(|e| lucerna::Error::io_error("current executable", e))?;
+    let start = std::time::Instant::now();
+    let mut child = std::process::Command::new(&exe)
+        .arg(PROBE)
+        .env("LUCERNA_VALIDATION", "0")
+        .stdout(std::process::Stdio::piped())
+        .spawn()
+        .map_err(|e| lucerna::Error::io_error(&exe, e))?;
+    let mut line = String::new();
+    if let Some(stdout) = child.stdout.take() {
+        let _ = std::io::BufReader::new(stdout).read_line(&mut line);
+    }
+    let elapsed = start.elapsed();
+    let status = child.wait().map_err(|e| lucerna::Error::io_error(&exe, e))?;
+    if line.trim() != "first-frame-done" || !status.success() {
+        return Err(lucerna::Error::InvalidArgument(format!("the first-frame probe failed ({status}, said {line:?})")));
+    }
+    Ok(elapsed)
+}
+
+fn probe() -> lucerna::Result<()> {
+    let settings =
+        Settings { frames: 2, headless: true, validation: ValidationMode::Off, clear_color: triangle::CLEAR, ..Settings::default() };
+    lucerna::run_headless(&settings, |gfx| triangle::Triangle::new(gfx).map(Probe)).map(drop)
+}
+
 fn main() -> ExitCode {
-    match run() {
+    let result = if std::env::args().nth(1).as_deref() == Some(PROBE) { probe() } else { run() };
+    match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("bench: error: {e}");

@@ -89,6 +89,11 @@ impl<T> VkResultExt<T> for std::result::Result<T, vk::Result> {
 }
 
 impl Error {
+    /// An [`Error::Io`] for `path`.
+    pub fn io_error(path: impl Into<PathBuf>, source: std::io::Error) -> Self {
+        Error::Io { path: path.into(), source }
+    }
+
     pub(crate) fn io(path: impl Into<PathBuf>, source: std::io::Error) -> Self {
         Error::Io { path: path.into(), source }
     }

@@ -9,6 +9,9 @@ use super::gfx::Gfx;
 use super::resources::{Buffer, Pipeline};
 use crate::backend::vulkan::{Device, FrameTarget};
 
+/// Vertex buffers one draw may bind.
+pub const MAX_VERTEX_BUFFERS: usize = 16;
+
 /// Raw access to the frame being recorded, for users who record Vulkan commands themselves.
 /// Rendering is active (dynamic rendering, viewport flipped to +Y up, scissor full).
 pub struct RawFrame<'a> {
@@ -94,9 +97,14 @@ impl<'a> Pass<'a> {
             self.bound = pipeline.handle();
         }
         if !vertex_buffers.is_empty() {
-            let handles: Vec<vk::Buffer> = vertex_buffers.iter().map(|b| b.handle()).collect();
-            let offsets = vec![0u64; handles.len()];
-            unsafe { raw.cmd_bind_vertex_buffers(self.cmd, 0, &handles, &offsets) };
+            // 16 is Vulkan's guaranteed minimum of vertex bindings; no allocation per draw.
+            assert!(vertex_buffers.len() <= MAX_VERTEX_BUFFERS, "at most {MAX_VERTEX_BUFFERS} vertex buffers per draw");
+            let mut handles = [vk::Buffer::null(); MAX_VERTEX_BUFFERS];
+            for (slot, buffer) in handles.iter_mut().zip(vertex_buffers) {
+                *slot = buffer.handle();
+            }
+            let n = vertex_buffers.len();
+            unsafe { raw.cmd_bind_vertex_buffers(self.cmd, 0, &handles[..n], &[0; MAX_VERTEX_BUFFERS][..n]) };
         }
     }
 

@@ -17,6 +17,8 @@
 //! // pub const SHADERS: &[(&str, &[u8])] = &[("triangle.vert", include_bytes!(...)), ...];
 //! ```
 
+#![warn(missing_docs)]
+
 // Linked only for its build script's link lines (static glslang / SPIRV-Tools).
 use lucerna_shaderc_link as _;
 

@@ -40,6 +40,12 @@ impl OneShot {
         }
     }
 
+    pub(crate) fn set_names(&self, device: &Device) {
+        device.set_name(self.pool, "one-shot pool");
+        device.set_name(self.cmd, "one-shot commands");
+        device.set_name(self.fence, "one-shot fence");
+    }
+
     pub(crate) unsafe fn destroy(&mut self, device: &ash::Device) {
         unsafe {
             device.destroy_fence(self.fence, None);

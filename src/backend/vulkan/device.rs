@@ -314,6 +314,10 @@ impl Parts {
             instance: ManuallyDrop::new(instance),
         };
         device.set_name(device.queue, "graphics queue");
+        {
+            let one_shot = device.one_shot.lock().unwrap_or_else(|e| e.into_inner());
+            one_shot.set_names(&device);
+        }
         device
     }
 }
