@@ -234,11 +234,15 @@ impl Gfx {
         let (frame_target, from, image_index) = match target {
             Target::Offscreen(o) => (o.frame_target(), o.color_state, None),
             Target::Window(w) => {
+                let mut recreations = 0;
                 let index = loop {
                     match w.swapchain.acquire(&device, &w.surface, w.window_extent, acquire_semaphore)? {
                         Acquire::Ready(i) => break i,
                         Acquire::Skip => return Ok(None),
+                        // A surface that keeps changing under us: try again next frame.
+                        Acquire::Resized if recreations >= 2 => return Ok(None),
                         Acquire::Resized => {
+                            recreations += 1;
                             // The swapchain recreation idled the device: the old attachments are free.
                             let extent = w.swapchain.extent;
                             let fresh = Attachments::new(&device, "window", extent, w.swapchain.format, self.samples)?;
@@ -275,6 +279,14 @@ impl Gfx {
         // SAFETY: cmd is recording inside the rendering begun by begin_frame.
         unsafe { device.raw.cmd_end_rendering(cmd) };
         let mut state = ImageState::ColorAttachment;
+        let copyable = match &self.target {
+            Some(Target::Window(w)) => w.swapchain.copyable,
+            _ => true,
+        };
+        if capture && !copyable {
+            log::warn!("this surface's images cannot be copied (no TRANSFER_SRC usage): screenshot skipped");
+        }
+        let capture = capture && copyable;
         if capture {
             let extent = recording.target.extent;
             let format = recording.target.format;

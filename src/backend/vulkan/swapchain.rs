@@ -97,6 +97,8 @@ pub struct Swapchain {
     pub extent: vk::Extent2D,
     /// The requested present mode.
     pub present_mode: PresentMode,
+    /// Whether the images can be copied from (screenshots).
+    pub copyable: bool,
     stale: bool,
 }
 
@@ -111,6 +113,7 @@ impl Swapchain {
             format: vk::Format::UNDEFINED,
             extent,
             present_mode,
+            copyable: false,
             stale: true,
         };
         swapchain.recreate(device, surface, extent)?;
@@ -124,8 +127,9 @@ impl Swapchain {
 
     /// Acquires the next image, signalling `semaphore`. See the module docs for the answers.
     pub fn acquire(&mut self, device: &Device, surface: &Surface, window: vk::Extent2D, semaphore: vk::Semaphore) -> Result<Acquire> {
-        let stale = self.stale || window != self.extent;
-        match plan_frame(window, stale) {
+        // Staleness comes from resize events and from acquire/present results only: comparing
+        // with the window's size could disagree with the surface's forever and never settle.
+        match plan_frame(window, self.stale) {
             FramePlan::Skip => Ok(Acquire::Skip),
             FramePlan::Recreate => {
                 self.recreate(device, surface, window)?;
@@ -233,6 +237,7 @@ impl Swapchain {
         self.handle = handle;
         self.format = format.format;
         self.extent = extent;
+        self.copyable = usage.contains(vk::ImageUsageFlags::TRANSFER_SRC);
         self.stale = false;
         device.set_name(handle, "swapchain");
         self.images = unsafe { loader.get_swapchain_images(handle) }.vk("vkGetSwapchainImagesKHR", "swapchain")?;
