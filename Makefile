@@ -6,7 +6,7 @@
 CARGO ?= cargo
 SYNC_VALIDATION := VK_VALIDATION_FEATURE_ENABLE_SYNCHRONIZATION_VALIDATION_EXT
 
-.PHONY: demo test deps toolchain fmt clippy unit sync soak dependent bench
+.PHONY: demo test deps toolchain fmt clippy unit sync soak dependent bench pictures
 
 deps:
 	@bash scripts/install-deps.sh
@@ -51,3 +51,9 @@ dependent:
 bench: deps
 	$(CARGO) run --release --example bench -- --scene triangle --frames 2000
 	$(CARGO) run --release --example bench -- --scene showcase --frames 300
+
+# The pictures in examples/README.md and the README, rendered by the engine itself.
+pictures: deps
+	$(CARGO) run --release --example triangle -- --headless --size 400x300 --out examples/pictures/triangle.png
+	$(CARGO) run --release --example triangle_raw -- --size 400x300 --out examples/pictures/triangle_raw.png
+	$(CARGO) run --release --example showcase -- --headless --frames 60 --size 800x450 --out examples/pictures/showcase.png

@@ -74,3 +74,35 @@ fn triangle_raw_writes_the_same_picture() {
     assert!(matches!((&a, &b), (Ok(x), Ok(y)) if x == y), "the two paths differ");
     let _ = std::fs::remove_dir_all(dir);
 }
+
+#[test]
+fn a_missing_validation_layer_is_an_error_when_forced_and_a_warning_otherwise() {
+    // The loader (1.3.234+) hides every layer with this filter, as if none were installed.
+    let hide = ("VK_LOADER_LAYERS_DISABLE", "~all~");
+    let forced = run("triangle", &["--headless", "--size", "8x8", "--out", "/dev/null"], &[hide]);
+    let stderr = String::from_utf8_lossy(&forced.stderr);
+    assert_eq!(forced.status.code(), Some(1), "{stderr}");
+    assert!(stderr.contains("VK_LAYER_KHRONOS_validation") && stderr.contains("not installed"), "{stderr}");
+    if cfg!(debug_assertions) {
+        let auto = run("triangle", &["--headless", "--size", "8x8", "--out", "/dev/null"], &[hide, ("LUCERNA_VALIDATION", "")]);
+        let stderr = String::from_utf8_lossy(&auto.stderr);
+        assert_eq!(auto.status.code(), Some(0), "{stderr}");
+        assert!(stderr.contains("warn") && stderr.contains("running without it"), "{stderr}");
+    }
+}
+
+#[test]
+fn validation_off_prints_no_summary_and_lucerna_headless_needs_no_flag() {
+    let dir = std::env::temp_dir().join(format!("lucerna-cli-env-{}", std::process::id()));
+    let out_path = dir.join("env.png");
+    let out = run(
+        "triangle",
+        &["--size", "16x16", "--out", out_path.to_str().unwrap_or_default()],
+        &[("LUCERNA_VALIDATION", "0"), ("LUCERNA_HEADLESS", "1"), ("DISPLAY", "")],
+    );
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(0), "{stderr}");
+    assert!(!stderr.contains("lucerna: validation:"), "{stderr}");
+    assert!(out_path.exists(), "LUCERNA_HEADLESS=1 must render headless");
+    let _ = std::fs::remove_dir_all(dir);
+}

@@ -87,6 +87,24 @@ impl<A: App, F: FnOnce(&mut Gfx) -> Result<A>> Runner<A, F> {
     }
 }
 
+/// What a key press does before the app sees it.
+#[derive(Debug, PartialEq, Eq)]
+enum KeyAction {
+    Quit,
+    Screenshot,
+    None,
+}
+
+fn key_action(key: Key, quit_key: Option<Key>) -> KeyAction {
+    if Some(key) == quit_key {
+        KeyAction::Quit
+    } else if key == Key::F12 {
+        KeyAction::Screenshot
+    } else {
+        KeyAction::None
+    }
+}
+
 fn capture_cursor(window: &Window, ctx: &mut Context) {
     let grabbed = window.set_cursor_grab(CursorGrabMode::Confined).or_else(|_| window.set_cursor_grab(CursorGrabMode::Locked));
     match grabbed {
@@ -117,13 +135,15 @@ impl<A: App, F: FnOnce(&mut Gfx) -> Result<A>> ApplicationHandler for Runner<A, 
                 let down = event.state == ElementState::Pressed;
                 r.ctx.input.key(key, down);
                 if down && !event.repeat {
-                    if Some(key) == quit_key {
-                        event_loop.exit();
-                    } else if key == Key::F12 {
-                        self.screenshots += 1;
-                        let path = format!("screenshot-{:03}.png", self.screenshots);
-                        log::warn!("F12: writing {path}");
-                        r.ctx.screenshot(path);
+                    match key_action(key, quit_key) {
+                        KeyAction::Quit => event_loop.exit(),
+                        KeyAction::Screenshot => {
+                            self.screenshots += 1;
+                            let path = format!("screenshot-{:03}.png", self.screenshots);
+                            log::warn!("F12: writing {path}");
+                            r.ctx.screenshot(path);
+                        }
+                        KeyAction::None => {}
                     }
                 }
             }
@@ -161,5 +181,19 @@ impl<A: App, F: FnOnce(&mut Gfx) -> Result<A>> ApplicationHandler for Runner<A, 
                 self.error.get_or_insert(e);
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn escape_quits_by_default_and_the_quit_key_can_be_rebound_or_disabled() {
+        assert_eq!(key_action(Key::Escape, Some(Key::Escape)), KeyAction::Quit);
+        assert_eq!(key_action(Key::Escape, Some(Key::KeyQ)), KeyAction::None);
+        assert_eq!(key_action(Key::KeyQ, Some(Key::KeyQ)), KeyAction::Quit);
+        assert_eq!(key_action(Key::Escape, None), KeyAction::None);
+        assert_eq!(key_action(Key::F12, Some(Key::Escape)), KeyAction::Screenshot);
     }
 }
