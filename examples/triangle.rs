@@ -34,8 +34,10 @@ pub const VERTICES: [Vertex; 3] = [
 
 /// The triangle app: one pipeline, one vertex buffer.
 pub struct Triangle {
-    pipeline: Pipeline,
-    vertices: Buffer,
+    /// The pipeline with this example's shaders.
+    pub pipeline: Pipeline,
+    /// The three vertices, on the GPU.
+    pub vertices: Buffer,
 }
 
 impl Triangle {

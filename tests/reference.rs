@@ -82,3 +82,26 @@ fn validation_is_on_and_clean_for_every_render_here() {
     let report = render_scene(&small(triangle::settings(), 2), triangle::Triangle::new).map(|r| r.validation);
     assert_eq!(report.map(|v| (v.errors, v.warnings)).ok(), Some((0, 0)));
 }
+
+/// The escape hatch: the triangle recorded with raw Vulkan calls from inside `render`.
+struct RawDraw(triangle::Triangle);
+
+impl lucerna::App for RawDraw {
+    fn render(&mut self, frame: &mut lucerna::Frame<'_>) -> lucerna::Result<()> {
+        let raw = frame.raw();
+        let (device, cmd) = (&raw.device.raw, raw.command_buffer);
+        // SAFETY: rendering is active on `cmd`; the pipeline and buffer live past the frame.
+        unsafe {
+            device.cmd_bind_pipeline(cmd, lucerna::vk::PipelineBindPoint::GRAPHICS, self.0.pipeline.handle());
+            device.cmd_bind_vertex_buffers(cmd, 0, &[self.0.vertices.handle()], &[0]);
+            device.cmd_draw(cmd, 3, 1, 0, 0);
+        }
+        Ok(())
+    }
+}
+
+#[test]
+fn raw_vulkan_from_inside_render_draws_the_same_triangle() {
+    let settings = small(triangle::settings(), 1);
+    assert_scene("triangle", &settings, |gfx| triangle::Triangle::new(gfx).map(RawDraw), Tolerance::default());
+}

@@ -85,8 +85,10 @@ impl<'a> Pass<'a> {
         }
     }
 
-    /// Raw Vulkan access to this frame (the escape hatch).
-    pub fn raw(&self) -> RawFrame<'_> {
+    /// Raw Vulkan access to this frame (the escape hatch). Bind what you need: afterwards the
+    /// pass assumes nothing about the bound state and rebinds on its next draw.
+    pub fn raw(&mut self) -> RawFrame<'_> {
+        self.bound = vk::Pipeline::null();
         RawFrame { device: self.gfx.device(), command_buffer: self.cmd, target: &self.target, samples: self.gfx.samples() }
     }
 
