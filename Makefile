@@ -6,7 +6,7 @@
 CARGO ?= cargo
 SYNC_VALIDATION := VK_VALIDATION_FEATURE_ENABLE_SYNCHRONIZATION_VALIDATION_EXT
 
-.PHONY: demo test deps toolchain fmt clippy unit sync soak dependent bench pictures
+.PHONY: demo test deps toolchain fmt clippy doc unit sync soak dependent bench pictures
 
 deps:
 	@bash scripts/install-deps.sh
@@ -22,7 +22,7 @@ demo: deps
 		$(CARGO) run --release --example showcase; \
 	fi
 
-test: deps toolchain fmt clippy unit sync soak dependent
+test: deps toolchain fmt clippy doc unit sync soak dependent
 	@echo "make test: all passed"
 
 fmt:
@@ -31,6 +31,10 @@ fmt:
 
 clippy:
 	$(CARGO) clippy --workspace --all-targets -- -D warnings
+
+# API docs build without broken links.
+doc:
+	RUSTDOCFLAGS="-D warnings" $(CARGO) doc --no-deps -p lucerna -p lucerna-build
 
 # Every test with validation on, the windowed one under a private Xvfb when DISPLAY is unset.
 unit:

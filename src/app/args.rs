@@ -100,7 +100,7 @@ pub fn parse_size(text: &str) -> Result<(u32, u32)> {
     Ok((w, h))
 }
 
-/// The running program's name (file stem of argv[0]), for default output names.
+/// The running program's name (file stem of `argv[0]`), for default output names.
 pub fn program_name() -> String {
     std::env::args()
         .next()

@@ -94,3 +94,18 @@ pub unsafe fn transfer_to_host(device: &ash::Device, cmd: vk::CommandBuffer) {
     let info = vk::DependencyInfo::default().memory_barriers(&barrier);
     unsafe { device.cmd_pipeline_barrier2(cmd, &info) };
 }
+
+/// Makes transfer writes (uploads) available and visible to every later GPU read, whichever
+/// submission it comes in.
+///
+/// # Safety
+/// `cmd` must be recording.
+pub unsafe fn transfer_to_all_reads(device: &ash::Device, cmd: vk::CommandBuffer) {
+    let barrier = [vk::MemoryBarrier2::default()
+        .src_stage_mask(vk::PipelineStageFlags2::COPY)
+        .src_access_mask(vk::AccessFlags2::TRANSFER_WRITE)
+        .dst_stage_mask(vk::PipelineStageFlags2::ALL_COMMANDS)
+        .dst_access_mask(vk::AccessFlags2::MEMORY_READ)];
+    let info = vk::DependencyInfo::default().memory_barriers(&barrier);
+    unsafe { device.cmd_pipeline_barrier2(cmd, &info) };
+}

@@ -139,7 +139,10 @@ impl Device {
             Some(bytes) => {
                 bytes.copy_from_slice(data);
                 let region = [vk::BufferCopy { src_offset: 0, dst_offset: offset, size: data.len() as u64 }];
-                self.one_shot(&staging_name, |cmd| unsafe { self.raw.cmd_copy_buffer(cmd, staging.handle, dst.handle, &region) })
+                self.one_shot(&staging_name, |cmd| unsafe {
+                    self.raw.cmd_copy_buffer(cmd, staging.handle, dst.handle, &region);
+                    super::barrier::transfer_to_all_reads(&self.raw, cmd);
+                })
             }
             None => Err(Error::InvalidArgument(format!("{staging_name}: upload memory is not host-visible"))),
         };
