@@ -64,11 +64,10 @@ impl Showcase {
                 ColoredVertex { position: [0.0, 0.5, 0.0], color: [0.0, 0.0, 1.0] },
             ],
         )?;
-        let shader = |name| builtin(name).ok_or_else(|| lucerna::Error::Shader { name: name.into(), reason: "not built in".into() });
         let pipeline = gfx.create_pipeline(&GraphicsPipelineDesc {
             name: "colored",
-            vertex_spirv: shader("colored.vert")?,
-            fragment_spirv: shader("colored.frag")?,
+            vertex_spirv: builtin("colored.vert")?,
+            fragment_spirv: builtin("colored.frag")?,
             vertex_layout: VertexLayout::interleaved(&[vk::Format::R32G32B32_SFLOAT, vk::Format::R32G32B32_SFLOAT]),
             push_constant_size: 64,
             ..Default::default()

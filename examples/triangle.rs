@@ -11,10 +11,6 @@ use lucerna::prelude::*;
 /// own build.rs would with `lucerna_build::compile_shaders_or_exit`.
 mod shaders {
     include!(concat!(env!("OUT_DIR"), "/example_shaders.rs"));
-
-    pub fn get(name: &str) -> &'static [u8] {
-        SHADERS.iter().find(|(n, _)| *n == name).map_or(&[], |(_, b)| *b)
-    }
 }
 
 /// One vertex: a 2D position in clip space (+Y up) and an sRGB colour.
@@ -46,8 +42,8 @@ impl Triangle {
         let vertices = gfx.create_vertex_buffer("triangle.vertices", &VERTICES)?;
         let pipeline = gfx.create_pipeline(&GraphicsPipelineDesc {
             name: "triangle",
-            vertex_spirv: shaders::get("triangle.vert"),
-            fragment_spirv: shaders::get("triangle.frag"),
+            vertex_spirv: shaders::get("triangle.vert").unwrap_or_default(),
+            fragment_spirv: shaders::get("triangle.frag").unwrap_or_default(),
             vertex_layout: VertexLayout::interleaved(&[vk::Format::R32G32_SFLOAT, vk::Format::R32G32B32_SFLOAT]),
             depth_test: false,
             ..Default::default()

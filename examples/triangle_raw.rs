@@ -17,10 +17,6 @@ use lucerna::backend::vulkan::{
 
 mod shaders {
     include!(concat!(env!("OUT_DIR"), "/example_shaders.rs"));
-
-    pub fn get(name: &str) -> &'static [u8] {
-        SHADERS.iter().find(|(n, _)| *n == name).map_or(&[], |(_, b)| *b)
-    }
 }
 
 #[repr(C)]
@@ -58,8 +54,8 @@ pub fn render(width: u32, height: u32, frames: u32, validation: ValidationMode) 
     let vertices = device.create_buffer_with_data("raw.vertices", vk::BufferUsageFlags::VERTEX_BUFFER, bytemuck::cast_slice(&VERTICES))?;
     let pipeline = device.create_graphics_pipeline(&GraphicsPipelineDesc {
         name: "raw triangle",
-        vertex_spirv: shaders::get("triangle.vert"),
-        fragment_spirv: shaders::get("triangle.frag"),
+        vertex_spirv: shaders::get("triangle.vert").unwrap_or_default(),
+        fragment_spirv: shaders::get("triangle.frag").unwrap_or_default(),
         vertex_layout: VertexLayout::interleaved(&[vk::Format::R32G32_SFLOAT, vk::Format::R32G32B32_SFLOAT]),
         depth_test: false,
         ..Default::default()

@@ -26,7 +26,7 @@ fn error_of(check: impl Fn(&mut Gfx) -> lucerna::Result<()>) -> String {
 }
 
 fn colored(name: &str) -> &'static [u8] {
-    lucerna::render::shaders::builtin(name).unwrap_or(&[])
+    lucerna::render::shaders::get(name).unwrap_or_default()
 }
 
 #[test]

@@ -2,7 +2,7 @@
 
 include!(concat!(env!("OUT_DIR"), "/shaders.rs"));
 
-/// The SPIR-V of a built-in shader by file name (`"colored.vert"`), if there is one.
-pub fn builtin(name: &str) -> Option<&'static [u8]> {
-    SHADERS.iter().find(|(n, _)| *n == name).map(|(_, bytes)| *bytes)
+/// The SPIR-V of a built-in shader by file name (`"colored.vert"`).
+pub fn builtin(name: &str) -> crate::Result<&'static [u8]> {
+    get(name).ok_or_else(|| crate::Error::Shader { name: name.into(), reason: "no such built-in shader (see shaders/)".into() })
 }

@@ -13,8 +13,11 @@
 //! ([`compile_shaders_to_or_exit`] picks another name than `shaders`):
 //!
 //! ```ignore
-//! include!(concat!(env!("OUT_DIR"), "/shaders.rs"));
-//! // pub const SHADERS: &[(&str, &[u8])] = &[("triangle.vert", include_bytes!(...)), ...];
+//! mod shaders {
+//!     include!(concat!(env!("OUT_DIR"), "/shaders.rs"));
+//! }
+//! // shaders::SHADERS: &[(&str, &[u8])] = &[("triangle.vert", include_bytes!(...)), ...];
+//! // shaders::get("triangle.vert"): Option<&'static [u8]>
 //! ```
 
 #![warn(missing_docs)]
@@ -214,6 +217,11 @@ fn write_index(path: &Path, compiled: &[CompiledShader]) -> Result<(), BuildErro
     for shader in compiled {
         text.push_str(&format!("    ({:?}, include_bytes!({:?})),\n", shader.name, shader.spv_path.display().to_string()));
     }
-    text.push_str("];\n");
+    text.push_str("];\n\n");
+    text.push_str("/// The SPIR-V of the shader `name` (e.g. `\"triangle.vert\"`), if it was compiled.\n");
+    text.push_str("#[allow(dead_code)]\n");
+    text.push_str("pub fn get(name: &str) -> Option<&'static [u8]> {\n");
+    text.push_str("    SHADERS.iter().find(|(n, _)| *n == name).map(|(_, bytes)| *bytes)\n");
+    text.push_str("}\n");
     fs::write(path, text).map_err(|source| BuildError::Io { path: path.to_path_buf(), source })
 }

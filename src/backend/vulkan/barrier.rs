@@ -86,13 +86,8 @@ pub unsafe fn transition(device: &ash::Device, cmd: vk::CommandBuffer, barriers:
 /// # Safety
 /// `cmd` must be recording.
 pub unsafe fn transfer_to_host(device: &ash::Device, cmd: vk::CommandBuffer) {
-    let barrier = [vk::MemoryBarrier2::default()
-        .src_stage_mask(vk::PipelineStageFlags2::COPY)
-        .src_access_mask(vk::AccessFlags2::TRANSFER_WRITE)
-        .dst_stage_mask(vk::PipelineStageFlags2::HOST)
-        .dst_access_mask(vk::AccessFlags2::HOST_READ)];
-    let info = vk::DependencyInfo::default().memory_barriers(&barrier);
-    unsafe { device.cmd_pipeline_barrier2(cmd, &info) };
+    let (stage, access) = (vk::PipelineStageFlags2::HOST, vk::AccessFlags2::HOST_READ);
+    unsafe { after_transfer_writes(device, cmd, stage, access) };
 }
 
 /// Makes transfer writes (uploads) available and visible to every later GPU read, whichever
@@ -101,11 +96,21 @@ pub unsafe fn transfer_to_host(device: &ash::Device, cmd: vk::CommandBuffer) {
 /// # Safety
 /// `cmd` must be recording.
 pub unsafe fn transfer_to_all_reads(device: &ash::Device, cmd: vk::CommandBuffer) {
+    let (stage, access) = (vk::PipelineStageFlags2::ALL_COMMANDS, vk::AccessFlags2::MEMORY_READ);
+    unsafe { after_transfer_writes(device, cmd, stage, access) };
+}
+
+unsafe fn after_transfer_writes(
+    device: &ash::Device,
+    cmd: vk::CommandBuffer,
+    dst_stage: vk::PipelineStageFlags2,
+    dst_access: vk::AccessFlags2,
+) {
     let barrier = [vk::MemoryBarrier2::default()
         .src_stage_mask(vk::PipelineStageFlags2::COPY)
         .src_access_mask(vk::AccessFlags2::TRANSFER_WRITE)
-        .dst_stage_mask(vk::PipelineStageFlags2::ALL_COMMANDS)
-        .dst_access_mask(vk::AccessFlags2::MEMORY_READ)];
+        .dst_stage_mask(dst_stage)
+        .dst_access_mask(dst_access)];
     let info = vk::DependencyInfo::default().memory_barriers(&barrier);
     unsafe { device.cmd_pipeline_barrier2(cmd, &info) };
 }

@@ -5,10 +5,8 @@ use std::process::ExitCode;
 
 use lucerna::prelude::*;
 
-include!(concat!(env!("OUT_DIR"), "/shaders.rs"));
-
-fn shader(name: &str) -> &'static [u8] {
-    SHADERS.iter().find(|(n, _)| *n == name).map_or(&[], |(_, b)| *b)
+mod shaders {
+    include!(concat!(env!("OUT_DIR"), "/shaders.rs"));
 }
 
 struct Flat {
@@ -30,8 +28,8 @@ fn main() -> ExitCode {
         let vertices = gfx.create_vertex_buffer("dependent.vertices", &[[-0.8f32, -0.8], [0.8, -0.8], [0.0, 0.8]])?;
         let pipeline = gfx.create_pipeline(&GraphicsPipelineDesc {
             name: "flat",
-            vertex_spirv: shader("flat.vert"),
-            fragment_spirv: shader("flat.frag"),
+            vertex_spirv: shaders::get("flat.vert").unwrap_or_default(),
+            fragment_spirv: shaders::get("flat.frag").unwrap_or_default(),
             vertex_layout: VertexLayout::interleaved(&[vk::Format::R32G32_SFLOAT]),
             push_constant_size: 16,
             depth_test: false,
