@@ -1,0 +1,293 @@
+//! `MeshData`: a mesh as plain CPU data (positions, optional normals, colours, texture
+//! coordinates, `u32` indices, topology), and the helpers that work on it without a device.
+
+use glam::{Mat3, Mat4, Vec2, Vec3, Vec4};
+
+use crate::error::{Error, Result};
+
+/// The index that restarts a triangle strip.
+pub const RESTART_INDEX: u32 = u32::MAX;
+
+/// How indices form primitives.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub enum Topology {
+    /// Every three indices are a triangle (counter-clockwise front faces).
+    #[default]
+    Triangles,
+    /// A triangle strip; [`RESTART_INDEX`] starts a new strip.
+    TriangleStrip,
+    /// Every two indices are a line.
+    Lines,
+    /// Every index is a point of `size` pixels.
+    Points {
+        /// Point diameter in pixels.
+        size: f32,
+    },
+}
+
+/// Axis-aligned bounds.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Bounds {
+    /// Smallest coordinates.
+    pub min: Vec3,
+    /// Largest coordinates.
+    pub max: Vec3,
+}
+
+impl Bounds {
+    /// The centre.
+    pub fn center(&self) -> Vec3 {
+        (self.min + self.max) * 0.5
+    }
+
+    /// Half the diagonal: the radius of a sphere around the centre that holds the box.
+    pub fn radius(&self) -> f32 {
+        (self.max - self.min).length() * 0.5
+    }
+
+    /// The smallest bounds holding both.
+    pub fn union(&self, other: &Bounds) -> Bounds {
+        Bounds { min: self.min.min(other.min), max: self.max.max(other.max) }
+    }
+}
+
+/// A mesh on the CPU. Attribute vectors, when present, have one entry per position.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct MeshData {
+    /// Vertex positions (required).
+    pub positions: Vec<Vec3>,
+    /// Unit normals, one per vertex.
+    pub normals: Option<Vec<Vec3>>,
+    /// Vertex colours, sRGB + alpha.
+    pub colors: Option<Vec<Vec4>>,
+    /// Texture coordinates (u right, v down, as OBJ after its v flip).
+    pub uvs: Option<Vec<Vec2>>,
+    /// Indices into the vertex arrays.
+    pub indices: Vec<u32>,
+    /// How the indices form primitives.
+    pub topology: Topology,
+}
+
+impl MeshData {
+    /// Checks attribute lengths, index ranges and finite positions; `name` names the mesh in the error.
+    pub fn validate(&self, name: &str) -> Result<()> {
+        let n = self.positions.len();
+        let bad = |why: String| Err(Error::InvalidArgument(format!("mesh {name}: {why}")));
+        if let Some(len) = [self.normals.as_ref().map(Vec::len), self.colors.as_ref().map(Vec::len), self.uvs.as_ref().map(Vec::len)]
+            .into_iter()
+            .flatten()
+            .find(|&len| len != n)
+        {
+            return bad(format!("an attribute has {len} entries for {n} positions"));
+        }
+        let restart_ok = self.topology == Topology::TriangleStrip;
+        if let Some(i) = self.indices.iter().find(|&&i| i as usize >= n && !(restart_ok && i == RESTART_INDEX)) {
+            return bad(format!("index {i} is out of range for {n} vertices"));
+        }
+        if let Some(p) = self.positions.iter().find(|p| !p.is_finite()) {
+            return bad(format!("position {p} is not finite"));
+        }
+        let per_primitive = match self.topology {
+            Topology::Triangles => 3,
+            Topology::Lines => 2,
+            _ => 1,
+        };
+        if self.indices.len() % per_primitive != 0 {
+            return bad(format!("{} indices do not make whole primitives of {per_primitive}", self.indices.len()));
+        }
+        Ok(())
+    }
+
+    /// The triangles as index triples, counter-clockwise (strips: winding alternation undone,
+    /// restarts honoured, degenerate strip triangles skipped). Empty for lines and points.
+    pub fn triangles(&self) -> Vec<[u32; 3]> {
+        match self.topology {
+            Topology::Triangles => self.indices.chunks_exact(3).map(|t| [t[0], t[1], t[2]]).collect(),
+            Topology::TriangleStrip => {
+                let mut out = Vec::new();
+                for strip in self.indices.split(|&i| i == RESTART_INDEX) {
+                    for (k, w) in strip.windows(3).enumerate() {
+                        let t = if k % 2 == 0 { [w[0], w[1], w[2]] } else { [w[1], w[0], w[2]] };
+                        if t[0] != t[1] && t[1] != t[2] && t[0] != t[2] {
+                            out.push(t);
+                        }
+                    }
+                }
+                out
+            }
+            Topology::Lines | Topology::Points { .. } => Vec::new(),
+        }
+    }
+
+    /// Smooth normals: each vertex gets the area-weighted average of its triangles' normals.
+    pub fn compute_smooth_normals(&mut self) {
+        let mut normals = vec![Vec3::ZERO; self.positions.len()];
+        for [a, b, c] in self.triangles() {
+            let (pa, pb, pc) = (self.positions[a as usize], self.positions[b as usize], self.positions[c as usize]);
+            let face = (pb - pa).cross(pc - pa); // length = twice the area: area weighting
+            for i in [a, b, c] {
+                normals[i as usize] += face;
+            }
+        }
+        for n in &mut normals {
+            *n = n.try_normalize().unwrap_or(Vec3::Y);
+        }
+        self.normals = Some(normals);
+    }
+
+    /// Flat normals: every triangle gets its own three vertices carrying the face normal.
+    /// Turns the mesh into an unshared triangle list.
+    pub fn compute_flat_normals(&mut self) {
+        let triangles = self.triangles();
+        let mut out = MeshData { topology: Topology::Triangles, ..MeshData::default() };
+        let mut colors = self.colors.as_ref().map(|_| Vec::new());
+        let mut uvs = self.uvs.as_ref().map(|_| Vec::new());
+        let mut normals = Vec::new();
+        for [a, b, c] in triangles {
+            let (pa, pb, pc) = (self.positions[a as usize], self.positions[b as usize], self.positions[c as usize]);
+            let n = (pb - pa).cross(pc - pa).try_normalize().unwrap_or(Vec3::Y);
+            for i in [a, b, c] {
+                out.indices.push(out.positions.len() as u32);
+                out.positions.push(self.positions[i as usize]);
+                normals.push(n);
+                if let (Some(dst), Some(src)) = (colors.as_mut(), self.colors.as_ref()) {
+                    dst.push(src[i as usize]);
+                }
+                if let (Some(dst), Some(src)) = (uvs.as_mut(), self.uvs.as_ref()) {
+                    dst.push(src[i as usize]);
+                }
+            }
+        }
+        out.normals = Some(normals);
+        out.colors = colors;
+        out.uvs = uvs;
+        *self = out;
+    }
+
+    /// The bounds of the positions (`None` for an empty mesh).
+    pub fn bounds(&self) -> Option<Bounds> {
+        let first = *self.positions.first()?;
+        Some(self.positions.iter().fold(Bounds { min: first, max: first }, |b, &p| Bounds { min: b.min.min(p), max: b.max.max(p) }))
+    }
+
+    /// Transforms positions by `m` and normals by its inverse transpose (renormalised).
+    pub fn transform(&mut self, m: Mat4) {
+        for p in &mut self.positions {
+            *p = m.transform_point3(*p);
+        }
+        if let Some(normals) = &mut self.normals {
+            let nm = Mat3::from_mat4(m).inverse().transpose();
+            for n in normals {
+                *n = (nm * *n).try_normalize().unwrap_or(Vec3::Y);
+            }
+        }
+    }
+
+    /// Appends `other` (same topology). An attribute only one side has is filled with a neutral
+    /// value on the other (normal +Y, white, uv 0); strips are joined with a restart index.
+    pub fn merge(&mut self, other: &MeshData) -> Result<()> {
+        if self.topology != other.topology {
+            return Err(Error::InvalidArgument(format!("cannot merge a {:?} mesh into a {:?} mesh", other.topology, self.topology)));
+        }
+        let (n_self, n_other) = (self.positions.len(), other.positions.len());
+        merge_attribute(&mut self.normals, &other.normals, n_self, n_other, Vec3::Y);
+        merge_attribute(&mut self.colors, &other.colors, n_self, n_other, Vec4::ONE);
+        merge_attribute(&mut self.uvs, &other.uvs, n_self, n_other, Vec2::ZERO);
+        self.positions.extend_from_slice(&other.positions);
+        if self.topology == Topology::TriangleStrip && !self.indices.is_empty() && !other.indices.is_empty() {
+            self.indices.push(RESTART_INDEX);
+        }
+        let base = n_self as u32;
+        self.indices.extend(other.indices.iter().map(|&i| if i == RESTART_INDEX { i } else { i + base }));
+        Ok(())
+    }
+}
+
+fn merge_attribute<T: Copy>(dst: &mut Option<Vec<T>>, src: &Option<Vec<T>>, n_dst: usize, n_src: usize, neutral: T) {
+    match (dst.as_mut(), src) {
+        (Some(d), Some(s)) => d.extend_from_slice(s),
+        (Some(d), None) => d.extend(std::iter::repeat_n(neutral, n_src)),
+        (None, Some(s)) => {
+            let mut d = vec![neutral; n_dst];
+            d.extend_from_slice(s);
+            *dst = Some(d);
+        }
+        (None, None) => {}
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn quad() -> MeshData {
+        MeshData {
+            positions: vec![Vec3::new(0.0, 0.0, 0.0), Vec3::new(1.0, 0.0, 0.0), Vec3::new(1.0, 1.0, 0.0), Vec3::new(0.0, 1.0, 0.0)],
+            indices: vec![0, 1, 2, 0, 2, 3],
+            ..Default::default()
+        }
+    }
+
+    #[test]
+    fn smooth_normals_of_a_ccw_quad_face_plus_z() {
+        let mut q = quad();
+        q.compute_smooth_normals();
+        assert!(q.normals.as_ref().is_some_and(|n| n.iter().all(|n| (*n - Vec3::Z).length() < 1e-6)));
+    }
+
+    #[test]
+    fn flat_normals_unshare_vertices() {
+        let mut q = quad();
+        q.uvs = Some(vec![Vec2::ZERO; 4]);
+        q.compute_flat_normals();
+        assert_eq!((q.positions.len(), q.indices.len()), (6, 6));
+        assert_eq!(q.uvs.as_ref().map(Vec::len), Some(6));
+        assert!(q.validate("quad").is_ok());
+    }
+
+    #[test]
+    fn strips_yield_ccw_triangles_and_honour_restarts() {
+        let mut s = MeshData {
+            positions: vec![Vec3::ZERO; 6],
+            indices: vec![0, 1, 2, 3, RESTART_INDEX, 3, 4, 5],
+            topology: Topology::TriangleStrip,
+            ..Default::default()
+        };
+        assert_eq!(s.triangles(), vec![[0, 1, 2], [2, 1, 3], [3, 4, 5]]);
+        assert!(s.validate("strip").is_ok());
+        s.topology = Topology::Triangles;
+        assert!(s.validate("list").is_err(), "restart is out of range in a list");
+    }
+
+    #[test]
+    fn validation_names_the_mesh_and_the_problem() {
+        let mut q = quad();
+        q.indices.push(9);
+        q.indices.extend([0, 1]);
+        let e = q.validate("bad quad").err().map(|e| e.to_string()).unwrap_or_default();
+        assert!(e.contains("bad quad") && e.contains("index 9"), "{e}");
+        let mut q = quad();
+        q.uvs = Some(vec![Vec2::ZERO; 3]);
+        assert!(q.validate("q").is_err());
+    }
+
+    #[test]
+    fn bounds_transform_and_merge() {
+        let mut q = quad();
+        q.compute_smooth_normals();
+        q.transform(Mat4::from_translation(Vec3::new(2.0, 0.0, 0.0)) * Mat4::from_rotation_x(-std::f32::consts::FRAC_PI_2));
+        let b = q.bounds().map(|b| (b.min, b.max));
+        assert!(
+            b.is_some_and(
+                |(min, max)| (min - Vec3::new(2.0, 0.0, -1.0)).length() < 1e-5 && (max - Vec3::new(3.0, 0.0, 0.0)).length() < 1e-5
+            ),
+            "{b:?}"
+        );
+        assert!(q.normals.as_ref().is_some_and(|n| (n[0] - Vec3::Y).length() < 1e-5), "rotated -90° about X, +Z turns to +Y");
+        let mut m = quad();
+        assert!(m.merge(&q).is_ok());
+        assert_eq!(m.positions.len(), 8);
+        assert_eq!(m.indices[6..], [4, 5, 6, 4, 6, 7]);
+        assert_eq!(m.normals.as_ref().map(|n| (n.len(), n[0])), Some((8, Vec3::Y)), "missing normals filled with +Y");
+    }
+}
