@@ -60,6 +60,16 @@ pub enum Error {
         /// The codec's reason.
         source: image::ImageError,
     },
+    /// A model file (OBJ, MTL) is malformed: the file, the line when known, and why.
+    #[error("{}{}: {reason}", path.display(), line.map(|l| format!(":{l}")).unwrap_or_default())]
+    Model {
+        /// The file.
+        path: PathBuf,
+        /// 1-based line number, when the parser knows it.
+        line: Option<usize>,
+        /// What is wrong.
+        reason: String,
+    },
     /// A shader module is malformed or does not match what the host expects.
     #[error("shader {name}: {reason}")]
     Shader {

@@ -27,6 +27,7 @@
 #![warn(missing_docs)]
 
 pub mod app;
+pub mod asset;
 pub mod backend;
 pub mod error;
 pub mod render;

@@ -1,0 +1,311 @@
+//! Wavefront OBJ + MTL loading into CPU data: [`ModelData`] of meshes and materials.
+//!
+//! Parsing is tobj's; lucerna adds what it lacks: faces of four or more corners are ear-clipped
+//! on their plane (tobj only fans, which is wrong for concave faces), `l` polylines and `p`
+//! point lists of any length, missing normals (smooth, or flat on request), texture paths
+//! relative to the `.mtl` with backslashes and spaces, and errors that name the file and line.
+
+use std::path::{Path, PathBuf};
+
+use glam::{Vec2, Vec3, Vec4};
+
+use super::triangulate::triangulate;
+use crate::error::{Error, Result};
+use crate::render::{MeshData, Topology};
+
+/// How to load an OBJ.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct ObjOptions {
+    /// Generate flat (per-face) normals where the file has none; default smooth.
+    pub flat_normals: bool,
+}
+
+/// A material from an MTL file (colours sRGB, as written in the file).
+#[derive(Debug, Clone, PartialEq)]
+pub struct MaterialData {
+    /// `newmtl` name.
+    pub name: String,
+    /// `Kd`.
+    pub diffuse: Vec3,
+    /// `Ks`.
+    pub specular: Vec3,
+    /// `Ns`.
+    pub shininess: f32,
+    /// `d` (1 opaque).
+    pub alpha: f32,
+    /// `map_Kd`, resolved against the MTL's folder.
+    pub diffuse_map: Option<PathBuf>,
+    /// `map_Ks`, resolved against the MTL's folder.
+    pub specular_map: Option<PathBuf>,
+    /// `map_Bump` / `bump` / `norm`, kept for normal mapping.
+    pub normal_map: Option<PathBuf>,
+}
+
+impl Default for MaterialData {
+    fn default() -> Self {
+        MaterialData {
+            name: "default".into(),
+            diffuse: Vec3::splat(0.8),
+            specular: Vec3::splat(0.2),
+            shininess: 32.0,
+            alpha: 1.0,
+            diffuse_map: None,
+            specular_map: None,
+            normal_map: None,
+        }
+    }
+}
+
+/// One mesh of a model and the material it uses.
+#[derive(Debug, Clone)]
+pub struct ModelMesh {
+    /// The OBJ object/group name.
+    pub name: String,
+    /// Its geometry.
+    pub data: MeshData,
+    /// Index into [`ModelData::materials`].
+    pub material: Option<usize>,
+}
+
+/// A loaded model file on the CPU.
+#[derive(Debug, Clone, Default)]
+pub struct ModelData {
+    /// Meshes, one per object/group/material and primitive kind.
+    pub meshes: Vec<ModelMesh>,
+    /// Materials.
+    pub materials: Vec<MaterialData>,
+}
+
+impl ModelData {
+    /// Bounds over every mesh.
+    pub fn bounds(&self) -> Option<crate::render::Bounds> {
+        self.meshes.iter().filter_map(|m| m.data.bounds()).reduce(|a, b| a.union(&b))
+    }
+}
+
+/// Loads an OBJ file (and its MTL libraries).
+pub fn load_obj(path: &Path, options: &ObjOptions) -> Result<ModelData> {
+    let bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
+    let text = String::from_utf8(bytes)
+        .map_err(|e| model_error(path, line_of_offset_bytes(e.as_bytes(), e.utf8_error().valid_up_to()), "not UTF-8 text"))?;
+    if let Some((line, what)) = first_non_finite_vertex(&text) {
+        return Err(model_error(path, Some(line), &format!("{what} has a non-finite coordinate (nan or inf)")));
+    }
+    let text = expand_polylines_and_points(&text);
+    let folder = path.parent().map(Path::to_path_buf).unwrap_or_default();
+    let load_options = tobj::LoadOptions { single_index: true, triangulate: false, ignore_points: false, ignore_lines: false };
+    let mtl_folders: std::cell::RefCell<Vec<PathBuf>> = std::cell::RefCell::new(Vec::new());
+    let mut reader = std::io::BufReader::new(text.as_bytes());
+    let (models, materials) = tobj::load_obj_buf(&mut reader, &load_options, |mtl_path| {
+        let full = folder.join(normalize_path(&mtl_path.to_string_lossy()));
+        mtl_folders.borrow_mut().push(full.parent().map(Path::to_path_buf).unwrap_or_default());
+        match std::fs::read(&full) {
+            Ok(bytes) => tobj::load_mtl_buf(&mut std::io::BufReader::new(bytes.as_slice())),
+            Err(e) => {
+                log::warn!("{}: material library {}: {e}; using default materials", path.display(), full.display());
+                Err(tobj::LoadError::OpenFileFailed)
+            }
+        }
+    })
+    .map_err(|e| diagnose(path, &text, e))?;
+    let mtl_folder = mtl_folders.into_inner().first().cloned().unwrap_or(folder);
+    let materials = match materials {
+        Ok(list) => list.iter().map(|m| convert_material(m, &mtl_folder)).collect(),
+        Err(tobj::LoadError::OpenFileFailed) => Vec::new(), // warned above, or no mtllib at all
+        Err(e) => {
+            log::warn!("{}: material library: {e}; using default materials", path.display());
+            Vec::new()
+        }
+    };
+    let mut out = ModelData { meshes: Vec::new(), materials };
+    for model in &models {
+        convert_mesh(path, model, options, &mut out)?;
+    }
+    if out.meshes.is_empty() {
+        return Err(model_error(path, None, "no faces, lines or points"));
+    }
+    Ok(out)
+}
+
+fn model_error(path: &Path, line: Option<usize>, reason: &str) -> Error {
+    Error::Model { path: path.to_path_buf(), line, reason: reason.to_string() }
+}
+
+fn line_of_offset_bytes(bytes: &[u8], offset: usize) -> Option<usize> {
+    Some(bytes[..offset.min(bytes.len())].iter().filter(|&&b| b == b'\n').count() + 1)
+}
+
+/// Backslashes become slashes; surrounding whitespace goes.
+fn normalize_path(raw: &str) -> PathBuf {
+    PathBuf::from(raw.trim().replace('\\', "/"))
+}
+
+fn first_non_finite_vertex(text: &str) -> Option<(usize, &'static str)> {
+    for (i, line) in text.lines().enumerate() {
+        let mut words = line.split_whitespace();
+        let what = match words.next() {
+            Some("v") => "vertex position",
+            Some("vn") => "normal",
+            Some("vt") => "texture coordinate",
+            _ => continue,
+        };
+        let lower = line.to_ascii_lowercase();
+        if lower.contains("nan") || lower.contains("inf") || lower.contains("#ind") {
+            return Some((i + 1, what));
+        }
+        if words.filter_map(|w| w.parse::<f32>().ok()).any(|v| !v.is_finite()) {
+            return Some((i + 1, what));
+        }
+    }
+    None
+}
+
+/// tobj reads `l a b c` as a polygon and ignores `p`: rewrite polylines as two-index lines and
+/// point lists as one-index lines (which tobj reads as points). Only lines that need it change.
+fn expand_polylines_and_points(text: &str) -> std::borrow::Cow<'_, str> {
+    let needs = |line: &str| {
+        let mut w = line.split_whitespace();
+        match w.next() {
+            Some("p") => true,
+            Some("l") => w.count() > 2,
+            _ => false,
+        }
+    };
+    if !text.lines().any(needs) {
+        return std::borrow::Cow::Borrowed(text);
+    }
+    let mut out = String::with_capacity(text.len() + 256);
+    for line in text.lines() {
+        if needs(line) {
+            let mut w = line.split_whitespace();
+            let kind = w.next();
+            let refs: Vec<&str> = w.collect();
+            if kind == Some("p") {
+                for r in &refs {
+                    out.push_str("l ");
+                    out.push_str(r);
+                    out.push('\n');
+                }
+            } else {
+                for pair in refs.windows(2) {
+                    out.push_str(&format!("l {} {}\n", pair[0], pair[1]));
+                }
+            }
+        } else {
+            out.push_str(line);
+            out.push('\n');
+        }
+    }
+    std::borrow::Cow::Owned(out)
+}
+
+/// Finds the line a tobj error is about, by re-reading the statements it concerns.
+fn diagnose(path: &Path, text: &str, error: tobj::LoadError) -> Error {
+    use tobj::LoadError as E;
+    let (mut v, mut vt, mut vn) = (0i64, 0i64, 0i64);
+    for (i, line) in text.lines().enumerate() {
+        let mut words = line.split_whitespace();
+        let Some(kind) = words.next() else { continue };
+        let numbers = || line.split_whitespace().skip(1).all(|w| w.parse::<f64>().is_ok());
+        let bad = match kind {
+            "v" => {
+                v += 1;
+                matches!(error, E::PositionParseError | E::ColorParseError) && (!numbers() || !(3..=7).contains(&words.count()))
+            }
+            "vt" => {
+                vt += 1;
+                matches!(error, E::TexcoordParseError) && !numbers()
+            }
+            "vn" => {
+                vn += 1;
+                matches!(error, E::NormalParseError) && (!numbers() || words.count() != 3)
+            }
+            "f" | "l" => words.any(|corner| !corner_ok(corner, v, vt, vn)),
+            _ => false,
+        };
+        if bad {
+            return model_error(path, Some(i + 1), &format!("{error}: `{}`", line.trim()));
+        }
+    }
+    model_error(path, None, &error.to_string())
+}
+
+/// A face corner `v`, `v/vt`, `v//vn` or `v/vt/vn` whose indices exist (negative: relative).
+fn corner_ok(corner: &str, v: i64, vt: i64, vn: i64) -> bool {
+    let in_range = |s: &str, count: i64| match s.parse::<i64>() {
+        Ok(i) if i > 0 => i <= count,
+        Ok(i) if i < 0 => -i <= count,
+        _ => false,
+    };
+    let mut parts = corner.split('/');
+    let ok_v = parts.next().is_some_and(|s| in_range(s, v));
+    let ok_vt = parts.next().is_none_or(|s| s.is_empty() || in_range(s, vt));
+    let ok_vn = parts.next().is_none_or(|s| s.is_empty() || in_range(s, vn));
+    ok_v && ok_vt && ok_vn
+}
+
+fn convert_material(m: &tobj::Material, folder: &Path) -> MaterialData {
+    let map = |t: &Option<String>| t.as_deref().filter(|s| !s.trim().is_empty()).map(|s| folder.join(normalize_path(s)));
+    let normal =
+        m.normal_texture.clone().or_else(|| m.unknown_param.get("norm").cloned()).or_else(|| m.unknown_param.get("map_bump").cloned());
+    let d = MaterialData::default();
+    MaterialData {
+        name: m.name.clone(),
+        diffuse: m.diffuse.map(Vec3::from).unwrap_or(d.diffuse),
+        specular: m.specular.map(Vec3::from).unwrap_or(d.specular),
+        shininess: m.shininess.filter(|s| s.is_finite() && *s > 0.0).unwrap_or(d.shininess),
+        alpha: m.dissolve.filter(|a| a.is_finite()).map(|a| a.clamp(0.0, 1.0)).unwrap_or(1.0),
+        diffuse_map: map(&m.diffuse_texture),
+        specular_map: map(&m.specular_texture),
+        normal_map: map(&normal),
+    }
+}
+
+fn convert_mesh(path: &Path, model: &tobj::Model, options: &ObjOptions, out: &mut ModelData) -> Result<()> {
+    let m = &model.mesh;
+    let n = m.positions.len() / 3;
+    let positions: Vec<Vec3> = m.positions.chunks_exact(3).map(|c| Vec3::new(c[0], c[1], c[2])).collect();
+    let normals = (m.normals.len() == m.positions.len() && n > 0)
+        .then(|| m.normals.chunks_exact(3).map(|c| Vec3::new(c[0], c[1], c[2]).try_normalize().unwrap_or(Vec3::Y)).collect::<Vec<_>>());
+    // OBJ's v runs up; lucerna's (like Vulkan's images) runs down.
+    let uvs =
+        (m.texcoords.len() == n * 2 && n > 0).then(|| m.texcoords.chunks_exact(2).map(|c| Vec2::new(c[0], 1.0 - c[1])).collect::<Vec<_>>());
+    let colors = (m.vertex_color.len() == m.positions.len() && n > 0)
+        .then(|| m.vertex_color.chunks_exact(3).map(|c| Vec4::new(c[0], c[1], c[2], 1.0)).collect::<Vec<_>>());
+
+    let (mut tris, mut lines, mut points) = (Vec::new(), Vec::new(), Vec::new());
+    let arities: Vec<u32> = if m.face_arities.is_empty() { vec![3; m.indices.len() / 3] } else { m.face_arities.clone() };
+    let mut start = 0usize;
+    for arity in arities {
+        let end = start + arity as usize;
+        let Some(face) = m.indices.get(start..end) else {
+            return Err(model_error(path, None, &format!("object {}: face indices end early", model.name)));
+        };
+        match arity {
+            1 => points.push(face[0]),
+            2 => lines.extend_from_slice(face),
+            3 => tris.extend_from_slice(face),
+            _ => {
+                let corners: Vec<Vec3> = face.iter().map(|&i| positions.get(i as usize).copied().unwrap_or(Vec3::ZERO)).collect();
+                for [a, b, c] in triangulate(&corners) {
+                    tris.extend_from_slice(&[face[a], face[b], face[c]]);
+                }
+            }
+        }
+        start = end;
+    }
+    let base = MeshData { positions, normals, colors, uvs, indices: Vec::new(), topology: Topology::Triangles };
+    let parts = [(tris, Topology::Triangles), (lines, Topology::Lines), (points, Topology::Points { size: 4.0 })];
+    for (indices, topology) in parts {
+        if indices.is_empty() {
+            continue;
+        }
+        let mut data = MeshData { indices, topology, ..base.clone() };
+        if topology == Topology::Triangles && data.normals.is_none() {
+            if options.flat_normals { data.compute_flat_normals() } else { data.compute_smooth_normals() }
+        }
+        data.validate(&format!("{}: object {}", path.display(), model.name))?;
+        out.meshes.push(ModelMesh { name: model.name.clone(), data, material: m.material_id.filter(|&i| i < out.materials.len()) });
+    }
+    Ok(())
+}
