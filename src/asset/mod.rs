@@ -1,6 +1,8 @@
-//! Asset loading into CPU data: Wavefront OBJ models (with MTL materials).
+//! Asset loading into CPU data: Wavefront OBJ models (with MTL materials), PNG/JPEG images.
 
+pub mod image;
 pub mod obj;
 pub mod triangulate;
 
+pub use image::{decode_image, load_image};
 pub use obj::{MaterialData, ModelData, ModelMesh, ObjOptions, load_obj};
