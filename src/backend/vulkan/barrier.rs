@@ -72,6 +72,17 @@ pub fn image_barrier(image: vk::Image, aspect: vk::ImageAspectFlags, from: Image
         })
 }
 
+/// A transition of mip levels `base..base + count` only (mipmap generation).
+pub fn image_barrier_levels(image: vk::Image, from: ImageState, to: ImageState, base: u32, count: u32) -> vk::ImageMemoryBarrier2<'static> {
+    image_barrier(image, vk::ImageAspectFlags::COLOR, from, to).subresource_range(vk::ImageSubresourceRange {
+        aspect_mask: vk::ImageAspectFlags::COLOR,
+        base_mip_level: base,
+        level_count: count,
+        base_array_layer: 0,
+        layer_count: 1,
+    })
+}
+
 /// Records image transitions.
 ///
 /// # Safety

@@ -82,6 +82,10 @@ pub enum Garbage {
     Image(RawImage),
     /// A pipeline and its layout.
     Pipeline(RawPipeline),
+    /// A sampler.
+    Sampler(vk::Sampler),
+    /// A descriptor set, returned to its pool.
+    DescriptorSet(super::descriptor::PooledSet),
 }
 
 /// The logical device and everything shared by the resources made from it.
@@ -105,6 +109,8 @@ pub struct Device {
     allocator: ManuallyDrop<Mutex<Allocator>>,
     debug_utils: Option<debug_utils::Device>,
     pub(crate) one_shot: Mutex<OneShot>,
+    /// Descriptor sets for materials and frames.
+    pub descriptors: Mutex<super::descriptor::DescriptorAllocator>,
     garbage: Mutex<Vec<(u64, Garbage)>>,
     /// Serial of the last frame begun; garbage is tagged with it.
     frame_serial: AtomicU64,
@@ -194,6 +200,10 @@ impl Device {
             Garbage::Buffer(b) => unsafe { self.destroy_buffer(b) },
             Garbage::Image(i) => unsafe { self.destroy_image(i) },
             Garbage::Pipeline(p) => unsafe { self.destroy_pipeline(p) },
+            Garbage::Sampler(s) => unsafe { self.raw.destroy_sampler(s, None) },
+            Garbage::DescriptorSet(s) => unsafe {
+                let _ = self.raw.free_descriptor_sets(s.pool, &[s.set]);
+            },
         }
     }
 
@@ -212,6 +222,7 @@ impl Drop for Device {
             let _ = self.raw.device_wait_idle();
             self.collect_garbage(u64::MAX);
             self.one_shot.get_mut().unwrap_or_else(|e| e.into_inner()).destroy(&self.raw);
+            self.descriptors.get_mut().unwrap_or_else(|e| e.into_inner()).destroy(&self.raw);
             ManuallyDrop::drop(&mut self.allocator);
             self.raw.destroy_device(None);
             ManuallyDrop::drop(&mut self.instance);
@@ -309,6 +320,7 @@ impl Parts {
             allocator: ManuallyDrop::new(Mutex::new(self.allocator)),
             debug_utils: self.debug_utils,
             one_shot: Mutex::new(self.one_shot),
+            descriptors: Mutex::new(Default::default()),
             garbage: Mutex::new(Vec::new()),
             frame_serial: AtomicU64::new(0),
             instance: ManuallyDrop::new(instance),

@@ -25,6 +25,21 @@ pub struct ImageDesc<'a> {
     pub usage: vk::ImageUsageFlags,
     /// Samples per pixel (1 or 4).
     pub samples: vk::SampleCountFlags,
+    /// Mip levels (1 for attachments).
+    pub mip_levels: u32,
+}
+
+impl Default for ImageDesc<'_> {
+    fn default() -> Self {
+        ImageDesc {
+            name: "image",
+            extent: vk::Extent2D { width: 1, height: 1 },
+            format: COLOR_FORMAT,
+            usage: vk::ImageUsageFlags::SAMPLED,
+            samples: vk::SampleCountFlags::TYPE_1,
+            mip_levels: 1,
+        }
+    }
 }
 
 /// An image, its view and memory; destroyed explicitly or deferred.
@@ -41,6 +56,8 @@ pub struct RawImage {
     pub aspect: vk::ImageAspectFlags,
     /// Samples per pixel.
     pub samples: vk::SampleCountFlags,
+    /// Mip levels.
+    pub mip_levels: u32,
     /// Debug name.
     pub name: String,
     allocation: Option<Allocation>,
@@ -68,7 +85,7 @@ impl Device {
             .image_type(vk::ImageType::TYPE_2D)
             .format(desc.format)
             .extent(vk::Extent3D { width: desc.extent.width, height: desc.extent.height, depth: 1 })
-            .mip_levels(1)
+            .mip_levels(desc.mip_levels.max(1))
             .array_layers(1)
             .samples(desc.samples)
             .tiling(vk::ImageTiling::OPTIMAL)
@@ -99,6 +116,7 @@ impl Device {
             format: desc.format,
             aspect: aspect_of(desc.format),
             samples: desc.samples,
+            mip_levels: desc.mip_levels.max(1),
             name: desc.name.to_string(),
             allocation: None,
         };
@@ -108,7 +126,7 @@ impl Device {
             unsafe { self.destroy_image(image) };
             return Err(Error::Vulkan { call: "vkBindImageMemory", object: desc.name.into(), result });
         }
-        match self.create_view(handle, desc.format, &format!("{}.view", desc.name)) {
+        match self.create_view_levels(handle, desc.format, desc.mip_levels.max(1), &format!("{}.view", desc.name)) {
             Ok(view) => image.view = view,
             Err(e) => {
                 unsafe { self.destroy_image(image) };
@@ -120,11 +138,16 @@ impl Device {
 
     /// Creates a 2D view of a whole single-level image.
     pub fn create_view(&self, image: vk::Image, format: vk::Format, name: &str) -> Result<vk::ImageView> {
+        self.create_view_levels(image, format, 1, name)
+    }
+
+    /// Creates a 2D view of the first `levels` mip levels of an image.
+    pub fn create_view_levels(&self, image: vk::Image, format: vk::Format, levels: u32, name: &str) -> Result<vk::ImageView> {
         let info = vk::ImageViewCreateInfo::default().image(image).view_type(vk::ImageViewType::TYPE_2D).format(format).subresource_range(
             vk::ImageSubresourceRange {
                 aspect_mask: aspect_of(format),
                 base_mip_level: 0,
-                level_count: 1,
+                level_count: levels,
                 base_array_layer: 0,
                 layer_count: 1,
             },

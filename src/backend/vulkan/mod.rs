@@ -19,6 +19,7 @@
 pub mod barrier;
 pub mod buffer;
 pub mod command;
+pub mod descriptor;
 pub mod device;
 pub mod frame;
 pub mod image;
@@ -28,6 +29,7 @@ pub mod shader;
 pub mod suppressions;
 pub mod swapchain;
 pub mod target;
+pub mod texture;
 pub mod validation;
 
 pub use ash::vk;

@@ -29,6 +29,7 @@ impl Attachments {
             format: DEPTH_FORMAT,
             usage: vk::ImageUsageFlags::DEPTH_STENCIL_ATTACHMENT,
             samples,
+            mip_levels: 1,
         })?;
         let msaa_color = if samples == vk::SampleCountFlags::TYPE_1 {
             None
@@ -39,6 +40,7 @@ impl Attachments {
                 format: color_format,
                 usage: vk::ImageUsageFlags::COLOR_ATTACHMENT | vk::ImageUsageFlags::TRANSIENT_ATTACHMENT,
                 samples,
+                mip_levels: 1,
             }) {
                 Ok(i) => Some(i),
                 Err(e) => {
@@ -184,6 +186,7 @@ impl OffscreenTarget {
             format: COLOR_FORMAT,
             usage: vk::ImageUsageFlags::COLOR_ATTACHMENT | vk::ImageUsageFlags::TRANSFER_SRC,
             samples: vk::SampleCountFlags::TYPE_1,
+            mip_levels: 1,
         })?;
         match Attachments::new(device, name, extent, COLOR_FORMAT, samples) {
             Ok(attachments) => Ok(OffscreenTarget { color, attachments, color_state: ImageState::Undefined }),

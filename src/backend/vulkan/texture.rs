@@ -1,0 +1,155 @@
+//! Sampled textures: upload through staging, mipmaps generated with linear blits, samplers.
+
+use ash::vk;
+
+use super::barrier::{ImageState, image_barrier_levels, transition};
+use super::buffer::{BufferDesc, MemoryIntent};
+use super::device::Device;
+use super::image::{ImageDesc, RawImage};
+use crate::error::{Error, Result, VkResultExt};
+
+/// Mip levels of a full chain for `width × height`.
+pub fn mip_count(width: u32, height: u32) -> u32 {
+    32 - width.max(height).max(1).leading_zeros()
+}
+
+impl Device {
+    /// Creates a sampled 2D texture from RGBA8 pixels (rows top-first). `srgb` picks
+    /// `R8G8B8A8_SRGB` (colour maps) or `R8G8B8A8_UNORM` (data maps); `mipmaps` builds the
+    /// whole chain with linear blits when the format allows it.
+    pub fn create_texture(&self, name: &str, width: u32, height: u32, rgba: &[u8], srgb: bool, mipmaps: bool) -> Result<RawImage> {
+        if rgba.len() as u64 != u64::from(width) * u64::from(height) * 4 {
+            return Err(Error::InvalidArgument(format!(
+                "texture {name}: {} bytes for {width}x{height} RGBA8 (needs {})",
+                rgba.len(),
+                width as u64 * height as u64 * 4
+            )));
+        }
+        let format = if srgb { vk::Format::R8G8B8A8_SRGB } else { vk::Format::R8G8B8A8_UNORM };
+        // SAFETY: plain query.
+        let props = unsafe { self.instance.raw.get_physical_device_format_properties(self.physical, format) };
+        let blit =
+            vk::FormatFeatureFlags::BLIT_SRC | vk::FormatFeatureFlags::BLIT_DST | vk::FormatFeatureFlags::SAMPLED_IMAGE_FILTER_LINEAR;
+        let levels = if mipmaps && props.optimal_tiling_features.contains(blit) { mip_count(width, height) } else { 1 };
+        let image = self.create_image(&ImageDesc {
+            name,
+            extent: vk::Extent2D { width, height },
+            format,
+            usage: vk::ImageUsageFlags::SAMPLED | vk::ImageUsageFlags::TRANSFER_DST | vk::ImageUsageFlags::TRANSFER_SRC,
+            samples: vk::SampleCountFlags::TYPE_1,
+            mip_levels: levels,
+        })?;
+        let staging_name = format!("{name}.staging");
+        let staging = self.create_buffer(&BufferDesc {
+            name: &staging_name,
+            size: rgba.len() as u64,
+            usage: vk::BufferUsageFlags::TRANSFER_SRC,
+            intent: MemoryIntent::Upload,
+        });
+        let mut staging = match staging {
+            Ok(s) => s,
+            Err(e) => {
+                unsafe { self.destroy_image(image) };
+                return Err(e);
+            }
+        };
+        if let Some(bytes) = staging.mapped_mut() {
+            bytes.copy_from_slice(rgba);
+        }
+        let result = self.one_shot(&staging_name, |cmd| unsafe { self.record_upload_and_mips(cmd, &image, staging.handle, width, height) });
+        unsafe { self.destroy_buffer(staging) };
+        match result {
+            Ok(()) => Ok(image),
+            Err(e) => {
+                unsafe { self.destroy_image(image) };
+                Err(e)
+            }
+        }
+    }
+
+    unsafe fn record_upload_and_mips(&self, cmd: vk::CommandBuffer, image: &RawImage, staging: vk::Buffer, width: u32, height: u32) {
+        let levels = image.mip_levels;
+        let raw = &self.raw;
+        unsafe {
+            transition(raw, cmd, &[image_barrier_levels(image.handle, ImageState::Undefined, ImageState::TransferDst, 0, levels)]);
+            let region = vk::BufferImageCopy {
+                image_subresource: vk::ImageSubresourceLayers {
+                    aspect_mask: vk::ImageAspectFlags::COLOR,
+                    mip_level: 0,
+                    base_array_layer: 0,
+                    layer_count: 1,
+                },
+                image_extent: vk::Extent3D { width, height, depth: 1 },
+                ..Default::default()
+            };
+            raw.cmd_copy_buffer_to_image(cmd, staging, image.handle, vk::ImageLayout::TRANSFER_DST_OPTIMAL, &[region]);
+            let (mut w, mut h) = (width as i32, height as i32);
+            for level in 1..levels {
+                transition(raw, cmd, &[image_barrier_levels(image.handle, ImageState::TransferDst, ImageState::TransferSrc, level - 1, 1)]);
+                let (nw, nh) = ((w / 2).max(1), (h / 2).max(1));
+                let layers = |mip_level| vk::ImageSubresourceLayers {
+                    aspect_mask: vk::ImageAspectFlags::COLOR,
+                    mip_level,
+                    base_array_layer: 0,
+                    layer_count: 1,
+                };
+                let blit = vk::ImageBlit {
+                    src_subresource: layers(level - 1),
+                    src_offsets: [vk::Offset3D::default(), vk::Offset3D { x: w, y: h, z: 1 }],
+                    dst_subresource: layers(level),
+                    dst_offsets: [vk::Offset3D::default(), vk::Offset3D { x: nw, y: nh, z: 1 }],
+                };
+                raw.cmd_blit_image(
+                    cmd,
+                    image.handle,
+                    vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
+                    image.handle,
+                    vk::ImageLayout::TRANSFER_DST_OPTIMAL,
+                    &[blit],
+                    vk::Filter::LINEAR,
+                );
+                (w, h) = (nw, nh);
+            }
+            let mut to_read = vec![image_barrier_levels(image.handle, ImageState::TransferDst, ImageState::ShaderRead, levels - 1, 1)];
+            if levels > 1 {
+                to_read.push(image_barrier_levels(image.handle, ImageState::TransferSrc, ImageState::ShaderRead, 0, levels - 1));
+            }
+            transition(raw, cmd, &to_read);
+        }
+    }
+
+    /// Creates a sampler: `linear` (with trilinear mips and anisotropy where the device has it)
+    /// or nearest filtering, and the given wrap mode.
+    pub fn create_sampler(&self, name: &str, linear: bool, wrap: vk::SamplerAddressMode) -> Result<vk::Sampler> {
+        let filter = if linear { vk::Filter::LINEAR } else { vk::Filter::NEAREST };
+        let mip = if linear { vk::SamplerMipmapMode::LINEAR } else { vk::SamplerMipmapMode::NEAREST };
+        let mut info = vk::SamplerCreateInfo::default()
+            .mag_filter(filter)
+            .min_filter(filter)
+            .mipmap_mode(mip)
+            .address_mode_u(wrap)
+            .address_mode_v(wrap)
+            .address_mode_w(wrap)
+            .max_lod(vk::LOD_CLAMP_NONE);
+        if let (true, Some(max)) = (linear, self.features.max_anisotropy) {
+            info = info.anisotropy_enable(true).max_anisotropy(max.min(16.0));
+        }
+        // SAFETY: valid create info; anisotropy only when the feature is enabled.
+        let sampler = unsafe { self.raw.create_sampler(&info, None) }.vk("vkCreateSampler", name)?;
+        self.set_name(sampler, name);
+        Ok(sampler)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::mip_count;
+
+    #[test]
+    fn mip_chains_go_down_to_one_pixel() {
+        assert_eq!(mip_count(1, 1), 1);
+        assert_eq!(mip_count(2, 1), 2);
+        assert_eq!(mip_count(1024, 1024), 11);
+        assert_eq!(mip_count(300, 17), 9); // 300 → 150 → … → 1
+    }
+}
