@@ -96,7 +96,11 @@ pub(crate) fn step<A: App>(
     };
     let rendered = {
         let pass = Pass::new(gfx, recording.cmd, recording.target.clone_target());
-        app.render(&mut Frame { pass, ctx: &mut *ctx })
+        let mut frame = Frame { pass, ctx: &mut *ctx };
+        let rendered = app.render(&mut frame);
+        // Scene draws are recorded even after a render error, so the pass ends consistently.
+        let finished = frame.pass.finish();
+        rendered.and(finished)
     };
     let screenshot = ctx.screenshot.take();
     // The frame is always submitted, even after a render error, so the frame ring stays valid.

@@ -7,7 +7,12 @@ use ash::vk;
 use bytemuck::Pod;
 use raw_window_handle::{HasDisplayHandle, HasWindowHandle};
 
+use super::material::{Material, MaterialDesc, MaterialUniforms};
+use super::mesh::{Mesh, next_id, vertex_streams};
+use super::mesh_data::MeshData;
 use super::resources::{Buffer, Pipeline};
+use super::scene::SceneRenderer;
+use super::texture::{Texture, TextureOptions};
 use crate::backend::vulkan::barrier::{ImageState, image_barrier, transition};
 use crate::backend::vulkan::target::begin_rendering;
 use crate::backend::vulkan::{
@@ -81,6 +86,7 @@ pub(crate) struct Recording {
 /// The graphics context: device, frames in flight, render target. Create resources with it.
 pub struct Gfx {
     // Declared first so they drop before the device: Drop waits and destroys explicitly.
+    scene: Option<std::cell::RefCell<SceneRenderer>>,
     frames: FrameRing,
     target: Option<Target>,
     readback: Option<Readback>,
@@ -140,7 +146,11 @@ impl Gfx {
         let frames = FrameRing::new(&device)?;
         let c = desc.clear_color;
         let clear = [srgb_to_linear(c[0]), srgb_to_linear(c[1]), srgb_to_linear(c[2]), c[3]];
-        Ok(Gfx { frames, target: Some(target), readback: None, samples, clear, frames_submitted: 0, device })
+        let mut gfx = Gfx { scene: None, frames, target: Some(target), readback: None, samples, clear, frames_submitted: 0, device };
+        let white = gfx.create_texture_rgba("white", 1, 1, &[255; 4], TextureOptions { mipmaps: false, ..Default::default() })?;
+        let scene = SceneRenderer::new(gfx.device.clone(), gfx.color_format(), samples, white)?;
+        gfx.scene = Some(std::cell::RefCell::new(scene));
+        Ok(gfx)
     }
 
     /// The backend device (escape hatch to raw Vulkan).
@@ -215,6 +225,101 @@ impl Gfx {
         };
         let raw = self.device.create_graphics_pipeline(&desc)?;
         Ok(Pipeline { raw: Some(raw), device: self.device.clone() })
+    }
+
+    /// Uploads a mesh (attributes present in `data` only). The data is validated first.
+    pub fn create_mesh(&self, name: &str, data: &MeshData) -> Result<Mesh> {
+        data.validate(name)?;
+        if data.indices.is_empty() {
+            return Err(Error::InvalidArgument(format!("mesh {name}: no indices")));
+        }
+        let (bytes, offsets) = vertex_streams(data);
+        let vertices =
+            self.create_buffer(&format!("{name}.vertices"), vk::BufferUsageFlags::VERTEX_BUFFER, &bytes, data.positions.len())?;
+        let indices = self.create_index_buffer(&format!("{name}.indices"), &data.indices)?;
+        Ok(Mesh {
+            vertices,
+            indices,
+            offsets,
+            index_count: data.indices.len() as u32,
+            topology: data.topology,
+            bounds: data.bounds(),
+            id: next_id(),
+        })
+    }
+
+    /// A texture from RGBA8 pixels in memory (rows top-first).
+    pub fn create_texture_rgba(&self, name: &str, width: u32, height: u32, rgba: &[u8], options: TextureOptions) -> Result<Texture> {
+        let image = self.device.create_texture(name, width, height, rgba, options.srgb, options.mipmaps)?;
+        let sampler = match self.device.create_sampler(&format!("{name}.sampler"), options.linear, options.wrap.vk()) {
+            Ok(s) => s,
+            Err(e) => {
+                self.device.defer_destroy(crate::backend::vulkan::Garbage::Image(image));
+                return Err(e);
+            }
+        };
+        Ok(Texture { image: Some(image), sampler, device: self.device.clone() })
+    }
+
+    /// A texture from a decoded image.
+    pub fn create_texture(&self, name: &str, image: &image::RgbaImage, options: TextureOptions) -> Result<Texture> {
+        self.create_texture_rgba(name, image.width(), image.height(), image.as_raw(), options)
+    }
+
+    /// A material (its uniform block and descriptor set).
+    pub fn create_material(&self, name: &str, desc: &MaterialDesc) -> Result<Material> {
+        let scene = self.scene()?;
+        let uniforms = MaterialUniforms::from_desc(desc);
+        let ubo =
+            self.create_buffer(&format!("{name}.uniforms"), vk::BufferUsageFlags::UNIFORM_BUFFER, bytemuck::bytes_of(&uniforms), 1)?;
+        let diffuse = desc.diffuse_map.clone().unwrap_or_else(|| scene.white.clone());
+        let specular = desc.specular_map.clone().unwrap_or_else(|| scene.white.clone());
+        let set = self.device.descriptors.lock().unwrap_or_else(|e| e.into_inner()).allocate(
+            &self.device,
+            scene.material_layout,
+            &format!("{name}.set"),
+        )?;
+        let buffer_info =
+            [vk::DescriptorBufferInfo { buffer: ubo.handle(), offset: 0, range: std::mem::size_of::<MaterialUniforms>() as u64 }];
+        let (d, s) = ([diffuse.descriptor()], [specular.descriptor()]);
+        let writes = [
+            vk::WriteDescriptorSet::default()
+                .dst_set(set.set)
+                .dst_binding(0)
+                .descriptor_type(vk::DescriptorType::UNIFORM_BUFFER)
+                .buffer_info(&buffer_info),
+            vk::WriteDescriptorSet::default()
+                .dst_set(set.set)
+                .dst_binding(1)
+                .descriptor_type(vk::DescriptorType::COMBINED_IMAGE_SAMPLER)
+                .image_info(&d),
+            vk::WriteDescriptorSet::default()
+                .dst_set(set.set)
+                .dst_binding(2)
+                .descriptor_type(vk::DescriptorType::COMBINED_IMAGE_SAMPLER)
+                .image_info(&s),
+        ];
+        // SAFETY: the set is new and unused.
+        unsafe { self.device.raw.update_descriptor_sets(&writes, &[]) };
+        Ok(Material {
+            set: Some(set),
+            _uniforms: ubo,
+            _textures: vec![diffuse, specular],
+            alpha: desc.alpha,
+            double_sided: desc.double_sided,
+            id: next_id(),
+            device: self.device.clone(),
+        })
+    }
+
+    fn scene(&self) -> Result<std::cell::Ref<'_, SceneRenderer>> {
+        self.scene.as_ref().map(|s| s.borrow()).ok_or_else(|| Error::InvalidArgument("the scene renderer is gone".into()))
+    }
+
+    /// Records the scene draws a pass collected (called when the pass finishes).
+    pub(crate) fn record_scene(&self, cmd: vk::CommandBuffer, frame: &super::scene::SceneFrame) -> Result<()> {
+        let Some(scene) = &self.scene else { return Ok(()) };
+        scene.borrow_mut().record(cmd, self.frames.index(), frame)
     }
 
     /// Tells the context the window's new physical size (the swapchain follows on the next frame).
@@ -347,6 +452,7 @@ impl Drop for Gfx {
     fn drop(&mut self) {
         let device = self.device.clone();
         let _ = device.wait_idle();
+        drop(self.scene.take());
         // SAFETY: the device is idle.
         unsafe {
             self.frames.destroy(&device);

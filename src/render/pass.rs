@@ -5,8 +5,15 @@ use std::ops::Range;
 use ash::vk;
 use bytemuck::Pod;
 
+use glam::{Mat4, Vec3};
+
 use super::gfx::Gfx;
+use super::light::Light;
+use super::material::{AlphaMode, Material};
+use super::mesh::Mesh;
+use super::mesh_data::Topology;
 use super::resources::{Buffer, Pipeline};
+use super::scene::{DrawItem, PipelineKey, SceneFrame, topology_code};
 use crate::backend::vulkan::{Device, FrameTarget};
 
 /// Vertex buffers one draw may bind.
@@ -31,11 +38,65 @@ pub struct Pass<'a> {
     cmd: vk::CommandBuffer,
     target: FrameTarget,
     bound: vk::Pipeline,
+    scene: SceneFrame,
 }
 
 impl<'a> Pass<'a> {
     pub(crate) fn new(gfx: &'a Gfx, cmd: vk::CommandBuffer, target: FrameTarget) -> Self {
-        Pass { gfx, cmd, target, bound: vk::Pipeline::null() }
+        Pass { gfx, cmd, target, bound: vk::Pipeline::null(), scene: SceneFrame::default() }
+    }
+
+    /// The camera for this frame's scene draws: its view-projection matrix and world position.
+    pub fn set_camera(&mut self, view_projection: Mat4, position: Vec3) {
+        self.scene.view_projection = view_projection;
+        self.scene.camera_position = position;
+    }
+
+    /// Ambient light (sRGB) for this frame; default 0.1 grey.
+    pub fn set_ambient(&mut self, color: Vec3) {
+        self.scene.ambient = color;
+    }
+
+    /// Adds a light for this frame (any number).
+    pub fn add_light(&mut self, light: Light) {
+        self.scene.lights.push(light.to_gpu());
+    }
+
+    /// Draws every triangle as lines (debug mode), this frame.
+    pub fn set_wireframe(&mut self, on: bool) {
+        self.scene.wireframe = on;
+    }
+
+    /// Draws `mesh` with `material` at `transform`. Draws of the same mesh and material are
+    /// merged into one instanced draw when the pass finishes.
+    pub fn draw_mesh(&mut self, mesh: &Mesh, material: &Material, transform: Mat4) {
+        let blend = material.alpha == AlphaMode::Blend;
+        let key = PipelineKey {
+            mask: mesh.attribute_mask(),
+            topology: topology_code(mesh.topology),
+            blend,
+            double_sided: material.double_sided,
+            wireframe: self.scene.wireframe,
+        };
+        let center = mesh.bounds.map_or(Vec3::ZERO, |b| b.center());
+        self.scene.draws.push(DrawItem {
+            key,
+            mesh_id: mesh.id,
+            material_id: material.id,
+            vertex_buffer: mesh.vertices.handle(),
+            offsets: mesh.offsets,
+            index_buffer: mesh.indices.handle(),
+            index_count: mesh.index_count,
+            material_set: material.set.map_or(vk::DescriptorSet::null(), |s| s.set),
+            transform,
+            point_size: if let Topology::Points { size } = mesh.topology { size } else { 1.0 },
+            center: transform.transform_point3(center),
+        });
+    }
+
+    /// Records the collected scene draws. Called once when the frame's `render` returns.
+    pub(crate) fn finish(self) -> crate::Result<()> {
+        self.gfx.record_scene(self.cmd, &self.scene)
     }
 
     /// The graphics context (create resources mid-frame).

@@ -29,7 +29,7 @@ impl VertexLayout {
                 a
             })
             .collect();
-        VertexLayout { strides: vec![offset], attributes }
+        VertexLayout { strides: vec![offset], instance_bindings: Vec::new(), attributes }
     }
 }
 

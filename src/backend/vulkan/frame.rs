@@ -72,6 +72,11 @@ impl FrameRing {
         Ok(frame.cmd)
     }
 
+    /// Index of the current slot (0..FRAMES_IN_FLIGHT), for per-frame resources.
+    pub fn index(&self) -> usize {
+        self.current
+    }
+
     /// The current slot.
     pub fn current(&self) -> &FrameData {
         &self.frames[self.current]

@@ -19,11 +19,13 @@ pub struct VertexAttribute {
     pub offset: u32,
 }
 
-/// Vertex buffer bindings (stride per binding, per-vertex) and attributes.
+/// Vertex buffer bindings (stride per binding) and attributes.
 #[derive(Debug, Clone, Default)]
 pub struct VertexLayout {
-    /// Stride in bytes of each binding, by binding index.
+    /// Stride in bytes of each binding, by binding index (0: every vertex reads the same element).
     pub strides: Vec<u32>,
+    /// Bindings advanced per instance instead of per vertex.
+    pub instance_bindings: Vec<u32>,
     /// The attributes.
     pub attributes: Vec<VertexAttribute>,
 }
@@ -57,8 +59,10 @@ pub struct GraphicsPipelineDesc<'a> {
     pub polygon_mode: vk::PolygonMode,
     /// Faces culled (front faces are counter-clockwise).
     pub cull_mode: vk::CullModeFlags,
-    /// Test and write depth (`LESS`).
+    /// Test depth (`LESS`).
     pub depth_test: bool,
+    /// Write depth (when testing it); off for blended surfaces.
+    pub depth_write: bool,
     /// Colour blending.
     pub blend: Blend,
     /// Bytes of push constants the host pushes (vertex + fragment stages).
@@ -85,6 +89,7 @@ impl Default for GraphicsPipelineDesc<'_> {
             polygon_mode: vk::PolygonMode::FILL,
             cull_mode: vk::CullModeFlags::BACK,
             depth_test: true,
+            depth_write: true,
             blend: Blend::Opaque,
             push_constant_size: 0,
             set_layouts: &[],
@@ -190,7 +195,14 @@ impl Device {
             .strides
             .iter()
             .enumerate()
-            .map(|(i, &stride)| vk::VertexInputBindingDescription { binding: i as u32, stride, input_rate: vk::VertexInputRate::VERTEX })
+            .map(|(i, &stride)| {
+                let rate = if desc.vertex_layout.instance_bindings.contains(&(i as u32)) {
+                    vk::VertexInputRate::INSTANCE
+                } else {
+                    vk::VertexInputRate::VERTEX
+                };
+                vk::VertexInputBindingDescription { binding: i as u32, stride, input_rate: rate }
+            })
             .collect();
         let attributes: Vec<_> = desc
             .vertex_layout
@@ -212,7 +224,7 @@ impl Device {
         let multisample = vk::PipelineMultisampleStateCreateInfo::default().rasterization_samples(desc.samples);
         let depth = vk::PipelineDepthStencilStateCreateInfo::default()
             .depth_test_enable(desc.depth_test)
-            .depth_write_enable(desc.depth_test)
+            .depth_write_enable(desc.depth_test && desc.depth_write)
             .depth_compare_op(vk::CompareOp::LESS);
         let attachment = match desc.blend {
             Blend::Opaque => vk::PipelineColorBlendAttachmentState::default().color_write_mask(vk::ColorComponentFlags::RGBA),

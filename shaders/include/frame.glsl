@@ -1,0 +1,12 @@
+// Per-frame data shared by the lit shaders (set 0). Layout mirrors render::scene::FrameUniforms.
+#ifndef LUCERNA_FRAME_GLSL
+#define LUCERNA_FRAME_GLSL
+
+layout(set = 0, binding = 0) uniform FrameUniforms {
+    mat4 view_projection;
+    vec4 camera_position; // xyz world position
+    vec4 ambient;         // rgb linear ambient light
+    uvec4 counts;         // x: number of lights
+} frame;
+
+#endif

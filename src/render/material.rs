@@ -1,0 +1,112 @@
+//! Materials: Phong (diffuse colour or map, specular colour or map, shininess), unlit vertex
+//! colour, alpha cut-out and blending. Bound once per group of draws, never per draw.
+
+use std::sync::Arc;
+
+use bytemuck::{Pod, Zeroable};
+use glam::{Vec3, Vec4};
+
+use super::light::linear_rgb;
+use super::resources::Buffer;
+use super::texture::Texture;
+use crate::backend::vulkan::descriptor::PooledSet;
+use crate::backend::vulkan::{Device, Garbage};
+
+/// How a material's alpha is used.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub enum AlphaMode {
+    /// Alpha ignored.
+    #[default]
+    Opaque,
+    /// Fragments with alpha below the threshold are discarded (foliage, fences).
+    Mask(f32),
+    /// Blended over what is behind; drawn after opaque draws, back to front.
+    Blend,
+}
+
+/// What a material is made of. Colours are sRGB (as in MTL files and colour pickers).
+#[derive(Clone)]
+pub struct MaterialDesc {
+    /// Diffuse colour (sRGB) and alpha; multiplies the diffuse map and vertex colours.
+    pub diffuse: Vec4,
+    /// Specular colour (sRGB); multiplies the specular map.
+    pub specular: Vec3,
+    /// Phong exponent.
+    pub shininess: f32,
+    /// Diffuse (colour) map, sampled as sRGB.
+    pub diffuse_map: Option<Arc<Texture>>,
+    /// Specular (data) map, sampled linear.
+    pub specular_map: Option<Arc<Texture>>,
+    /// Alpha handling.
+    pub alpha: AlphaMode,
+    /// Phong-lit (`true`) or unlit colour (the thesis' "colored").
+    pub lit: bool,
+    /// Draw back faces too (leaves, cloth, open meshes).
+    pub double_sided: bool,
+}
+
+impl Default for MaterialDesc {
+    fn default() -> Self {
+        MaterialDesc {
+            diffuse: Vec4::new(0.8, 0.8, 0.8, 1.0),
+            specular: Vec3::splat(0.5),
+            shininess: 32.0,
+            diffuse_map: None,
+            specular_map: None,
+            alpha: AlphaMode::Opaque,
+            lit: true,
+            double_sided: false,
+        }
+    }
+}
+
+impl MaterialDesc {
+    /// An unlit material showing vertex colours (times `diffuse`).
+    pub fn colored() -> Self {
+        MaterialDesc { diffuse: Vec4::ONE, lit: false, ..Default::default() }
+    }
+}
+
+/// The fragment shader's material block (`shaders/lit.frag`).
+#[repr(C)]
+#[derive(Debug, Clone, Copy, Pod, Zeroable)]
+pub(crate) struct MaterialUniforms {
+    pub diffuse: Vec4,
+    pub specular: Vec4,
+    pub params: Vec4,
+}
+
+impl MaterialUniforms {
+    pub fn from_desc(desc: &MaterialDesc) -> Self {
+        let cutoff = match desc.alpha {
+            AlphaMode::Mask(t) => t.max(1e-4),
+            _ => 0.0,
+        };
+        MaterialUniforms {
+            diffuse: linear_rgb(desc.diffuse.truncate()).extend(desc.diffuse.w),
+            specular: linear_rgb(desc.specular).extend(desc.shininess.max(1.0)),
+            params: Vec4::new(cutoff, if desc.lit { 1.0 } else { 0.0 }, 0.0, 0.0),
+        }
+    }
+}
+
+/// A material on the GPU (its uniform block and descriptor set).
+pub struct Material {
+    pub(crate) set: Option<PooledSet>,
+    pub(crate) _uniforms: Buffer,
+    pub(crate) _textures: Vec<Arc<Texture>>,
+    /// Alpha handling.
+    pub alpha: AlphaMode,
+    /// Back faces drawn.
+    pub double_sided: bool,
+    pub(crate) id: u64,
+    pub(crate) device: Arc<Device>,
+}
+
+impl Drop for Material {
+    fn drop(&mut self) {
+        if let Some(set) = self.set.take() {
+            self.device.defer_destroy(Garbage::DescriptorSet(set));
+        }
+    }
+}
