@@ -31,6 +31,7 @@ pub mod asset;
 pub mod backend;
 pub mod error;
 pub mod render;
+pub mod scene;
 pub mod testing;
 
 pub use app::{App, Context, Frame, Input, Key, MouseButton, Settings, run, run_headless, run_main};

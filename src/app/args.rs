@@ -23,9 +23,11 @@ pub struct Args {
     pub size: Option<(u32, u32)>,
     /// `--help`.
     pub help: bool,
-    /// Anything after `--` or not recognised as one of the above is an error, except options
-    /// listed in `extra` when parsing with [`Args::parse_with`]: those land here as (name, value).
+    /// Anything not recognised as one of the above is an error, except options listed in
+    /// `extra` when parsing with [`Args::parse_with`]: those land here as (name, value).
     pub extra: Vec<(String, String)>,
+    /// Arguments that are not options (e.g. the viewer's model path), in order.
+    pub positional: Vec<String>,
 }
 
 impl Args {
@@ -61,6 +63,7 @@ impl Args {
                     let v = value(other)?;
                     parsed.extra.push((name, v));
                 }
+                other if !other.starts_with('-') => parsed.positional.push(other.to_string()),
                 other => return Err(Error::InvalidArgument(format!("unknown argument {other:?}; {USAGE}"))),
             }
         }
@@ -121,7 +124,15 @@ mod tests {
         let a = parse(&["--headless", "--frames", "10", "--out", "x.png", "--size", "64x48"]).ok();
         assert_eq!(
             a,
-            Some(Args { headless: true, frames: Some(10), out: Some("x.png".into()), size: Some((64, 48)), help: false, extra: vec![] })
+            Some(Args {
+                headless: true,
+                frames: Some(10),
+                out: Some("x.png".into()),
+                size: Some((64, 48)),
+                help: false,
+                extra: vec![],
+                positional: vec![]
+            })
         );
     }
 

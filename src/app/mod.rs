@@ -67,10 +67,18 @@ pub fn run_main<A: App, F: FnOnce(&mut Gfx) -> Result<A>>(mut settings: Settings
         println!("{program}: {}", args::USAGE);
         return ExitCode::SUCCESS;
     }
+    if let Some(extra) = args.positional.first() {
+        return fail(&program, &crate::Error::InvalidArgument(format!("unknown argument {extra:?}; {}", args::USAGE)));
+    }
     args.apply(&mut settings, &program);
-    match run(settings, init) {
+    report(&program, run(settings, init))
+}
+
+/// Turns a program's result into its exit code: 0, or 1 with `program: error: …` on stderr.
+pub fn report(program: &str, result: Result<()>) -> ExitCode {
+    match result {
         Ok(()) => ExitCode::SUCCESS,
-        Err(e) => fail(&program, &e),
+        Err(e) => fail(program, &e),
     }
 }
 

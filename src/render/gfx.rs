@@ -86,6 +86,7 @@ pub(crate) struct Recording {
 /// The graphics context: device, frames in flight, render target. Create resources with it.
 pub struct Gfx {
     // Declared first so they drop before the device: Drop waits and destroys explicitly.
+    cache: std::cell::RefCell<std::collections::HashMap<String, std::sync::Weak<dyn std::any::Any + Send + Sync>>>,
     scene: Option<std::cell::RefCell<SceneRenderer>>,
     frames: FrameRing,
     target: Option<Target>,
@@ -146,7 +147,17 @@ impl Gfx {
         let frames = FrameRing::new(&device)?;
         let c = desc.clear_color;
         let clear = [srgb_to_linear(c[0]), srgb_to_linear(c[1]), srgb_to_linear(c[2]), c[3]];
-        let mut gfx = Gfx { scene: None, frames, target: Some(target), readback: None, samples, clear, frames_submitted: 0, device };
+        let mut gfx = Gfx {
+            cache: Default::default(),
+            scene: None,
+            frames,
+            target: Some(target),
+            readback: None,
+            samples,
+            clear,
+            frames_submitted: 0,
+            device,
+        };
         let white = gfx.create_texture_rgba("white", 1, 1, &[255; 4], TextureOptions { mipmaps: false, ..Default::default() })?;
         let scene = SceneRenderer::new(gfx.device.clone(), gfx.color_format(), samples, white)?;
         gfx.scene = Some(std::cell::RefCell::new(scene));
@@ -258,7 +269,7 @@ impl Gfx {
                 return Err(e);
             }
         };
-        Ok(Texture { image: Some(image), sampler, device: self.device.clone() })
+        Ok(Texture { alpha: super::texture::TextureAlpha::of(rgba), image: Some(image), sampler, device: self.device.clone() })
     }
 
     /// A texture from a decoded image.
@@ -310,6 +321,20 @@ impl Gfx {
             id: next_id(),
             device: self.device.clone(),
         })
+    }
+
+    /// The asset cache: the live `T` stored under `key`, or a new one from `make` (kept weakly:
+    /// when every user drops it, the next request makes it again).
+    pub fn cached<T: std::any::Any + Send + Sync>(&self, key: &str, make: impl FnOnce() -> Result<T>) -> Result<Arc<T>> {
+        if let Some(hit) = self.cache.borrow().get(key).and_then(|w| w.upgrade()).and_then(|a| a.downcast::<T>().ok()) {
+            return Ok(hit);
+        }
+        let value = Arc::new(make()?);
+        let erased: Arc<dyn std::any::Any + Send + Sync> = value.clone();
+        let mut cache = self.cache.borrow_mut();
+        cache.retain(|_, w| w.strong_count() > 0);
+        cache.insert(key.to_string(), Arc::downgrade(&erased));
+        Ok(value)
     }
 
     fn scene(&self) -> Result<std::cell::Ref<'_, SceneRenderer>> {

@@ -47,9 +47,37 @@ impl Wrap {
     }
 }
 
+/// What a texture's alpha channel holds.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum TextureAlpha {
+    /// All 255.
+    Opaque,
+    /// Only 0 and 255: cut-out.
+    CutOut,
+    /// Values in between: blending.
+    Translucent,
+}
+
+impl TextureAlpha {
+    /// Classifies RGBA8 pixels.
+    pub fn of(rgba: &[u8]) -> Self {
+        let mut kind = TextureAlpha::Opaque;
+        for a in rgba.iter().skip(3).step_by(4) {
+            match a {
+                255 => {}
+                0 => kind = TextureAlpha::CutOut,
+                _ => return TextureAlpha::Translucent,
+            }
+        }
+        kind
+    }
+}
+
 /// A GPU texture. Share it between materials with `Arc<Texture>`; dropping it defers
 /// destruction until the frames that used it are done.
 pub struct Texture {
+    /// What its alpha channel holds (decides cut-out or blending for materials using it).
+    pub alpha: TextureAlpha,
     pub(crate) image: Option<RawImage>,
     pub(crate) sampler: vk::Sampler,
     pub(crate) device: Arc<Device>,

@@ -1,0 +1,148 @@
+//! `Model`: meshes with their materials, loaded from an OBJ (textures included) or built from
+//! `MeshData`; `Entity`: a model placed in the world. Loading the same file twice shares the
+//! GPU resources (the context's asset cache, keyed by path and options).
+
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+use glam::{Mat4, Vec4};
+
+use super::transform::Transform;
+use crate::asset::{MaterialData, ModelData, ObjOptions, load_image, load_obj};
+use crate::error::Result;
+use crate::render::texture::TextureAlpha;
+use crate::render::{AlphaMode, Bounds, Gfx, Material, MaterialDesc, Mesh, MeshData, Pass, Texture, TextureOptions};
+
+/// How to load a model.
+#[derive(Debug, Clone, Default, PartialEq, Eq, Hash)]
+pub struct ModelOptions {
+    /// Flat normals where the file has none (default smooth).
+    pub flat_normals: bool,
+    /// A diffuse map for materials that have none (e.g. Spot ships a texture but no .mtl).
+    pub diffuse_map: Option<PathBuf>,
+}
+
+/// Meshes and the materials they use, on the GPU.
+pub struct Model {
+    /// `(mesh, index into materials)`.
+    pub meshes: Vec<(Mesh, usize)>,
+    /// Materials (at least one).
+    pub materials: Vec<Arc<Material>>,
+    /// Bounds over every mesh.
+    pub bounds: Option<Bounds>,
+}
+
+impl Model {
+    /// Loads an OBJ file (and its materials and textures), or returns the already loaded one.
+    pub fn load(gfx: &Gfx, path: impl AsRef<Path>) -> Result<Arc<Model>> {
+        Model::load_with(gfx, path, &ModelOptions::default())
+    }
+
+    /// [`Model::load`] with options.
+    pub fn load_with(gfx: &Gfx, path: impl AsRef<Path>, options: &ModelOptions) -> Result<Arc<Model>> {
+        let path = path.as_ref();
+        let key = format!("model:{}:{options:?}", canonical(path).display());
+        gfx.cached(&key, || {
+            let data = load_obj(path, &ObjOptions { flat_normals: options.flat_normals })?;
+            Model::from_data(gfx, &path.display().to_string(), &data, options)
+        })
+    }
+
+    /// Uploads model data loaded earlier.
+    pub fn from_data(gfx: &Gfx, name: &str, data: &ModelData, options: &ModelOptions) -> Result<Model> {
+        let mut materials = Vec::new();
+        for (i, m) in data.materials.iter().enumerate() {
+            materials.push(Arc::new(upload_material(gfx, &format!("{name}.material {i} ({})", m.name), m, options)?));
+        }
+        let fallback = materials.len();
+        if data.meshes.iter().any(|m| m.material.is_none()) {
+            materials.push(Arc::new(upload_material(gfx, &format!("{name}.default material"), &MaterialData::default(), options)?));
+        }
+        let mut meshes = Vec::new();
+        for (i, mesh) in data.meshes.iter().enumerate() {
+            let gpu = gfx.create_mesh(&format!("{name}.mesh {i} ({})", mesh.name), &mesh.data)?;
+            meshes.push((gpu, mesh.material.unwrap_or(fallback)));
+        }
+        Ok(Model { meshes, materials, bounds: data.bounds() })
+    }
+
+    /// A model of one mesh and one material.
+    pub fn from_mesh(gfx: &Gfx, name: &str, data: &MeshData, material: &MaterialDesc) -> Result<Model> {
+        let mesh = gfx.create_mesh(name, data)?;
+        let material = Arc::new(gfx.create_material(&format!("{name}.material"), material)?);
+        Ok(Model { bounds: mesh.bounds, meshes: vec![(mesh, 0)], materials: vec![material] })
+    }
+
+    /// Queues every mesh at `transform` (instanced with other draws of the same model).
+    pub fn draw(&self, pass: &mut Pass<'_>, transform: Mat4) {
+        for (mesh, material) in &self.meshes {
+            if let Some(material) = self.materials.get(*material) {
+                pass.draw_mesh(mesh, material, transform);
+            }
+        }
+    }
+}
+
+/// A model placed in the world.
+#[derive(Clone)]
+pub struct Entity {
+    /// What is drawn (shared between entities).
+    pub model: Arc<Model>,
+    /// Where.
+    pub transform: Transform,
+}
+
+impl Entity {
+    /// Queues the entity's draws.
+    pub fn draw(&self, pass: &mut Pass<'_>) {
+        self.model.draw(pass, self.transform.matrix());
+    }
+}
+
+fn canonical(path: &Path) -> PathBuf {
+    std::fs::canonicalize(path).unwrap_or_else(|_| path.to_path_buf())
+}
+
+/// A texture file, shared with every other user of the same file; `None` (with a warning
+/// naming the file) when it cannot be loaded, so the model still loads.
+fn texture(gfx: &Gfx, path: &Path, srgb: bool) -> Option<Arc<Texture>> {
+    let key = format!("texture:{}:{srgb}", canonical(path).display());
+    let loaded = gfx.cached(&key, || {
+        let image = load_image(path)?;
+        gfx.create_texture(&path.display().to_string(), &image, TextureOptions { srgb, ..Default::default() })
+    });
+    match loaded {
+        Ok(t) => Some(t),
+        Err(e) => {
+            log::warn!("texture {}: {e}; using a neutral texture", path.display());
+            None
+        }
+    }
+}
+
+fn upload_material(gfx: &Gfx, name: &str, m: &MaterialData, options: &ModelOptions) -> Result<Material> {
+    let diffuse_path = m.diffuse_map.clone().or_else(|| options.diffuse_map.clone());
+    let diffuse = diffuse_path.as_deref().and_then(|p| texture(gfx, p, true));
+    let specular = m.specular_map.as_deref().and_then(|p| texture(gfx, p, false));
+    let alpha = match diffuse.as_ref().map(|t| t.alpha) {
+        _ if m.alpha < 1.0 => AlphaMode::Blend,
+        Some(TextureAlpha::Translucent) => AlphaMode::Blend,
+        Some(TextureAlpha::CutOut) => AlphaMode::Mask(0.5),
+        _ => AlphaMode::Opaque,
+    };
+    // A diffuse map replaces Kd's colour in most exporters' intent; keep Kd only untextured.
+    let diffuse_color = if diffuse.is_some() { Vec4::new(1.0, 1.0, 1.0, m.alpha) } else { m.diffuse.extend(m.alpha) };
+    gfx.create_material(
+        name,
+        &MaterialDesc {
+            diffuse: diffuse_color,
+            specular: m.specular,
+            shininess: m.shininess,
+            diffuse_map: diffuse,
+            specular_map: specular,
+            alpha,
+            lit: true,
+            double_sided: alpha != AlphaMode::Opaque,
+        },
+    )
+}

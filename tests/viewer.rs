@@ -1,0 +1,71 @@
+//! The viewer example on real models, against reference images (Tolerance::default()), plus
+//! the asset cache: loading the same file twice shares the GPU model.
+
+#[allow(dead_code)]
+#[path = "../examples/viewer.rs"]
+mod viewer;
+
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+use lucerna::Settings;
+use lucerna::scene::{Model, ModelOptions};
+use lucerna::testing::{Tolerance, assert_scene, render_scene};
+
+fn data(rel: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/obj").join(rel)
+}
+
+fn small() -> Settings {
+    Settings { width: 160, height: 120, ..viewer::settings() }
+}
+
+#[test]
+fn viewer_on_spot_matches_its_reference() {
+    let options = ModelOptions { diffuse_map: Some(data("spot/spot_texture.png")), ..Default::default() };
+    assert_scene(
+        "viewer_spot",
+        &small(),
+        |gfx| viewer::Viewer::new(gfx, &data("spot/spot_triangulated.obj"), &options),
+        Tolerance::default(),
+    );
+}
+
+#[test]
+fn viewer_on_an_ngon_model_matches_its_reference() {
+    let options = ModelOptions { flat_normals: true, ..Default::default() };
+    assert_scene(
+        "viewer_hexasphere",
+        &small(),
+        |gfx| viewer::Viewer::new(gfx, &data("ngon/hexaSphere.obj"), &options),
+        Tolerance::default(),
+    );
+}
+
+#[test]
+fn a_missing_texture_warns_and_the_model_still_loads() {
+    // The MTL names textures that are not shipped: neutral fallback, no error.
+    let report = render_scene(&small(), |gfx| {
+        viewer::Viewer::new(gfx, &data("tinyobjloader/texture-filename-with-whitespace.obj"), &ModelOptions::default())
+    });
+    assert!(report.is_ok_and(|r| r.validation.errors == 0));
+}
+
+#[test]
+fn loading_the_same_path_twice_shares_the_model() {
+    struct Nothing;
+    impl lucerna::App for Nothing {
+        fn render(&mut self, _: &mut lucerna::Frame<'_>) -> lucerna::Result<()> {
+            Ok(())
+        }
+    }
+    let result = render_scene(&Settings { width: 8, height: 8, ..Default::default() }, |gfx| {
+        let a = Model::load(gfx, data("learn-wgpu-cube/cube.obj"))?;
+        let b = Model::load(gfx, data("learn-wgpu-cube/../learn-wgpu-cube/cube.obj"))?;
+        assert!(Arc::ptr_eq(&a, &b), "same file, same model");
+        let c = Model::load_with(gfx, data("learn-wgpu-cube/cube.obj"), &ModelOptions { flat_normals: true, ..Default::default() })?;
+        assert!(!Arc::ptr_eq(&a, &c), "other options, other model");
+        Ok(Nothing)
+    });
+    assert!(result.is_ok());
+}
