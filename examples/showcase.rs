@@ -17,30 +17,12 @@ struct ColoredVertex {
     color: [f32; 3],
 }
 
-/// A unit cube: 4 vertices per face (so each face has its own colour), counter-clockwise outside.
+/// A unit cube (`MeshData::cube`) with one sRGB colour per face, for the colored pipeline.
 fn cube() -> (Vec<ColoredVertex>, Vec<u32>) {
-    // (normal, up, colour) per face; the face's corners are normal ± right ± up.
-    let faces: [([f32; 3], [f32; 3], [f32; 3]); 6] = [
-        ([1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.90, 0.30, 0.25]),
-        ([-1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.25, 0.75, 0.90]),
-        ([0.0, 1.0, 0.0], [0.0, 0.0, -1.0], [0.95, 0.85, 0.30]),
-        ([0.0, -1.0, 0.0], [0.0, 0.0, 1.0], [0.45, 0.35, 0.85]),
-        ([0.0, 0.0, 1.0], [0.0, 1.0, 0.0], [0.35, 0.85, 0.45]),
-        ([0.0, 0.0, -1.0], [0.0, 1.0, 0.0], [0.95, 0.55, 0.20]),
-    ];
-    let mut vertices = Vec::new();
-    let mut indices = Vec::new();
-    for (normal, up, color) in faces {
-        let (n, u) = (Vec3::from(normal), Vec3::from(up));
-        let r = u.cross(n); // right, so that (right, up) is counter-clockwise seen from outside
-        let base = vertices.len() as u32;
-        for (sr, su) in [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)] {
-            let p = (n + r * sr + u * su) * 0.5;
-            vertices.push(ColoredVertex { position: p.to_array(), color });
-        }
-        indices.extend_from_slice(&[base, base + 1, base + 2, base, base + 2, base + 3]);
-    }
-    (vertices, indices)
+    let colors = [[0.90, 0.30, 0.25], [0.25, 0.75, 0.90], [0.95, 0.85, 0.30], [0.45, 0.35, 0.85], [0.35, 0.85, 0.45], [0.95, 0.55, 0.20]];
+    let mesh = lucerna::render::MeshData::cube(1.0);
+    let vertices = mesh.positions.iter().enumerate().map(|(i, p)| ColoredVertex { position: p.to_array(), color: colors[i / 4] }).collect();
+    (vertices, mesh.indices)
 }
 
 /// The showcase scene.

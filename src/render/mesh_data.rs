@@ -69,6 +69,36 @@ pub struct MeshData {
 }
 
 impl MeshData {
+    /// An axis-aligned cube of edge `size` centred on the origin: 4 vertices per face (so each
+    /// face has its own normal and 0..1 texture coordinates), counter-clockwise seen from outside.
+    pub fn cube(size: f32) -> MeshData {
+        // (outward normal, up) per face; right = up × normal keeps (right, up) counter-clockwise.
+        let faces = [
+            (Vec3::X, Vec3::Y),
+            (Vec3::NEG_X, Vec3::Y),
+            (Vec3::Y, Vec3::NEG_Z),
+            (Vec3::NEG_Y, Vec3::Z),
+            (Vec3::Z, Vec3::Y),
+            (Vec3::NEG_Z, Vec3::Y),
+        ];
+        let mut mesh = MeshData { normals: Some(Vec::new()), uvs: Some(Vec::new()), ..MeshData::default() };
+        for (n, u) in faces {
+            let r = u.cross(n);
+            let base = mesh.positions.len() as u32;
+            for (sr, su) in [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)] {
+                mesh.positions.push((n + r * sr + u * su) * (size * 0.5));
+                if let Some(normals) = mesh.normals.as_mut() {
+                    normals.push(n);
+                }
+                if let Some(uvs) = mesh.uvs.as_mut() {
+                    uvs.push(Vec2::new((sr + 1.0) * 0.5, (1.0 - su) * 0.5));
+                }
+            }
+            mesh.indices.extend_from_slice(&[base, base + 1, base + 2, base, base + 2, base + 3]);
+        }
+        mesh
+    }
+
     /// Checks attribute lengths, index ranges and finite positions; `name` names the mesh in the error.
     pub fn validate(&self, name: &str) -> Result<()> {
         let n = self.positions.len();
@@ -226,6 +256,19 @@ mod tests {
             indices: vec![0, 1, 2, 0, 2, 3],
             ..Default::default()
         }
+    }
+
+    #[test]
+    fn the_cube_winds_outward_with_unit_normals() {
+        let cube = MeshData::cube(2.0);
+        assert!(cube.validate("cube").is_ok());
+        assert_eq!((cube.positions.len(), cube.indices.len()), (24, 36));
+        for [a, b, c] in cube.triangles() {
+            let (pa, pb, pc) = (cube.positions[a as usize], cube.positions[b as usize], cube.positions[c as usize]);
+            let n = (pb - pa).cross(pc - pa);
+            assert!(n.dot(pa) > 0.0, "triangle {a},{b},{c} faces inward");
+        }
+        assert_eq!(cube.bounds().map(|b| (b.min, b.max)), Some((Vec3::splat(-1.0), Vec3::ONE)));
     }
 
     #[test]
