@@ -24,13 +24,22 @@ mod triangle_raw;
 #[path = "showcase.rs"]
 mod showcase;
 
+#[allow(dead_code)]
+#[path = "viewer.rs"]
+mod viewer;
+
 use std::process::ExitCode;
 use std::time::Duration;
 
+use std::sync::Arc;
+
 use lucerna::app::Args;
+use lucerna::glam::Vec3;
+use lucerna::render::{Attenuation, Light, MaterialDesc, MeshData};
+use lucerna::scene::{Camera, Entity, Model, ModelOptions, Transform};
 use lucerna::{Settings, ValidationMode};
 
-const SCENES: &str = "triangle, showcase";
+const SCENES: &str = "triangle, showcase, cubes-1k, cubes-10k, model, obj-load";
 
 /// Interleaved runs per path; the fastest of each is reported.
 const ROUNDS: usize = 3;
@@ -109,9 +118,152 @@ fn run() -> lucerna::Result<()> {
             let second = engine(&settings, showcase::Showcase::new)?;
             println!("{}", best(Some(first), second).line(&scene, "engine"));
         }
+        "cubes-1k" | "cubes-10k" => {
+            let n = if scene == "cubes-1k" { 1_000 } else { 10_000 };
+            let first = engine(&base, |gfx| Cubes::new(gfx, n))?;
+            let second = engine(&base, |gfx| Cubes::new(gfx, n))?;
+            println!("{}", best(Some(first), second).line(&scene, "engine"));
+        }
+        "model" => {
+            let spot = data_path("spot/spot_triangulated.obj");
+            let options = ModelOptions { diffuse_map: Some(data_path("spot/spot_texture.png")), ..Default::default() };
+            let first = engine(&base, |gfx| viewer::Viewer::new(gfx, &spot, &options))?;
+            let second = engine(&base, |gfx| viewer::Viewer::new(gfx, &spot, &options))?;
+            println!("{}", best(Some(first), second).line(&scene, "engine"));
+        }
+        "obj-load" => {
+            obj_load(&data_path("big/plane.obj"))?;
+            let generated = std::env::temp_dir().join("lucerna-bench-grid.obj");
+            write_grid_obj(&generated, 700)?;
+            obj_load(&generated)?;
+            let _ = std::fs::remove_file(&generated);
+        }
         other => return Err(lucerna::Error::InvalidArgument(format!("unknown scene {other:?}; scenes: {SCENES}"))),
     }
     Ok(())
+}
+
+fn data_path(rel: &str) -> std::path::PathBuf {
+    std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/obj").join(rel)
+}
+
+/// `n` lit cubes in a grid, each its own entity; 1 directional + 4 point lights.
+struct Cubes {
+    entities: Vec<Entity>,
+}
+
+impl Cubes {
+    fn new(gfx: &mut lucerna::Gfx, n: usize) -> lucerna::Result<Self> {
+        let cube = Arc::new(Model::from_mesh(gfx, "cube", &MeshData::cube(0.8), &MaterialDesc::default())?);
+        let side = (n as f32).sqrt().ceil() as usize;
+        let entities = (0..n)
+            .map(|i| {
+                let (x, z) = ((i % side) as f32 - side as f32 / 2.0, (i / side) as f32 - side as f32 / 2.0);
+                Entity { model: cube.clone(), transform: Transform::from_translation(Vec3::new(x * 1.5, 0.0, z * 1.5)) }
+            })
+            .collect();
+        Ok(Cubes { entities })
+    }
+}
+
+impl lucerna::App for Cubes {
+    fn render(&mut self, frame: &mut lucerna::Frame<'_>) -> lucerna::Result<()> {
+        let extent = (self.entities.len() as f32).sqrt() * 1.5;
+        let camera = Camera {
+            position: Vec3::new(0.0, extent * 0.6, extent * 0.9),
+            forward: Vec3::new(0.0, -0.6, -0.9).normalize(),
+            ..Camera::default()
+        };
+        let view_projection = camera.view_projection(frame.aspect());
+        frame.set_camera(view_projection, camera.position);
+        frame.add_light(Light::Directional { direction: Vec3::new(-0.3, -1.0, -0.4), color: Vec3::ONE, intensity: 0.7 });
+        for i in 0..4 {
+            let a = i as f32 * std::f32::consts::FRAC_PI_2;
+            frame.add_light(Light::Point {
+                position: Vec3::new(a.cos(), 0.2, a.sin()) * extent * 0.4 + Vec3::Y * 2.0,
+                color: Vec3::ONE,
+                intensity: 1.0,
+                attenuation: Attenuation::default(),
+            });
+        }
+        for e in &self.entities {
+            e.draw(frame);
+        }
+        Ok(())
+    }
+}
+
+/// Times tobj alone, lucerna's CPU loader, and `Model::load` (parse + triangulate + normals +
+/// upload) on one file; prints MB/s and the ratio to tobj.
+fn obj_load(path: &std::path::Path) -> lucerna::Result<()> {
+    let mb = std::fs::metadata(path).map_err(|e| lucerna::Error::io_error(path, e))?.len() as f64 / 1e6;
+    let best_of = |f: &mut dyn FnMut() -> lucerna::Result<()>| -> lucerna::Result<f64> {
+        let mut best = f64::MAX;
+        for _ in 0..3 {
+            let start = std::time::Instant::now();
+            f()?;
+            best = best.min(start.elapsed().as_secs_f64());
+        }
+        Ok(best)
+    };
+    let options = tobj::LoadOptions { single_index: true, triangulate: true, ignore_points: false, ignore_lines: false };
+    let tobj_s =
+        best_of(&mut || tobj::load_obj(path, &options).map(drop).map_err(|e| lucerna::Error::InvalidArgument(format!("tobj: {e}"))))?;
+    let cpu_s = best_of(&mut || lucerna::asset::load_obj(path, &Default::default()).map(drop))?;
+    let settings = Settings { width: 8, height: 8, headless: true, validation: ValidationMode::Off, ..Settings::default() };
+    let mut upload_s = 0.0;
+    lucerna::run_headless(&settings, |gfx| {
+        upload_s = best_of(&mut || {
+            // A fresh load each time (the cache would return the first one).
+            let data = lucerna::asset::load_obj(path, &Default::default())?;
+            Model::from_data(gfx, "bench", &data, &ModelOptions::default()).map(drop)
+        })?;
+        Ok(NoOp)
+    })?;
+    let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+    println!(
+        "scene=obj-load file={name} size_mb={mb:.1} tobj_mb_per_s={:.1} lucerna_cpu_mb_per_s={:.1} model_load_mb_per_s={:.1} ratio_cpu={:.2} ratio_model={:.2}",
+        mb / tobj_s,
+        mb / cpu_s,
+        mb / upload_s,
+        cpu_s / tobj_s,
+        upload_s / tobj_s
+    );
+    Ok(())
+}
+
+struct NoOp;
+
+impl lucerna::App for NoOp {
+    fn render(&mut self, _: &mut lucerna::Frame<'_>) -> lucerna::Result<()> {
+        Ok(())
+    }
+}
+
+/// Writes an OBJ grid of `n × n` vertices, texture coordinates and quads (≈ 50 MB at n = 700).
+fn write_grid_obj(path: &std::path::Path, n: usize) -> lucerna::Result<()> {
+    use std::io::Write;
+    let file = std::fs::File::create(path).map_err(|e| lucerna::Error::io_error(path, e))?;
+    let mut w = std::io::BufWriter::new(file);
+    let io = |e| lucerna::Error::io_error(path, e);
+    for z in 0..n {
+        for x in 0..n {
+            let h = ((x as f32 * 0.05).sin() * (z as f32 * 0.07).cos()) * 2.0;
+            writeln!(w, "v {:.5} {:.5} {:.5}", x as f32 * 0.1, h, z as f32 * 0.1).map_err(io)?;
+        }
+    }
+    for z in 0..n {
+        for x in 0..n {
+            writeln!(w, "vt {:.5} {:.5}", x as f32 / n as f32, z as f32 / n as f32).map_err(io)?;
+        }
+    }
+    for z in 0..n - 1 {
+        for x in 0..n - 1 {
+            let i = z * n + x + 1;
+            writeln!(w, "f {a}/{a} {b}/{b} {c}/{c} {d}/{d}", a = i, b = i + n, c = i + n + 1, d = i + 1).map_err(io)?;
+        }
+    }
+    w.flush().map_err(io)
 }
 
 /// Argument that makes the bench a first-frame probe (see [`process_start_to_first_frame`]).
