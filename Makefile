@@ -55,9 +55,15 @@ dependent:
 bench: deps
 	$(CARGO) run --release --example bench -- --scene triangle --frames 2000
 	$(CARGO) run --release --example bench -- --scene showcase --frames 300
+	$(CARGO) run --release --example bench -- --scene cubes-1k --frames 120
+	$(CARGO) run --release --example bench -- --scene cubes-10k --frames 60
+	$(CARGO) run --release --example bench -- --scene model --frames 300
+	$(CARGO) run --release --example bench -- --scene obj-load
 
 # The pictures in examples/README.md and the README, rendered by the engine itself.
 pictures: deps
 	$(CARGO) run --release --example triangle -- --headless --size 400x300 --out examples/pictures/triangle.png
 	$(CARGO) run --release --example triangle_raw -- --size 400x300 --out examples/pictures/triangle_raw.png
 	$(CARGO) run --release --example showcase -- --headless --frames 60 --size 800x450 --out examples/pictures/showcase.png
+	$(CARGO) run --release --example meshes -- --headless --frames 60 --size 400x300 --out examples/pictures/meshes.png
+	$(CARGO) run --release --example viewer -- tests/data/obj/spot/spot_triangulated.obj --texture tests/data/obj/spot/spot_texture.png --headless --size 400x300 --out examples/pictures/viewer.png
