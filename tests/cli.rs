@@ -106,3 +106,28 @@ fn validation_off_prints_no_summary_and_lucerna_headless_needs_no_flag() {
     assert!(out_path.exists(), "LUCERNA_HEADLESS=1 must render headless");
     let _ = std::fs::remove_dir_all(dir);
 }
+
+/// Windowed runs of the examples under X11 (Xvfb in `make test`), closed by `--frames`.
+#[test]
+fn examples_run_windowed_and_close_after_their_frames() {
+    if std::env::var_os("DISPLAY").is_none() {
+        assert!(std::env::var("LUCERNA_REQUIRE_DISPLAY").as_deref() != Ok("1"), "DISPLAY is unset but LUCERNA_REQUIRE_DISPLAY=1");
+        eprintln!("skipped: no DISPLAY (make test runs this under Xvfb)");
+        return;
+    }
+    let data = |rel: &str| format!("{}/tests/data/obj/{rel}", env!("CARGO_MANIFEST_DIR"));
+    let spot = data("spot/spot_triangulated.obj");
+    let texture = data("spot/spot_texture.png");
+    let runs: [(&str, Vec<&str>); 4] = [
+        ("triangle", vec!["--frames", "5"]),
+        ("showcase", vec!["--frames", "5"]),
+        ("meshes", vec!["--frames", "5"]),
+        ("viewer", vec![&spot, "--texture", &texture, "--frames", "5"]),
+    ];
+    for (name, args) in &runs {
+        let out = run(name, args, &[]);
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(0), "{name} windowed: {stderr}");
+        assert_eq!(last_stderr_line(&out), "lucerna: validation: 0 errors, 0 warnings", "{name} windowed");
+    }
+}

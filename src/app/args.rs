@@ -82,6 +82,7 @@ impl Args {
         }
         if let Some(n) = self.frames {
             settings.frames = n;
+            settings.window_frames = Some(n);
         }
         if let Some((w, h)) = self.size {
             settings.width = w;

@@ -23,6 +23,9 @@ pub struct Settings {
     pub headless: bool,
     /// Headless: frames to render (frame k at virtual time k/60 s); the last one is written to `out`.
     pub frames: u32,
+    /// Windowed: close after this many frames (`--frames N` given to a windowed run; `None`:
+    /// run until closed). Lets scripts and tests run a windowed app to completion.
+    pub window_frames: Option<u32>,
     /// Headless: where the last frame is written as PNG (`None`: nowhere).
     pub out: Option<PathBuf>,
     /// Clear colour, sRGB, alpha.
@@ -48,6 +51,7 @@ impl Default for Settings {
             hide_cursor: false,
             headless: false,
             frames: 1,
+            window_frames: None,
             out: None,
             clear_color: [0.0, 0.0, 0.0, 1.0],
             msaa: Msaa::X1,

@@ -83,7 +83,8 @@ impl<A: App, F: FnOnce(&mut Gfx) -> Result<A>> Runner<A, F> {
         r.last_frame = now;
         step(&mut r.app, &mut r.gfx, &mut r.ctx, &mut r.clock, now, false)?;
         r.ctx.fps.frame(r.start.elapsed().as_secs_f64());
-        Ok(r.ctx.quit)
+        let done = self.settings.window_frames.is_some_and(|n| r.ctx.frame_index >= u64::from(n));
+        Ok(r.ctx.quit || done)
     }
 }
 
