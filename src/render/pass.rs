@@ -75,6 +75,7 @@ impl<'a> Pass<'a> {
             mask: mesh.attribute_mask(),
             topology: topology_code(mesh.topology),
             blend,
+            cutout: matches!(material.alpha, AlphaMode::Mask(_)),
             double_sided: material.double_sided,
             wireframe: self.scene.wireframe,
         };

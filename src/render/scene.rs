@@ -51,6 +51,7 @@ pub(crate) struct PipelineKey {
     pub mask: u8,
     pub topology: u8,
     pub blend: bool,
+    pub cutout: bool,
     pub double_sided: bool,
     pub wireframe: bool,
 }
@@ -239,7 +240,7 @@ impl SceneRenderer {
         self.device.create_graphics_pipeline(&GraphicsPipelineDesc {
             name: &name,
             vertex_spirv: builtin("lit.vert")?,
-            fragment_spirv: builtin("lit.frag")?,
+            fragment_spirv: builtin(if key.cutout { "lit_mask.frag" } else { "lit.frag" })?,
             vertex_layout: layout,
             topology,
             primitive_restart: restart,
@@ -266,9 +267,11 @@ impl SceneRenderer {
             return Ok(());
         }
         // Opaque first, grouped; blended after, back to front.
-        let (mut opaque, mut blended): (Vec<&DrawItem>, Vec<&DrawItem>) = frame.draws.iter().partition(|d| !d.key.blend);
-        opaque.sort_by_key(|d| (d.key, d.material_id, d.mesh_id));
         let eye = frame.camera_position;
+        let (mut opaque, mut blended): (Vec<&DrawItem>, Vec<&DrawItem>) = frame.draws.iter().partition(|d| !d.key.blend);
+        // Grouped for instancing; order within a group does not matter for opaque draws.
+        // (Sorting front to back by distance as well cost 1 ms of CPU per 10k draws for ~5 % fps.)
+        opaque.sort_unstable_by_key(|d| (d.key, d.material_id, d.mesh_id));
         blended.sort_by(|a, b| b.center.distance_squared(eye).total_cmp(&a.center.distance_squared(eye)));
         let mut groups: Vec<(&DrawItem, u32, u32)> = Vec::new(); // (first item, first instance, count)
         let mut instances: Vec<Instance> = Vec::with_capacity(frame.draws.len());

@@ -1,0 +1,46 @@
+// The body of lit.frag and lit_mask.frag: Phong (or unlit) shading of a material, colour ×
+// map × vertex colour. Only the ALPHA_MASK variant may discard: a shader that can discard
+// keeps lavapipe (and many GPUs) from rejecting hidden fragments before shading them.
+#include "color.glsl"
+#include "frame.glsl"
+#include "phong.glsl"
+
+layout(location = 0) in vec3 v_world;
+layout(location = 1) in vec3 v_normal;
+layout(location = 2) in vec4 v_color;
+layout(location = 3) in vec2 v_uv;
+
+// Layout mirrors render::material::MaterialUniforms.
+layout(set = 1, binding = 0) uniform MaterialUniforms {
+    vec4 diffuse;  // linear rgb, alpha
+    vec4 specular; // linear rgb, w shininess
+    vec4 params;   // x alpha cut-off (0: none), y 1 = lit, 0 = unlit
+} material;
+layout(set = 1, binding = 1) uniform sampler2D diffuse_map;
+layout(set = 1, binding = 2) uniform sampler2D specular_map;
+
+layout(location = 0) out vec4 out_color;
+
+void main() {
+    vec4 base = material.diffuse * texture(diffuse_map, v_uv) * vec4(srgb_to_linear(v_color.rgb), v_color.a);
+#ifdef ALPHA_MASK
+    if (base.a < material.params.x) {
+        discard;
+    }
+#endif
+    if (material.params.y < 0.5) {
+        out_color = base;
+        return;
+    }
+    vec3 n = normalize(v_normal);
+    vec3 v = normalize(frame.camera_position.xyz - v_world);
+    if (!gl_FrontFacing) {
+        n = -n; // two-sided surfaces are lit on the side seen
+    }
+    vec3 ks = material.specular.rgb * texture(specular_map, v_uv).rgb;
+    vec3 color = frame.ambient.rgb * base.rgb;
+    for (uint i = 0u; i < frame.counts.x; i++) {
+        color += phong_light(lights[i], v_world, n, v, base.rgb, ks, material.specular.w);
+    }
+    out_color = vec4(color, base.a);
+}

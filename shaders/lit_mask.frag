@@ -1,0 +1,4 @@
+#version 450
+// Alpha cut-out materials: fragments below the material's threshold are discarded.
+#define ALPHA_MASK
+#include "lit_frag.glsl"

@@ -1,0 +1,92 @@
+//! Material alpha modes on lavapipe: cut-out discards, blending mixes back to front.
+
+use std::sync::Arc;
+
+use lucerna::glam::{Mat4, Vec2, Vec3, Vec4};
+use lucerna::prelude::*;
+use lucerna::render::{AlphaMode, Material, MaterialDesc, Mesh, MeshData, TextureOptions, Wrap};
+use lucerna::testing::render_scene;
+
+fn quad() -> MeshData {
+    MeshData {
+        positions: vec![Vec3::new(-1.0, -1.0, 0.0), Vec3::new(1.0, -1.0, 0.0), Vec3::new(1.0, 1.0, 0.0), Vec3::new(-1.0, 1.0, 0.0)],
+        uvs: Some(vec![Vec2::new(0.0, 1.0), Vec2::new(1.0, 1.0), Vec2::new(1.0, 0.0), Vec2::new(0.0, 0.0)]),
+        indices: vec![0, 1, 2, 0, 2, 3],
+        ..Default::default()
+    }
+}
+
+struct Layers {
+    mesh: Mesh,
+    layers: Vec<(Material, f32)>, // material, z
+}
+
+impl App for Layers {
+    fn render(&mut self, frame: &mut Frame<'_>) -> lucerna::Result<()> {
+        let eye = Vec3::new(0.0, 0.0, 5.0);
+        frame.set_camera(Mat4::orthographic_rh(-1.0, 1.0, -1.0, 1.0, 0.1, 10.0) * Mat4::look_at_rh(eye, Vec3::ZERO, Vec3::Y), eye);
+        // Submitted in the given order; the renderer must sort blended ones back to front itself.
+        for (material, z) in &self.layers {
+            frame.draw_mesh(&self.mesh, material, Mat4::from_translation(Vec3::new(0.0, 0.0, *z)));
+        }
+        Ok(())
+    }
+}
+
+fn settings() -> Settings {
+    Settings { width: 32, height: 32, clear_color: [0.0, 0.0, 1.0, 1.0], ..Default::default() }
+}
+
+#[test]
+fn cut_out_discards_transparent_texels() {
+    let report = render_scene(&settings(), |gfx| {
+        // Left texel opaque red, right texel fully transparent; nearest filtering, no mips.
+        let texture = gfx.create_texture_rgba(
+            "half",
+            2,
+            1,
+            &[255, 0, 0, 255, 0, 255, 0, 0],
+            TextureOptions { mipmaps: false, linear: false, wrap: Wrap::Clamp, srgb: true },
+        )?;
+        let material = gfx.create_material(
+            "cutout",
+            &MaterialDesc {
+                diffuse: Vec4::ONE,
+                diffuse_map: Some(Arc::new(texture)),
+                alpha: AlphaMode::Mask(0.5),
+                lit: false,
+                ..Default::default()
+            },
+        )?;
+        Ok(Layers { mesh: gfx.create_mesh("quad", &quad())?, layers: vec![(material, 0.0)] })
+    })
+    .unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(report.validation.errors + report.validation.warnings, 0);
+    assert_eq!(report.image.get_pixel(8, 16).0, [255, 0, 0, 255], "opaque texel kept");
+    assert_eq!(report.image.get_pixel(24, 16).0, [0, 0, 255, 255], "transparent texel discarded: the clear colour shows");
+}
+
+#[test]
+fn blended_layers_are_sorted_back_to_front() {
+    let report = render_scene(&settings(), |gfx| {
+        let red = gfx.create_material(
+            "red",
+            &MaterialDesc { diffuse: Vec4::new(1.0, 0.0, 0.0, 0.5), alpha: AlphaMode::Blend, lit: false, ..Default::default() },
+        )?;
+        let green = gfx.create_material(
+            "green",
+            &MaterialDesc { diffuse: Vec4::new(0.0, 1.0, 0.0, 0.5), alpha: AlphaMode::Blend, lit: false, ..Default::default() },
+        )?;
+        // Green is nearer (z = 1) but submitted first.
+        Ok(Layers { mesh: gfx.create_mesh("quad", &quad())?, layers: vec![(green, 1.0), (red, 0.0)] })
+    })
+    .unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(report.validation.errors + report.validation.warnings, 0);
+    let px = report.image.get_pixel(16, 16).0;
+    // Linear: blue·0.5 → red over it → green over that: g = 0.5, r = 0.25, b = 0.25, encoded sRGB.
+    let encode = |l: f32| (255.0 * if l <= 0.003_130_8 { l * 12.92 } else { 1.055 * l.powf(1.0 / 2.4) - 0.055 }).round() as i32;
+    let expected = [encode(0.25), encode(0.5), encode(0.25)];
+    for c in 0..3 {
+        assert!((i32::from(px[c]) - expected[c]).abs() <= 2, "pixel {px:?}, expected {expected:?} (green must end on top)");
+    }
+}
