@@ -88,6 +88,7 @@ pub struct Gfx {
     // Declared first so they drop before the device: Drop waits and destroys explicitly.
     cache: std::cell::RefCell<std::collections::HashMap<String, std::sync::Weak<dyn std::any::Any + Send + Sync>>>,
     scene: Option<std::cell::RefCell<SceneRenderer>>,
+    spare_scene_frame: std::cell::RefCell<super::scene::SceneFrame>,
     frames: FrameRing,
     target: Option<Target>,
     readback: Option<Readback>,
@@ -150,6 +151,7 @@ impl Gfx {
         let mut gfx = Gfx {
             cache: Default::default(),
             scene: None,
+            spare_scene_frame: Default::default(),
             frames,
             target: Some(target),
             readback: None,
@@ -342,9 +344,19 @@ impl Gfx {
     }
 
     /// Records the scene draws a pass collected (called when the pass finishes).
-    pub(crate) fn record_scene(&self, cmd: vk::CommandBuffer, frame: &super::scene::SceneFrame) -> Result<()> {
+    pub(crate) fn record_scene(&self, cmd: vk::CommandBuffer, frame: &mut super::scene::SceneFrame) -> Result<()> {
         let Some(scene) = &self.scene else { return Ok(()) };
         scene.borrow_mut().record(cmd, self.frames.index(), frame)
+    }
+
+    /// The scene frame a pass fills (last frame's, emptied: its allocations are reused).
+    pub(crate) fn take_scene_frame(&self) -> super::scene::SceneFrame {
+        std::mem::take(&mut *self.spare_scene_frame.borrow_mut())
+    }
+
+    pub(crate) fn recycle_scene_frame(&self, mut frame: super::scene::SceneFrame) {
+        frame.clear();
+        *self.spare_scene_frame.borrow_mut() = frame;
     }
 
     /// Tells the context the window's new physical size (the swapchain follows on the next frame).

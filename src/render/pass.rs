@@ -13,7 +13,7 @@ use super::material::{AlphaMode, Material};
 use super::mesh::Mesh;
 use super::mesh_data::Topology;
 use super::resources::{Buffer, Pipeline};
-use super::scene::{DrawItem, PipelineKey, SceneFrame, topology_code};
+use super::scene::{DrawHeader, PipelineKey, SceneFrame, topology_code};
 use crate::backend::vulkan::{Device, FrameTarget};
 
 /// Vertex buffers one draw may bind.
@@ -43,7 +43,7 @@ pub struct Pass<'a> {
 
 impl<'a> Pass<'a> {
     pub(crate) fn new(gfx: &'a Gfx, cmd: vk::CommandBuffer, target: FrameTarget) -> Self {
-        Pass { gfx, cmd, target, bound: vk::Pipeline::null(), scene: SceneFrame::default() }
+        Pass { gfx, cmd, target, bound: vk::Pipeline::null(), scene: gfx.take_scene_frame() }
     }
 
     /// The camera for this frame's scene draws: its view-projection matrix and world position.
@@ -79,25 +79,24 @@ impl<'a> Pass<'a> {
             double_sided: material.double_sided,
             wireframe: self.scene.wireframe,
         };
-        let center = mesh.bounds.map_or(Vec3::ZERO, |b| b.center());
-        self.scene.draws.push(DrawItem {
+        let header = DrawHeader {
             key,
-            mesh_id: mesh.id,
-            material_id: material.id,
             vertex_buffer: mesh.vertices.handle(),
             offsets: mesh.offsets,
             index_buffer: mesh.indices.handle(),
             index_count: mesh.index_count,
             material_set: material.set.map_or(vk::DescriptorSet::null(), |s| s.set),
-            transform,
-            point_size: if let Topology::Points { size } = mesh.topology { size } else { 1.0 },
-            center: transform.transform_point3(center),
-        });
+        };
+        let point_size = if let Topology::Points { size } = mesh.topology { size } else { 1.0 };
+        let center = if blend { transform.transform_point3(mesh.bounds.map_or(Vec3::ZERO, |b| b.center())) } else { Vec3::ZERO };
+        self.scene.push(header, (material.id, mesh.id), transform, point_size, center);
     }
 
     /// Records the collected scene draws. Called once when the frame's `render` returns.
-    pub(crate) fn finish(self) -> crate::Result<()> {
-        self.gfx.record_scene(self.cmd, &self.scene)
+    pub(crate) fn finish(mut self) -> crate::Result<()> {
+        let result = self.gfx.record_scene(self.cmd, &mut self.scene);
+        self.gfx.recycle_scene_frame(std::mem::take(&mut self.scene));
+        result
     }
 
     /// The graphics context (create resources mid-frame).

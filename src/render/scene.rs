@@ -56,27 +56,37 @@ pub(crate) struct PipelineKey {
     pub wireframe: bool,
 }
 
-/// One queued draw: copies of the handles it needs (the resources outlive the frame through
-/// deferred destruction, so no borrow is held).
+/// What one draw of a mesh with a material needs, as copies of handles (the resources outlive
+/// the frame through deferred destruction, so no borrow is held).
 #[derive(Debug, Clone, Copy)]
-pub(crate) struct DrawItem {
+pub(crate) struct DrawHeader {
     pub key: PipelineKey,
-    pub mesh_id: u64,
-    pub material_id: u64,
     pub vertex_buffer: vk::Buffer,
     pub offsets: [Option<u64>; 4],
     pub index_buffer: vk::Buffer,
     pub index_count: u32,
     pub material_set: vk::DescriptorSet,
-    pub transform: Mat4,
-    pub point_size: f32,
-    pub center: Vec3,
 }
 
-/// The scene state of one frame, filled by the pass.
+/// Draws of one mesh with one material under one pipeline: one instanced draw.
+#[derive(Debug, Clone)]
+struct Group {
+    header: DrawHeader,
+    instances: Vec<Instance>,
+}
+
+/// (pipeline key, material id, mesh id): what makes draws mergeable.
+type GroupId = (PipelineKey, u64, u64);
+
+/// The scene state of one frame, filled by the pass. Opaque and cut-out draws are grouped as
+/// they arrive (no sort, one copy of each matrix); blended ones are kept apart for sorting.
+/// Its allocations are reused frame after frame.
 #[derive(Debug, Clone)]
 pub(crate) struct SceneFrame {
-    pub draws: Vec<DrawItem>,
+    groups: Vec<Group>,
+    group_index: HashMap<GroupId, usize>,
+    last: Option<(GroupId, usize)>,
+    blended: Vec<(DrawHeader, Instance, f32)>,
     pub lights: Vec<GpuLight>,
     pub view_projection: Mat4,
     pub camera_position: Vec3,
@@ -87,13 +97,58 @@ pub(crate) struct SceneFrame {
 impl Default for SceneFrame {
     fn default() -> Self {
         SceneFrame {
-            draws: Vec::new(),
+            groups: Vec::new(),
+            group_index: HashMap::new(),
+            last: None,
+            blended: Vec::new(),
             lights: Vec::new(),
             view_projection: Mat4::IDENTITY,
             camera_position: Vec3::ZERO,
             ambient: Vec3::splat(0.1),
             wireframe: false,
         }
+    }
+}
+
+impl SceneFrame {
+    /// Queues one draw. `center` is the mesh's world-space centre (for sorting blended draws).
+    pub fn push(&mut self, header: DrawHeader, ids: (u64, u64), transform: Mat4, point_size: f32, center: Vec3) {
+        let instance = Instance { model: transform, params: Vec4::new(point_size, 0.0, 0.0, 0.0) };
+        if header.key.blend {
+            let distance = center.distance_squared(self.camera_position);
+            self.blended.push((header, instance, distance));
+            return;
+        }
+        let id = (header.key, ids.0, ids.1);
+        let index = match self.last {
+            Some((last, i)) if last == id => i,
+            _ => {
+                let next = self.groups.len();
+                let i = *self.group_index.entry(id).or_insert(next);
+                if i == next {
+                    self.groups.push(Group { header, instances: Vec::new() });
+                }
+                self.last = Some((id, i));
+                i
+            }
+        };
+        self.groups[index].instances.push(instance);
+    }
+
+    /// Empties the frame for reuse, keeping its allocations.
+    pub fn clear(&mut self) {
+        self.groups.clear();
+        self.group_index.clear();
+        self.last = None;
+        self.blended.clear();
+        self.lights.clear();
+        let defaults = SceneFrame::default();
+        (self.view_projection, self.camera_position, self.ambient, self.wireframe) =
+            (defaults.view_projection, defaults.camera_position, defaults.ambient, defaults.wireframe);
+    }
+
+    fn is_empty(&self) -> bool {
+        self.groups.is_empty() && self.blended.is_empty()
     }
 }
 
@@ -262,33 +317,24 @@ impl SceneRenderer {
     }
 
     /// Records the frame's scene draws into `cmd` (inside rendering). `slot` is the frame-in-flight index.
-    pub fn record(&mut self, cmd: vk::CommandBuffer, slot_index: usize, frame: &SceneFrame) -> Result<()> {
-        if frame.draws.is_empty() {
+    pub fn record(&mut self, cmd: vk::CommandBuffer, slot_index: usize, frame: &mut SceneFrame) -> Result<()> {
+        if frame.is_empty() {
             return Ok(());
         }
-        // Opaque first, grouped; blended after, back to front.
-        let eye = frame.camera_position;
-        let (mut opaque, mut blended): (Vec<&DrawItem>, Vec<&DrawItem>) = frame.draws.iter().partition(|d| !d.key.blend);
-        // Grouped for instancing; order within a group does not matter for opaque draws.
-        // (Sorting front to back by distance as well cost 1 ms of CPU per 10k draws for ~5 % fps.)
-        opaque.sort_unstable_by_key(|d| (d.key, d.material_id, d.mesh_id));
-        blended.sort_by(|a, b| b.center.distance_squared(eye).total_cmp(&a.center.distance_squared(eye)));
-        let mut groups: Vec<(&DrawItem, u32, u32)> = Vec::new(); // (first item, first instance, count)
-        let mut instances: Vec<Instance> = Vec::with_capacity(frame.draws.len());
-        for d in opaque {
-            match groups.last_mut() {
-                Some((first, _, count)) if first.key == d.key && first.material_id == d.material_id && first.mesh_id == d.mesh_id => {
-                    *count += 1
-                }
-                _ => groups.push((d, instances.len() as u32, 1)),
-            }
-            instances.push(Instance { model: d.transform, params: Vec4::new(d.point_size, 0.0, 0.0, 0.0) });
+        // Opaque groups in arrival order, then blended draws back to front.
+        frame.blended.sort_by(|a, b| b.2.total_cmp(&a.2));
+        let total = frame.groups.iter().map(|g| g.instances.len()).sum::<usize>() + frame.blended.len();
+        let mut draws: Vec<(DrawHeader, u32, u32)> = Vec::with_capacity(frame.groups.len() + frame.blended.len());
+        let mut first = 0u32;
+        for g in &frame.groups {
+            draws.push((g.header, first, g.instances.len() as u32));
+            first += g.instances.len() as u32;
         }
-        for d in blended {
-            groups.push((d, instances.len() as u32, 1));
-            instances.push(Instance { model: d.transform, params: Vec4::new(d.point_size, 0.0, 0.0, 0.0) });
+        for (header, _, _) in &frame.blended {
+            draws.push((*header, first, 1));
+            first += 1;
         }
-        self.upload_frame_data(slot_index, frame, &instances)?;
+        self.upload_frame_data(slot_index, frame, total)?;
 
         let device = self.device.clone();
         let raw = &device.raw;
@@ -296,7 +342,7 @@ impl SceneRenderer {
         let instance_buffer = self.slots[slot_index].instances.handle;
         let defaults = self.defaults.handle;
         let (mut bound_pipeline, mut bound_material) = (vk::Pipeline::null(), vk::DescriptorSet::null());
-        for (item, first_instance, count) in groups {
+        for (item, first_instance, count) in draws {
             let pipeline = self.pipeline(item.key)?;
             let (handle, layout) = (pipeline.handle, pipeline.layout);
             // SAFETY: cmd is recording inside rendering; every handle is kept alive by deferred destruction.
@@ -330,9 +376,9 @@ impl SceneRenderer {
         Ok(())
     }
 
-    fn upload_frame_data(&mut self, slot_index: usize, frame: &SceneFrame, instances: &[Instance]) -> Result<()> {
+    fn upload_frame_data(&mut self, slot_index: usize, frame: &SceneFrame, instance_count: usize) -> Result<()> {
         let need_lights = (frame.lights.len() as u64).max(1);
-        let need_instances = (instances.len() as u64).max(1);
+        let need_instances = (instance_count as u64).max(1);
         let slot = &self.slots[slot_index];
         if need_lights > slot.light_capacity || need_instances > slot.instance_capacity {
             let lights = need_lights.max(slot.light_capacity).next_power_of_two();
@@ -351,17 +397,32 @@ impl SceneRenderer {
             ambient: super::light::linear_rgb(frame.ambient).extend(1.0),
             counts: UVec4::new(frame.lights.len() as u32, 0, 0, 0),
         };
-        write(&mut slot.uniforms, bytemuck::bytes_of(&uniforms))?;
-        write(&mut slot.lights, bytemuck::cast_slice(&frame.lights))?;
-        write(&mut slot.instances, bytemuck::cast_slice(instances))
+        write(&mut slot.uniforms, 0, bytemuck::bytes_of(&uniforms))?;
+        write(&mut slot.lights, 0, bytemuck::cast_slice(&frame.lights))?;
+        // Instances straight into the mapped buffer: groups in order, then blended back to front.
+        let mut offset = 0;
+        for g in &frame.groups {
+            let bytes: &[u8] = bytemuck::cast_slice(&g.instances);
+            write(&mut slot.instances, offset, bytes)?;
+            offset += bytes.len();
+        }
+        for (_, instance, _) in &frame.blended {
+            let bytes = bytemuck::bytes_of(instance);
+            write(&mut slot.instances, offset, bytes)?;
+            offset += bytes.len();
+        }
+        Ok(())
     }
 }
 
-fn write(buffer: &mut RawBuffer, bytes: &[u8]) -> Result<()> {
-    let name = buffer.name.clone();
-    let mapped = buffer.mapped_mut().ok_or_else(|| Error::InvalidArgument(format!("{name}: not host-visible")))?;
-    mapped[..bytes.len()].copy_from_slice(bytes);
-    Ok(())
+fn write(buffer: &mut RawBuffer, offset: usize, bytes: &[u8]) -> Result<()> {
+    match buffer.mapped_mut() {
+        Some(mapped) => {
+            mapped[offset..offset + bytes.len()].copy_from_slice(bytes);
+            Ok(())
+        }
+        None => Err(Error::InvalidArgument(format!("{}: not host-visible", buffer.name))),
+    }
 }
 
 impl Drop for SceneRenderer {
