@@ -38,7 +38,8 @@ fn assert_plausible(rel: &str, model: &ModelData) {
 
 #[test]
 fn every_test_data_file_loads_or_names_file_and_line() {
-    let expected_errors = [("tinyobjloader/test-nan.obj", ":12:"), ("tinyobjloader/issue-140-zero-face-idx.obj", ":16:")];
+    // test-nan.obj: line 14's `1.#IND` is not a number at all (lines 12-13 hold nan and inf).
+    let expected_errors = [("tinyobjloader/test-nan.obj", ":14:"), ("tinyobjloader/issue-140-zero-face-idx.obj", ":16:")];
     let mut files = Vec::new();
     collect(&data(""), &mut files);
     files.sort();
@@ -168,4 +169,13 @@ fn vertex_colours_lines_points_and_negative_indices() {
 fn unreadable_files_name_the_path() {
     let e = load_obj(Path::new("/nonexistent/model.obj"), &ObjOptions::default()).err().map(|e| e.to_string()).unwrap_or_default();
     assert!(e.contains("/nonexistent/model.obj"), "{e}");
+}
+
+#[test]
+fn nan_and_inf_coordinates_are_rejected_with_their_line() {
+    let path = std::env::temp_dir().join(format!("lucerna-nan-{}.obj", std::process::id()));
+    std::fs::write(&path, "# comment\nv 0 0 0\nv 1 0 inf\nv 0 1 0\nf 1 2 3\n").unwrap_or_else(|e| panic!("{e}"));
+    let e = load_obj(&path, &ObjOptions::default()).err().map(|e| e.to_string()).unwrap_or_default();
+    assert!(e.contains(":3:") && e.contains("non-finite"), "{e}");
+    let _ = std::fs::remove_file(path);
 }

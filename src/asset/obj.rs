@@ -88,9 +88,6 @@ pub fn load_obj(path: &Path, options: &ObjOptions) -> Result<ModelData> {
     let bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
     let text = String::from_utf8(bytes)
         .map_err(|e| model_error(path, line_of_offset_bytes(e.as_bytes(), e.utf8_error().valid_up_to()), "not UTF-8 text"))?;
-    if let Some((line, what)) = first_non_finite_vertex(&text) {
-        return Err(model_error(path, Some(line), &format!("{what} has a non-finite coordinate (nan or inf)")));
-    }
     let text = expand_polylines_and_points(&text);
     let folder = path.parent().map(Path::to_path_buf).unwrap_or_default();
     let load_options = tobj::LoadOptions { single_index: true, triangulate: false, ignore_points: false, ignore_lines: false };
@@ -117,6 +114,12 @@ pub fn load_obj(path: &Path, options: &ObjOptions) -> Result<ModelData> {
             Vec::new()
         }
     };
+    // Non-finite numbers parse (as NaN / inf): reject them, naming the line (found only then).
+    let finite = |v: &[f32]| v.iter().all(|x| x.is_finite());
+    if !models.iter().all(|m| finite(&m.mesh.positions) && finite(&m.mesh.normals) && finite(&m.mesh.texcoords)) {
+        let (line, what) = first_non_finite_vertex(&text).unwrap_or((0, "a vertex"));
+        return Err(model_error(path, (line > 0).then_some(line), &format!("{what} has a non-finite coordinate (nan or inf)")));
+    }
     let mut out = ModelData { meshes: Vec::new(), materials };
     for model in &models {
         convert_mesh(path, model, options, &mut out)?;
