@@ -28,13 +28,17 @@ mod showcase;
 #[path = "viewer.rs"]
 mod viewer;
 
+#[allow(dead_code)]
+#[path = "support/raw_cubes.rs"]
+mod raw_cubes;
+
 use std::process::ExitCode;
 use std::time::Duration;
 
 use std::sync::Arc;
 
 use lucerna::app::Args;
-use lucerna::glam::Vec3;
+use lucerna::glam::{Mat4, Vec3, Vec4};
 use lucerna::render::{Attenuation, Light, MaterialDesc, MeshData};
 use lucerna::scene::{Camera, Entity, Model, ModelOptions, Transform};
 use lucerna::{Settings, ValidationMode};
@@ -120,9 +124,18 @@ fn run() -> lucerna::Result<()> {
         }
         "cubes-1k" | "cubes-10k" => {
             let n = if scene == "cubes-1k" { 1_000 } else { 10_000 };
-            let first = engine(&base, |gfx| Cubes::new(gfx, n))?;
-            let second = engine(&base, |gfx| Cubes::new(gfx, n))?;
-            println!("{}", best(Some(first), second).line(&scene, "engine"));
+            let raw_scene = raw_cube_scene(n, width, height);
+            let (mut raw, mut eng) = (None, None);
+            for _ in 0..ROUNDS {
+                let r = raw_cubes::render(&raw_scene, width, height, frames, ValidationMode::Off)?;
+                raw = Some(best(raw, Figures::new(r.frames, r.steady, r.steady_cpu, r.first_frame)));
+                eng = Some(best(eng, engine(&base, |gfx| Cubes::new(gfx, n))?));
+            }
+            if let (Some(raw), Some(eng)) = (raw, eng) {
+                println!("{}", eng.line(&scene, "engine"));
+                println!("{}", raw.line(&scene, "raw"));
+                println!("scene={scene} ratio={:.3}", eng.fps / raw.fps);
+            }
         }
         "model" => {
             let spot = data_path("spot/spot_triangulated.obj");
@@ -147,49 +160,72 @@ fn data_path(rel: &str) -> std::path::PathBuf {
     std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/obj").join(rel)
 }
 
+/// The cube grid: positions, camera and lights, shared by the engine and raw paths.
+fn cube_grid(n: usize) -> (Vec<Vec3>, Camera, Vec<Light>) {
+    let side = (n as f32).sqrt().ceil() as usize;
+    let positions =
+        (0..n).map(|i| Vec3::new((i % side) as f32 - side as f32 / 2.0, 0.0, (i / side) as f32 - side as f32 / 2.0) * 1.5).collect();
+    let extent = (n as f32).sqrt() * 1.5;
+    let camera = Camera {
+        position: Vec3::new(0.0, extent * 0.6, extent * 0.9),
+        forward: Vec3::new(0.0, -0.6, -0.9).normalize(),
+        ..Camera::default()
+    };
+    let mut lights = vec![Light::Directional { direction: Vec3::new(-0.3, -1.0, -0.4), color: Vec3::ONE, intensity: 0.7 }];
+    for i in 0..4 {
+        let a = i as f32 * std::f32::consts::FRAC_PI_2;
+        lights.push(Light::Point {
+            position: Vec3::new(a.cos(), 0.2, a.sin()) * extent * 0.4 + Vec3::Y * 2.0,
+            color: Vec3::ONE,
+            intensity: 1.0,
+            attenuation: Attenuation::default(),
+        });
+    }
+    (positions, camera, lights)
+}
+
 /// `n` lit cubes in a grid, each its own entity; 1 directional + 4 point lights.
 struct Cubes {
     entities: Vec<Entity>,
+    camera: Camera,
+    lights: Vec<Light>,
 }
 
 impl Cubes {
     fn new(gfx: &mut lucerna::Gfx, n: usize) -> lucerna::Result<Self> {
         let cube = Arc::new(Model::from_mesh(gfx, "cube", &MeshData::cube(0.8), &MaterialDesc::default())?);
-        let side = (n as f32).sqrt().ceil() as usize;
-        let entities = (0..n)
-            .map(|i| {
-                let (x, z) = ((i % side) as f32 - side as f32 / 2.0, (i / side) as f32 - side as f32 / 2.0);
-                Entity { model: cube.clone(), transform: Transform::from_translation(Vec3::new(x * 1.5, 0.0, z * 1.5)) }
-            })
-            .collect();
-        Ok(Cubes { entities })
+        let (positions, camera, lights) = cube_grid(n);
+        let entities = positions.into_iter().map(|p| Entity { model: cube.clone(), transform: Transform::from_translation(p) }).collect();
+        Ok(Cubes { entities, camera, lights })
     }
 }
 
 impl lucerna::App for Cubes {
     fn render(&mut self, frame: &mut lucerna::Frame<'_>) -> lucerna::Result<()> {
-        let extent = (self.entities.len() as f32).sqrt() * 1.5;
-        let camera = Camera {
-            position: Vec3::new(0.0, extent * 0.6, extent * 0.9),
-            forward: Vec3::new(0.0, -0.6, -0.9).normalize(),
-            ..Camera::default()
-        };
-        let view_projection = camera.view_projection(frame.aspect());
-        frame.set_camera(view_projection, camera.position);
-        frame.add_light(Light::Directional { direction: Vec3::new(-0.3, -1.0, -0.4), color: Vec3::ONE, intensity: 0.7 });
-        for i in 0..4 {
-            let a = i as f32 * std::f32::consts::FRAC_PI_2;
-            frame.add_light(Light::Point {
-                position: Vec3::new(a.cos(), 0.2, a.sin()) * extent * 0.4 + Vec3::Y * 2.0,
-                color: Vec3::ONE,
-                intensity: 1.0,
-                attenuation: Attenuation::default(),
-            });
+        let view_projection = self.camera.view_projection(frame.aspect());
+        frame.set_camera(view_projection, self.camera.position);
+        for light in &self.lights {
+            frame.add_light(*light);
         }
         for e in &self.entities {
             e.draw(frame);
         }
         Ok(())
+    }
+}
+
+/// The raw path's copy of the same scene.
+fn raw_cube_scene(n: usize, width: u32, height: u32) -> raw_cubes::CubeScene {
+    let (positions, camera, lights) = cube_grid(n);
+    let d = MaterialDesc::default();
+    let lin = lucerna::render::light::linear_rgb;
+    raw_cubes::CubeScene {
+        models: positions.into_iter().map(Mat4::from_translation).collect(),
+        view_projection: camera.view_projection(width as f32 / height as f32),
+        eye: camera.position,
+        lights: lights.iter().map(|l| l.to_gpu()).map(|g| [g.position, g.direction, g.color, g.attenuation, g.cone]).collect(),
+        ambient: lin(Vec3::splat(0.1)),
+        material: [lin(d.diffuse.truncate()).extend(d.diffuse.w), lin(d.specular).extend(d.shininess), Vec4::new(0.0, 1.0, 0.0, 0.0)],
     }
 }
 
