@@ -90,3 +90,19 @@ fn blended_layers_are_sorted_back_to_front() {
         assert!((i32::from(px[c]) - expected[c]).abs() <= 2, "pixel {px:?}, expected {expected:?} (green must end on top)");
     }
 }
+
+#[test]
+fn textures_get_a_full_mip_chain_unless_asked_not_to() {
+    let report = render_scene(&settings(), |gfx| {
+        let pixels = vec![200u8; 300 * 17 * 4];
+        let mipped = gfx.create_texture_rgba("mipped", 300, 17, &pixels, TextureOptions::default())?;
+        let flat = gfx.create_texture_rgba("flat", 300, 17, &pixels, TextureOptions { mipmaps: false, ..Default::default() })?;
+        assert_eq!((mipped.mip_levels(), flat.mip_levels()), (9, 1));
+        assert_eq!(mipped.size(), (300, 17));
+        let short =
+            gfx.create_texture_rgba("short", 4, 4, &[0; 12], TextureOptions::default()).err().map(|e| e.to_string()).unwrap_or_default();
+        assert!(short.contains("short") && short.contains("4x4"), "{short}");
+        Ok(Layers { mesh: gfx.create_mesh("quad", &quad())?, layers: Vec::new() })
+    });
+    assert!(report.is_ok_and(|r| r.validation.errors == 0));
+}

@@ -69,3 +69,31 @@ fn loading_the_same_path_twice_shares_the_model() {
     });
     assert!(result.is_ok());
 }
+
+/// As a new user would: the viewer on every OBJ of the test data renders validation-clean, or
+/// (for the two malformed files) fails with the loader's error.
+#[test]
+fn the_viewer_renders_every_test_model() {
+    let mut files = Vec::new();
+    let mut stack = vec![data("")];
+    while let Some(dir) = stack.pop() {
+        for entry in std::fs::read_dir(dir).into_iter().flatten().flatten() {
+            let p = entry.path();
+            if p.is_dir() {
+                stack.push(p);
+            } else if p.extension().is_some_and(|e| e == "obj") {
+                files.push(p);
+            }
+        }
+    }
+    assert!(files.len() >= 25);
+    let settings = Settings { width: 48, height: 36, msaa: lucerna::Msaa::X1, ..viewer::settings() };
+    for path in files {
+        let result = render_scene(&settings, |gfx| viewer::Viewer::new(gfx, &path, &ModelOptions::default()));
+        let name = path.display().to_string();
+        match result {
+            Ok(report) => assert_eq!(report.validation.errors + report.validation.warnings, 0, "{name}"),
+            Err(e) => assert!(name.ends_with("test-nan.obj") || name.ends_with("issue-140-zero-face-idx.obj"), "{name}: {e}"),
+        }
+    }
+}
