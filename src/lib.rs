@@ -30,6 +30,7 @@ pub mod app;
 pub mod asset;
 pub mod backend;
 pub mod error;
+pub mod procedural;
 pub mod render;
 pub mod scene;
 pub mod testing;
