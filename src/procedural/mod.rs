@@ -1,5 +1,7 @@
 //! Procedural generation: noise, base meshes, terrain, voxels and isosurfaces.
 
 pub mod noise;
+pub mod shapes;
 
 pub use noise::{Fade, Fbm, Perlin, thesis_terrain};
+pub use shapes::{colorize, cube, cube_sphere, displace, plane, uv_sphere};
