@@ -2,6 +2,8 @@
 
 pub mod noise;
 pub mod shapes;
+pub mod terrain;
 
 pub use noise::{Fade, Fbm, Perlin, thesis_terrain};
 pub use shapes::{colorize, cube, cube_sphere, displace, plane, uv_sphere};
+pub use terrain::{Palette, TerrainDesc, terrain, thesis_heights};

@@ -1,0 +1,101 @@
+//! The thesis' third exploratory test: natural terrain from fractal Perlin noise on a
+//! triangle-strip plane (150 × 150 vertices by default; `--grid N` for N × N), vertex-coloured
+//! by height, lit by a sun (L toggles Phong lighting off and on), FPS camera; F3 shows the
+//! strip geometry as wireframe.
+
+use std::process::ExitCode;
+use std::sync::Arc;
+
+use lucerna::glam::{Mat4, Vec2, Vec3};
+use lucerna::prelude::*;
+use lucerna::procedural::{TerrainDesc, terrain, thesis_heights};
+use lucerna::render::{Light, MaterialDesc};
+use lucerna::scene::{FpsCamera, Model};
+
+/// The terrain scene.
+pub struct Terrain {
+    lit: Arc<Model>,
+    unlit: Model,
+    camera: FpsCamera,
+    /// Debug mode (F3): wireframe.
+    pub wireframe: bool,
+    /// Phong lighting on (L).
+    pub lighting: bool,
+}
+
+impl Terrain {
+    /// Generates an `n × n` terrain (seed 2024).
+    pub fn new(gfx: &mut Gfx, n: usize) -> lucerna::Result<Self> {
+        let desc = TerrainDesc { columns: n, rows: n, size: Vec2::splat(150.0), ..Default::default() };
+        let mesh = terrain(&desc, thesis_heights(2024, 30.0, 3.0));
+        let lit = Arc::new(Model::from_mesh(
+            gfx,
+            "terrain",
+            &mesh,
+            &MaterialDesc { diffuse: lucerna::glam::Vec4::ONE, specular: Vec3::splat(0.05), shininess: 8.0, ..Default::default() },
+        )?);
+        let unlit = Model {
+            meshes: Vec::new(),
+            materials: vec![Arc::new(gfx.create_material("terrain.unlit", &MaterialDesc::colored())?)],
+            bounds: lit.bounds,
+        };
+        let camera = FpsCamera { position: Vec3::new(0.0, 45.0, 105.0), pitch: -24.0, speed: 20.0, ..FpsCamera::default() };
+        Ok(Terrain { lit, unlit, camera, wireframe: false, lighting: true })
+    }
+}
+
+impl App for Terrain {
+    fn tick(&mut self, ctx: &mut Context, _time: f64, dt: f64) {
+        if !ctx.is_headless() {
+            self.camera.update(ctx.input(), dt as f32);
+        }
+    }
+
+    fn render(&mut self, frame: &mut Frame<'_>) -> lucerna::Result<()> {
+        if frame.input().key_pressed(Key::F3) {
+            self.wireframe = !self.wireframe;
+        }
+        if frame.input().key_pressed(Key::KeyL) {
+            self.lighting = !self.lighting;
+        }
+        let camera = self.camera.camera();
+        let view_projection = camera.view_projection(frame.aspect());
+        frame.set_camera(view_projection, camera.position);
+        frame.set_wireframe(self.wireframe);
+        frame.set_ambient(Vec3::splat(0.35));
+        frame.add_light(Light::Directional { direction: Vec3::new(-0.5, -0.7, -0.4), color: Vec3::new(1.0, 0.96, 0.88), intensity: 0.9 });
+        let (mesh, _) = &self.lit.meshes[0];
+        let material = if self.lighting { &self.lit.materials[0] } else { &self.unlit.materials[0] };
+        frame.draw_mesh(mesh, material, Mat4::IDENTITY);
+        Ok(())
+    }
+}
+
+/// The window: the thesis' 800 × 600, sky blue, cursor captured for mouse look.
+pub fn settings() -> Settings {
+    Settings { title: "lucerna: terrain".into(), hide_cursor: true, clear_color: [0.55, 0.72, 0.9, 1.0], ..Default::default() }
+}
+
+#[allow(dead_code)] // unused when tests include this file as a module
+fn main() -> ExitCode {
+    let program = lucerna::app::args::program_name();
+    let result = (|| {
+        let args = lucerna::app::Args::parse_with(std::env::args().skip(1), &["grid"])?;
+        if args.help {
+            println!("{program} [--grid N (default 150)] {}", lucerna::app::args::USAGE);
+            return Ok(());
+        }
+        let n = match args.extra("grid") {
+            None => 150,
+            Some(v) => v
+                .parse::<usize>()
+                .ok()
+                .filter(|n| (2..=4096).contains(n))
+                .ok_or_else(|| lucerna::Error::InvalidArgument(format!("--grid {v:?}: a whole number 2..=4096")))?,
+        };
+        let mut settings = settings();
+        args.apply(&mut settings, &program);
+        lucerna::run(settings, |gfx| Terrain::new(gfx, n))
+    })();
+    lucerna::app::report(&program, result)
+}

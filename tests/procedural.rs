@@ -1,0 +1,34 @@
+//! Procedural scenes against references: terrain (and its strip wireframe), voxels, caves.
+
+#[allow(dead_code)]
+#[path = "../examples/terrain.rs"]
+mod terrain;
+
+use lucerna::Settings;
+use lucerna::testing::{Tolerance, assert_scene};
+
+fn small(settings: Settings) -> Settings {
+    Settings { width: 160, height: 120, ..settings }
+}
+
+#[test]
+fn terrain_matches_its_reference() {
+    assert_scene("terrain", &small(terrain::settings()), |gfx| terrain::Terrain::new(gfx, 150), Tolerance::default());
+}
+
+#[test]
+fn terrain_debug_mode_shows_the_strips_as_wireframe() {
+    // Lines rasterize differently between drivers: ±8 on 1 % of pixels.
+    let tolerance = Tolerance { channel: 8, max_bad_fraction: 0.01 };
+    assert_scene(
+        "terrain_wireframe",
+        &small(terrain::settings()),
+        |gfx| {
+            let mut t = terrain::Terrain::new(gfx, 40)?;
+            t.wireframe = true;
+            t.lighting = false;
+            Ok(t)
+        },
+        tolerance,
+    );
+}
