@@ -3,7 +3,9 @@
 pub mod noise;
 pub mod shapes;
 pub mod terrain;
+pub mod voxel;
 
 pub use noise::{Fade, Fbm, Perlin, thesis_terrain};
 pub use shapes::{colorize, cube, cube_sphere, displace, plane, uv_sphere};
 pub use terrain::{Palette, TerrainDesc, terrain, thesis_heights};
+pub use voxel::{AIR, Atlas, Chunk, Face, mesh_chunk};
