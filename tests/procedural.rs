@@ -4,6 +4,10 @@
 #[path = "../examples/terrain.rs"]
 mod terrain;
 
+#[allow(dead_code)]
+#[path = "../examples/voxels.rs"]
+mod voxels;
+
 use lucerna::Settings;
 use lucerna::testing::{Tolerance, assert_scene};
 
@@ -31,4 +35,9 @@ fn terrain_debug_mode_shows_the_strips_as_wireframe() {
         },
         tolerance,
     );
+}
+
+#[test]
+fn voxels_match_their_reference() {
+    assert_scene("voxels", &small(voxels::settings()), voxels::Voxels::new, Tolerance::default());
 }
