@@ -8,6 +8,10 @@ mod terrain;
 #[path = "../examples/voxels.rs"]
 mod voxels;
 
+#[allow(dead_code)]
+#[path = "../examples/caves.rs"]
+mod caves;
+
 use lucerna::Settings;
 use lucerna::testing::{Tolerance, assert_scene};
 
@@ -40,4 +44,9 @@ fn terrain_debug_mode_shows_the_strips_as_wireframe() {
 #[test]
 fn voxels_match_their_reference() {
     assert_scene("voxels", &small(voxels::settings()), voxels::Voxels::new, Tolerance::default());
+}
+
+#[test]
+fn caves_match_their_reference() {
+    assert_scene("caves", &small(caves::settings()), caves::Caves::new, Tolerance::default());
 }
