@@ -43,7 +43,7 @@ use lucerna::render::{Attenuation, Light, MaterialDesc, MeshData};
 use lucerna::scene::{Camera, Entity, Model, ModelOptions, Transform};
 use lucerna::{Settings, ValidationMode};
 
-const SCENES: &str = "triangle, showcase, cubes-1k, cubes-10k, model, obj-load";
+const SCENES: &str = "triangle, showcase, cubes-1k, cubes-10k, model, obj-load, noise, procedural";
 
 /// Interleaved runs per path; the fastest of each is reported.
 const ROUNDS: usize = 3;
@@ -151,6 +151,8 @@ fn run() -> lucerna::Result<()> {
             obj_load(&generated)?;
             let _ = std::fs::remove_file(&generated);
         }
+        "noise" => noise_bench(),
+        "procedural" => procedural_bench()?,
         other => return Err(lucerna::Error::InvalidArgument(format!("unknown scene {other:?}; scenes: {SCENES}"))),
     }
     Ok(())
@@ -300,6 +302,124 @@ fn write_grid_obj(path: &std::path::Path, n: usize) -> lucerna::Result<()> {
         }
     }
     w.flush().map_err(io)
+}
+
+/// Best of five runs of `f`, in seconds.
+fn best_time(mut f: impl FnMut()) -> f64 {
+    (0..5)
+        .map(|_| {
+            let start = std::time::Instant::now();
+            f();
+            start.elapsed().as_secs_f64()
+        })
+        .fold(f64::MAX, f64::min)
+}
+
+/// 3D Perlin per sample and a 256 × 256 grid of 6-octave 3D fBm: lucerna, `noise`, `fastnoise-lite`.
+fn noise_bench() {
+    use noise::{MultiFractal, NoiseFn};
+    let samples = 1_000_000usize;
+    let point = |i: usize| (i as f32 * 0.0137, (i % 977) as f32 * 0.031, (i % 331) as f32 * 0.017);
+    let ours = lucerna::procedural::Perlin::new(1);
+    let theirs = noise::Perlin::new(1);
+    let mut fast = fastnoise_lite::FastNoiseLite::with_seed(1);
+    fast.set_noise_type(Some(fastnoise_lite::NoiseType::Perlin));
+    fast.set_frequency(Some(1.0));
+    let mut sink = 0.0f64;
+    let t_ours = best_time(|| sink += (0..samples).map(|i| point(i)).map(|(x, y, z)| f64::from(ours.noise3(x, y, z))).sum::<f64>());
+    let t_noise = best_time(|| {
+        sink += (0..samples).map(|i| point(i)).map(|(x, y, z)| theirs.get([f64::from(x), f64::from(y), f64::from(z)])).sum::<f64>()
+    });
+    let t_fast = best_time(|| sink += (0..samples).map(|i| point(i)).map(|(x, y, z)| f64::from(fast.get_noise_3d(x, y, z))).sum::<f64>());
+    let ns = |t: f64| t * 1e9 / samples as f64;
+    println!(
+        "scene=noise kind=perlin3 lucerna_ns_per_sample={:.2} noise_ns_per_sample={:.2} fastnoise_lite_ns_per_sample={:.2} ratio_vs_fastnoise_lite={:.2}",
+        ns(t_ours),
+        ns(t_noise),
+        ns(t_fast),
+        t_fast / t_ours
+    );
+    // fBm grids: 6 octaves, lacunarity 2, gain 0.5, on a 256 × 256 plane of 3D space.
+    let fbm = lucerna::procedural::Fbm::new(1, 6);
+    let nfbm = noise::Fbm::<noise::Perlin>::new(1).set_octaves(6);
+    let mut ffbm = fastnoise_lite::FastNoiseLite::with_seed(1);
+    ffbm.set_noise_type(Some(fastnoise_lite::NoiseType::Perlin));
+    ffbm.set_fractal_type(Some(fastnoise_lite::FractalType::FBm));
+    ffbm.set_fractal_octaves(Some(6));
+    ffbm.set_frequency(Some(1.0));
+    let n = 256;
+    let g_ours = best_time(|| sink += fbm.grid3((0.1, 0.2, 0.3), 0.05, n, n).iter().map(|v| f64::from(*v)).sum::<f64>());
+    let g_noise = best_time(|| {
+        for j in 0..n {
+            for i in 0..n {
+                sink += nfbm.get([0.1 + i as f64 * 0.05, 0.2 + j as f64 * 0.05, 0.3]);
+            }
+        }
+    });
+    let g_fast = best_time(|| {
+        for j in 0..n {
+            for i in 0..n {
+                sink += f64::from(ffbm.get_noise_3d(0.1 + i as f32 * 0.05, 0.2 + j as f32 * 0.05, 0.3));
+            }
+        }
+    });
+    let per = |t: f64| t * 1e9 / (n * n * 6) as f64;
+    println!(
+        "scene=noise kind=fbm3-256x256x6 lucerna_ms={:.2} noise_ms={:.2} fastnoise_lite_ms={:.2} lucerna_ns_per_octave_sample={:.2} ratio_vs_fastnoise_lite={:.2}",
+        g_ours * 1e3,
+        g_noise * 1e3,
+        g_fast * 1e3,
+        per(g_ours),
+        g_fast / g_ours
+    );
+    std::hint::black_box(sink);
+}
+
+/// Terrain generation, voxel meshing and surface nets throughput.
+fn procedural_bench() -> lucerna::Result<()> {
+    use lucerna::glam::{IVec3, UVec3, Vec2};
+    use lucerna::procedural::{AIR, Atlas, Chunk, Fbm, TerrainDesc, mesh_chunk, surface_nets, terrain, thesis_heights};
+    let desc = TerrainDesc { columns: 1024, rows: 1024, size: Vec2::splat(1024.0), ..Default::default() };
+    let heights = thesis_heights(1, 40.0, 8.0);
+    let mut mesh = None;
+    let t_terrain = best_time(|| mesh = Some(terrain(&desc, &heights)));
+    let mesh = mesh.unwrap_or_default();
+    let settings = Settings { width: 8, height: 8, headless: true, validation: ValidationMode::Off, ..Settings::default() };
+    let mut t_upload = 0.0;
+    lucerna::run_headless(&settings, |gfx| {
+        t_upload = best_time(|| {
+            let _ = gfx.create_mesh("terrain", &mesh);
+        });
+        Ok(NoOp)
+    })?;
+    println!(
+        "scene=procedural kind=terrain-1024 generate_ms={:.1} upload_ms={:.1} vertices={}",
+        t_terrain * 1e3,
+        t_upload * 1e3,
+        mesh.positions.len()
+    );
+    let fbm = Fbm::new(3, 4);
+    let world = |p: IVec3| u8::from(p.y as f32 <= 16.0 + fbm.noise2(p.x as f32 * 0.05, p.z as f32 * 0.05) * 10.0 && p.y >= 0);
+    let chunks: Vec<Chunk> = (0..16).map(|i| Chunk::generate(IVec3::new(i % 4, 0, i / 4) * 32, 32, world)).collect();
+    let atlas = Atlas { tiles: 4, tile: |_, _| 0 };
+    let t_mesh = best_time(|| {
+        for c in &chunks {
+            std::hint::black_box(mesh_chunk(c, |p| if p.y < 0 { 1 } else { AIR.max(world(p)) }, &atlas));
+        }
+    });
+    println!("scene=procedural kind=voxel-32 chunks_per_s={:.0}", chunks.len() as f64 / t_mesh);
+    let field = Fbm::new(4, 3);
+    let cells = UVec3::splat(64);
+    let t_nets = best_time(|| {
+        std::hint::black_box(surface_nets(
+            |p| p.y * 0.1 + field.noise3(p.x * 0.05, p.y * 0.05, p.z * 0.05),
+            lucerna::glam::Vec3::splat(-32.0),
+            lucerna::glam::Vec3::splat(32.0),
+            cells,
+        ));
+    });
+    println!("scene=procedural kind=surface-nets-64 cells_per_s={:.0}", (64u64 * 64 * 64) as f64 / t_nets);
+    Ok(())
 }
 
 /// Argument that makes the bench a first-frame probe (see [`process_start_to_first_frame`]).

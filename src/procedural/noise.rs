@@ -73,6 +73,13 @@ fn lerp(a: f32, b: f32, t: f32) -> f32 {
     a + t * (b - a)
 }
 
+/// `floor` as an integer, without a libm call (x86-64's baseline has no rounding instruction).
+#[inline(always)]
+fn floor_i32(x: f32) -> i32 {
+    let i = x as i32;
+    if x < i as f32 { i - 1 } else { i }
+}
+
 impl Perlin {
     /// The field for `seed`, quintic fade.
     pub fn new(seed: u64) -> Self {
@@ -115,10 +122,17 @@ impl Perlin {
         }
     }
 
+    /// The lattice hash of the (y, z) part: the row term shared by every x of a grid row.
+    #[inline(always)]
+    fn hash_yz(&self, y: i32, z: i32) -> usize {
+        let p = &self.perm;
+        p[(p[(z & 255) as usize] as usize + (y & 255) as usize) & 511] as usize
+    }
+
+    /// Gradient index of lattice point (x, y, z): `perm[perm[perm[z] + y] + x]`.
     #[inline(always)]
     fn hash(&self, x: i32, y: i32, z: i32) -> usize {
-        let p = &self.perm;
-        p[p[p[(x & 255) as usize] as usize + (y & 255) as usize] as usize + (z & 255) as usize] as usize
+        self.perm[(self.hash_yz(y, z) + (x & 255) as usize) & 511] as usize
     }
 
     #[inline(always)]
@@ -129,9 +143,8 @@ impl Perlin {
 
     /// 3D noise at `(x, y, z)`, in [−1, 1].
     pub fn noise3(&self, x: f32, y: f32, z: f32) -> f32 {
-        let (fx, fy, fz) = (x.floor(), y.floor(), z.floor());
-        let (ix, iy, iz) = (fx as i32, fy as i32, fz as i32);
-        let (dx, dy, dz) = (x - fx, y - fy, z - fz);
+        let (ix, iy, iz) = (floor_i32(x), floor_i32(y), floor_i32(z));
+        let (dx, dy, dz) = (x - ix as f32, y - iy as f32, z - iz as f32);
         let (u, v, w) = (self.fade(dx), self.fade(dy), self.fade(dz));
         let c =
             |ox: i32, oy: i32, oz: i32| self.corner(self.hash(ix + ox, iy + oy, iz + oz), dx - ox as f32, dy - oy as f32, dz - oz as f32);
@@ -144,14 +157,53 @@ impl Perlin {
 
     /// 2D noise at `(x, y)`, in [−1, 1]; equal to `noise3(x, y, 0)`.
     pub fn noise2(&self, x: f32, y: f32) -> f32 {
-        let (fx, fy) = (x.floor(), y.floor());
-        let (ix, iy) = (fx as i32, fy as i32);
-        let (dx, dy) = (x - fx, y - fy);
+        let (ix, iy) = (floor_i32(x), floor_i32(y));
+        let (dx, dy) = (x - ix as f32, y - iy as f32);
         let (u, v) = (self.fade(dx), self.fade(dy));
         let c = |ox: i32, oy: i32| self.corner(self.hash(ix + ox, iy + oy, 0), dx - ox as f32, dy - oy as f32, 0.0);
         let x0 = lerp(c(0, 0), c(1, 0), u);
         let x1 = lerp(c(0, 1), c(1, 1), u);
         lerp(x0, x1, v) * SCALE_2D
+    }
+
+    /// Adds `amplitude · noise3(x0 + i·step, y, z)` to `out[i]` for every `i`: a grid row, with
+    /// the (y, z) lattice work done once for the whole row. Equal to calling `noise3` per point.
+    pub fn add_row3(&self, out: &mut [f32], x0: f32, step: f32, y: f32, z: f32, amplitude: f32) {
+        let (iy, iz) = (floor_i32(y), floor_i32(z));
+        let (dy, dz) = (y - iy as f32, z - iz as f32);
+        let (v, w) = (self.fade(dy), self.fade(dz));
+        let rows = [self.hash_yz(iy, iz), self.hash_yz(iy + 1, iz), self.hash_yz(iy, iz + 1), self.hash_yz(iy + 1, iz + 1)];
+        let offsets = [(dy, dz), (dy - 1.0, dz), (dy, dz - 1.0), (dy - 1.0, dz - 1.0)];
+        let scale = amplitude * SCALE_3D;
+        // Consecutive samples in the same lattice cell share their 8 gradients: fetch them only
+        // when the cell changes (most samples of the low octaves).
+        let mut cell = i32::MIN;
+        let mut g = [[[0.0f32; 3]; 2]; 4];
+        for (i, o) in out.iter_mut().enumerate() {
+            let x = x0 + i as f32 * step;
+            let ix = floor_i32(x);
+            if ix != cell {
+                cell = ix;
+                let xm = (ix & 255) as usize;
+                for r in 0..4 {
+                    g[r] = [
+                        self.gradients[self.perm[(rows[r] + xm) & 511] as usize],
+                        self.gradients[self.perm[(rows[r] + xm + 1) & 511] as usize],
+                    ];
+                }
+            }
+            let dx = x - ix as f32;
+            let u = self.fade(dx);
+            let mut edge = [0.0f32; 4];
+            for r in 0..4 {
+                let [g0, g1] = &g[r];
+                let (oy, oz) = offsets[r];
+                let a = g0[0] * dx + g0[1] * oy + g0[2] * oz;
+                let b = g1[0] * (dx - 1.0) + g1[1] * oy + g1[2] * oz;
+                edge[r] = lerp(a, b, u);
+            }
+            *o += lerp(lerp(edge[0], edge[1], v), lerp(edge[2], edge[3], v), w) * scale;
+        }
     }
 
     /// 3D noise at a point.
@@ -209,20 +261,22 @@ impl Fbm {
 
     /// Evaluates a `width × height` grid of 2D fBm at `origin + (i, j) · step`, row by row.
     pub fn grid2(&self, origin: (f32, f32), step: f32, width: usize, height: usize) -> Vec<f32> {
-        let mut out = Vec::with_capacity(width * height);
-        for j in 0..height {
-            let y = origin.1 + j as f32 * step;
-            out.extend((0..width).map(|i| self.noise2(origin.0 + i as f32 * step, y)));
-        }
-        out
+        self.grid3((origin.0, origin.1, 0.0), step, width, height)
     }
 
-    /// Evaluates a `width × height` grid of 3D fBm on the plane `z`.
+    /// Evaluates a `width × height` grid of 3D fBm on the plane `z`, a row (and an octave) at a
+    /// time so the per-row lattice work is shared. Equal to `noise3` per point (up to float
+    /// rounding of the octave sum's order, which is the same).
     pub fn grid3(&self, origin: (f32, f32, f32), step: f32, width: usize, height: usize) -> Vec<f32> {
-        let mut out = Vec::with_capacity(width * height);
-        for j in 0..height {
+        let mut out = vec![0.0f32; width * height];
+        for (j, row) in out.chunks_mut(width.max(1)).enumerate() {
             let y = origin.1 + j as f32 * step;
-            out.extend((0..width).map(|i| self.noise3(origin.0 + i as f32 * step, y, origin.2)));
+            let (mut f, mut a) = (self.frequency, 1.0);
+            for o in &self.octaves {
+                o.add_row3(row, origin.0 * f, step * f, y * f, origin.2 * f, a);
+                f *= self.lacunarity;
+                a *= self.gain;
+            }
         }
         out
     }
@@ -253,7 +307,7 @@ mod tests {
         }
     }
 
-    const GOLDEN: [f32; 4] = [-0.466_167_8, 0.259_222_9, -0.039_243_13, -0.220_683_66];
+    const GOLDEN: [f32; 4] = [-0.426_618_58, -0.064_652_09, -0.107_776_01, -0.155_353_17];
 
     #[test]
     fn zero_at_lattice_points_and_2d_is_3d_at_z0() {
@@ -311,7 +365,14 @@ mod tests {
     fn fbm_grid_matches_pointwise_and_thesis_preset_clamps() {
         let f = Fbm::new(9, 6);
         let grid = f.grid2((1.0, 2.0), 0.1, 8, 4);
-        assert_eq!(grid[3 * 8 + 5], f.noise2(1.0 + 5.0 * 0.1, 2.0 + 3.0 * 0.1));
+        for j in 0..4 {
+            for i in 0..8 {
+                let (x, y) = (1.0 + i as f32 * 0.1, 2.0 + j as f32 * 0.1);
+                assert!((grid[j * 8 + i] - f.noise2(x, y)).abs() < 1e-5, "grid and pointwise agree at ({i}, {j})");
+            }
+        }
+        let g3 = f.grid3((-3.0, 0.5, 7.25), 0.37, 16, 3);
+        assert!((g3[2 * 16 + 11] - f.noise3(-3.0 + 11.0 * 0.37, 0.5 + 2.0 * 0.37, 7.25)).abs() < 1e-5);
         assert!((f.amplitude() - 1.96875).abs() < 1e-6);
         let p = Perlin::new(5);
         for i in 0..2000 {
