@@ -326,11 +326,10 @@ fn noise_bench() {
     fast.set_noise_type(Some(fastnoise_lite::NoiseType::Perlin));
     fast.set_frequency(Some(1.0));
     let mut sink = 0.0f64;
-    let t_ours = best_time(|| sink += (0..samples).map(|i| point(i)).map(|(x, y, z)| f64::from(ours.noise3(x, y, z))).sum::<f64>());
-    let t_noise = best_time(|| {
-        sink += (0..samples).map(|i| point(i)).map(|(x, y, z)| theirs.get([f64::from(x), f64::from(y), f64::from(z)])).sum::<f64>()
-    });
-    let t_fast = best_time(|| sink += (0..samples).map(|i| point(i)).map(|(x, y, z)| f64::from(fast.get_noise_3d(x, y, z))).sum::<f64>());
+    let t_ours = best_time(|| sink += (0..samples).map(point).map(|(x, y, z)| f64::from(ours.noise3(x, y, z))).sum::<f64>());
+    let t_noise =
+        best_time(|| sink += (0..samples).map(point).map(|(x, y, z)| theirs.get([f64::from(x), f64::from(y), f64::from(z)])).sum::<f64>());
+    let t_fast = best_time(|| sink += (0..samples).map(point).map(|(x, y, z)| f64::from(fast.get_noise_3d(x, y, z))).sum::<f64>());
     let ns = |t: f64| t * 1e9 / samples as f64;
     println!(
         "scene=noise kind=perlin3 lucerna_ns_per_sample={:.2} noise_ns_per_sample={:.2} fastnoise_lite_ns_per_sample={:.2} ratio_vs_fastnoise_lite={:.2}",
