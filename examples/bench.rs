@@ -377,7 +377,7 @@ fn noise_bench() {
 /// Terrain generation, voxel meshing and surface nets throughput.
 fn procedural_bench() -> lucerna::Result<()> {
     use lucerna::glam::{IVec3, UVec3, Vec2};
-    use lucerna::procedural::{AIR, Atlas, Chunk, Fbm, TerrainDesc, mesh_chunk, surface_nets, terrain, thesis_heights};
+    use lucerna::procedural::{Atlas, Chunk, Fbm, TerrainDesc, mesh_chunk, surface_nets, terrain, thesis_heights};
     let desc = TerrainDesc { columns: 1024, rows: 1024, size: Vec2::splat(1024.0), ..Default::default() };
     let heights = thesis_heights(1, 40.0, 8.0);
     let mut mesh = None;
@@ -403,7 +403,7 @@ fn procedural_bench() -> lucerna::Result<()> {
     let atlas = Atlas { tiles: 4, tile: |_, _| 0 };
     let t_mesh = best_time(|| {
         for c in &chunks {
-            std::hint::black_box(mesh_chunk(c, |p| if p.y < 0 { 1 } else { AIR.max(world(p)) }, &atlas));
+            std::hint::black_box(mesh_chunk(c, |p| if p.y < 0 { 1 } else { world(p) }, &atlas));
         }
     });
     println!("scene=procedural kind=voxel-32 chunks_per_s={:.0}", chunks.len() as f64 / t_mesh);
