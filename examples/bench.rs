@@ -43,7 +43,7 @@ use lucerna::render::{Attenuation, Light, MaterialDesc, MeshData};
 use lucerna::scene::{Camera, Entity, Model, ModelOptions, Transform};
 use lucerna::{Settings, ValidationMode};
 
-const SCENES: &str = "triangle, showcase, cubes-1k, cubes-10k, model, obj-load, noise, procedural";
+const SCENES: &str = "triangle, showcase, cubes-1k, cubes-10k, terrain-256, model, obj-load, noise, procedural";
 
 /// Interleaved runs per path; the fastest of each is reported.
 const ROUNDS: usize = 3;
@@ -137,6 +137,20 @@ fn run() -> lucerna::Result<()> {
                 println!("scene={scene} ratio={:.3}", eng.fps / raw.fps);
             }
         }
+        "terrain-256" => {
+            let raw_scene = terrain_scene(width, height);
+            let (mut raw, mut eng) = (None, None);
+            for _ in 0..ROUNDS {
+                let r = raw_cubes::render(&raw_scene, width, height, frames, ValidationMode::Off)?;
+                raw = Some(best(raw, Figures::new(r.frames, r.steady, r.steady_cpu, r.first_frame)));
+                eng = Some(best(eng, engine(&base, TerrainBench::new)?));
+            }
+            if let (Some(raw), Some(eng)) = (raw, eng) {
+                println!("{}", eng.line(&scene, "engine"));
+                println!("{}", raw.line(&scene, "raw"));
+                println!("scene={scene} ratio={:.3}", eng.fps / raw.fps);
+            }
+        }
         "model" => {
             let spot = data_path("spot/spot_triangulated.obj");
             let options = ModelOptions { diffuse_map: Some(data_path("spot/spot_texture.png")), ..Default::default() };
@@ -222,12 +236,65 @@ fn raw_cube_scene(n: usize, width: u32, height: u32) -> raw_cubes::CubeScene {
     let d = MaterialDesc::default();
     let lin = lucerna::render::light::linear_rgb;
     raw_cubes::CubeScene {
+        mesh: MeshData::cube(0.8),
         models: positions.into_iter().map(Mat4::from_translation).collect(),
         view_projection: camera.view_projection(width as f32 / height as f32),
         eye: camera.position,
         lights: lights.iter().map(|l| l.to_gpu()).map(|g| [g.position, g.direction, g.color, g.attenuation, g.cone]).collect(),
         ambient: lin(Vec3::splat(0.1)),
         material: [lin(d.diffuse.truncate()).extend(d.diffuse.w), lin(d.specular).extend(d.shininess), Vec4::new(0.0, 1.0, 0.0, 0.0)],
+    }
+}
+
+/// The 256 × 256 heightfield (~130k triangles) both terrain paths draw, and its camera.
+fn terrain_mesh() -> (MeshData, Camera, Light) {
+    use lucerna::procedural::{TerrainDesc, terrain, thesis_heights};
+    let desc = TerrainDesc { columns: 256, rows: 256, size: lucerna::glam::Vec2::splat(150.0), ..Default::default() };
+    let mesh = terrain(&desc, thesis_heights(2024, 30.0, 3.0));
+    let camera = Camera { position: Vec3::new(0.0, 45.0, 105.0), forward: Vec3::new(0.0, -0.42, -0.9).normalize(), ..Camera::default() };
+    (mesh, camera, Light::Directional { direction: Vec3::new(-0.5, -0.7, -0.4), color: Vec3::ONE, intensity: 0.9 })
+}
+
+struct TerrainBench {
+    model: Model,
+    camera: Camera,
+    light: Light,
+}
+
+impl TerrainBench {
+    fn new(gfx: &mut lucerna::Gfx) -> lucerna::Result<Self> {
+        let (mesh, camera, light) = terrain_mesh();
+        Ok(TerrainBench {
+            model: Model::from_mesh(gfx, "terrain", &mesh, &MaterialDesc { diffuse: Vec4::ONE, ..Default::default() })?,
+            camera,
+            light,
+        })
+    }
+}
+
+impl lucerna::App for TerrainBench {
+    fn render(&mut self, frame: &mut lucerna::Frame<'_>) -> lucerna::Result<()> {
+        let view_projection = self.camera.view_projection(frame.aspect());
+        frame.set_camera(view_projection, self.camera.position);
+        frame.add_light(self.light);
+        self.model.draw(frame, Mat4::IDENTITY);
+        Ok(())
+    }
+}
+
+fn terrain_scene(width: u32, height: u32) -> raw_cubes::CubeScene {
+    let (mesh, camera, light) = terrain_mesh();
+    let d = MaterialDesc::default();
+    let lin = lucerna::render::light::linear_rgb;
+    let g = light.to_gpu();
+    raw_cubes::CubeScene {
+        mesh,
+        models: vec![Mat4::IDENTITY],
+        view_projection: camera.view_projection(width as f32 / height as f32),
+        eye: camera.position,
+        lights: vec![[g.position, g.direction, g.color, g.attenuation, g.cone]],
+        ambient: lin(Vec3::splat(0.1)),
+        material: [Vec4::ONE, lin(d.specular).extend(d.shininess), Vec4::new(0.0, 1.0, 0.0, 0.0)],
     }
 }
 

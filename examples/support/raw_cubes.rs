@@ -1,6 +1,6 @@
-//! The bench's baseline for `cubes-*`: the same lit cubes as the engine scene, drawn as one
-//! instanced draw recorded by hand against the backend layer, with every buffer and descriptor
-//! set built once (no scene walk, no per-frame uploads).
+//! The bench's baseline for `cubes-*` and `terrain-256`: the same lit mesh as the engine scene,
+//! drawn as one instanced draw recorded by hand against the backend layer, with every buffer
+//! and descriptor set built once (no scene walk, no per-frame uploads).
 
 use std::time::{Duration, Instant};
 
@@ -13,8 +13,8 @@ use lucerna::backend::vulkan::{
     VertexLayout, vk,
 };
 use lucerna::glam::{Mat4, UVec4, Vec3, Vec4};
-use lucerna::render::MeshData;
 use lucerna::render::shaders::builtin;
+use lucerna::render::{MeshData, Topology};
 
 /// Frame uniforms, lights, material and instance layouts of `shaders/lit.*`.
 #[repr(C)]
@@ -53,9 +53,12 @@ pub struct RawTiming {
     pub first_frame: Duration,
 }
 
-/// What the scene draws: the cube grid's instances, the camera and the lights (engine-identical
-/// values, passed in by the bench so both paths render the same picture).
+/// What the scene draws: a mesh (positions, normals, uvs; colours optional), its instances,
+/// the camera and the lights (engine-identical values, passed in by the bench so both paths
+/// render the same picture).
 pub struct CubeScene {
+    /// The mesh.
+    pub mesh: MeshData,
     /// Model matrices.
     pub models: Vec<Mat4>,
     /// Projection × view.
@@ -81,12 +84,14 @@ pub fn render(scene: &CubeScene, width: u32, height: u32, frames: u32, validatio
     let device = Device::new(instance, None)?;
     let extent = vk::Extent2D { width, height };
     let mut target = OffscreenTarget::new(&device, "raw cubes", extent, vk::SampleCountFlags::TYPE_1)?;
-    let cube = MeshData::cube(0.8);
+    let cube = &scene.mesh;
     let positions = upload(&device, "raw.positions", vk::BufferUsageFlags::VERTEX_BUFFER, bytemuck::cast_slice(&cube.positions))?;
     let normals =
         upload(&device, "raw.normals", vk::BufferUsageFlags::VERTEX_BUFFER, bytemuck::cast_slice(cube.normals.as_deref().unwrap_or(&[])))?;
     let uvs = upload(&device, "raw.uvs", vk::BufferUsageFlags::VERTEX_BUFFER, bytemuck::cast_slice(cube.uvs.as_deref().unwrap_or(&[])))?;
-    let white_color = upload(&device, "raw.white", vk::BufferUsageFlags::VERTEX_BUFFER, bytemuck::bytes_of(&Vec4::ONE))?;
+    let colors: &[Vec4] = cube.colors.as_deref().unwrap_or(&[Vec4::ONE]);
+    let color_stride = if cube.colors.is_some() { 16 } else { 0 };
+    let white_color = upload(&device, "raw.colors", vk::BufferUsageFlags::VERTEX_BUFFER, bytemuck::cast_slice(colors))?;
     let indices = upload(&device, "raw.indices", vk::BufferUsageFlags::INDEX_BUFFER, bytemuck::cast_slice(&cube.indices))?;
     let instances: Vec<InstanceData> = scene.models.iter().map(|&model| InstanceData { model, params: Vec4::X }).collect();
     let instance_buffer = upload(&device, "raw.instances", vk::BufferUsageFlags::VERTEX_BUFFER, bytemuck::cast_slice(&instances))?;
@@ -172,7 +177,13 @@ pub fn render(scene: &CubeScene, width: u32, height: u32, frames: u32, validatio
         name: "raw cubes",
         vertex_spirv: builtin("lit.vert")?,
         fragment_spirv: builtin("lit.frag")?,
-        vertex_layout: VertexLayout { strides: vec![12, 12, 0, 8, 80], instance_bindings: vec![4], attributes },
+        vertex_layout: VertexLayout { strides: vec![12, 12, color_stride, 8, 80], instance_bindings: vec![4], attributes },
+        topology: if cube.topology == Topology::TriangleStrip {
+            vk::PrimitiveTopology::TRIANGLE_STRIP
+        } else {
+            vk::PrimitiveTopology::TRIANGLE_LIST
+        },
+        primitive_restart: cube.topology == Topology::TriangleStrip,
         set_layouts: &layouts,
         ..Default::default()
     })?;
