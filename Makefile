@@ -58,7 +58,10 @@ bench: deps
 	$(CARGO) run --release --example bench -- --scene cubes-1k --frames 120
 	$(CARGO) run --release --example bench -- --scene cubes-10k --frames 60
 	$(CARGO) run --release --example bench -- --scene model --frames 300
+	$(CARGO) run --release --example bench -- --scene terrain-256 --frames 60
 	$(CARGO) run --release --example bench -- --scene obj-load
+	$(CARGO) run --release --example bench -- --scene noise
+	$(CARGO) run --release --example bench -- --scene procedural
 
 # The pictures in examples/README.md and the README, rendered by the engine itself.
 pictures: deps
@@ -67,3 +70,4 @@ pictures: deps
 	$(CARGO) run --release --example showcase -- --headless --frames 60 --size 800x450 --out examples/pictures/showcase.png
 	$(CARGO) run --release --example meshes -- --headless --frames 60 --size 400x300 --out examples/pictures/meshes.png
 	$(CARGO) run --release --example viewer -- tests/data/obj/spot/spot_triangulated.obj --texture tests/data/obj/spot/spot_texture.png --headless --size 400x300 --out examples/pictures/viewer.png
+	for e in terrain voxels caves; do $(CARGO) run --release --example $$e -- --headless --size 400x300 --out examples/pictures/$$e.png; done

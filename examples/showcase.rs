@@ -1,5 +1,6 @@
 //! The showcase (`make demo`): the thesis' coloured triangle beside a spinning vertex-coloured
-//! cube, drawn with the engine's built-in "colored" material. Grows with the engine.
+//! cube (the built-in "colored" pipeline), above a fractal-noise terrain island with Spot the
+//! cow (an OBJ model with its texture) standing on it, lit by the sun. Grows with the engine.
 //!
 //! With a display it opens a window (Escape quits, F12 takes a screenshot, the title shows FPS);
 //! with `--headless` it writes `showcase.png`.
@@ -30,6 +31,8 @@ pub struct Showcase {
     pipeline: Pipeline,
     cube: (Buffer, Buffer),
     triangle: Buffer,
+    terrain: lucerna::scene::Model,
+    spot: std::sync::Arc<lucerna::scene::Model>,
     title_updated: f64,
 }
 
@@ -54,7 +57,21 @@ impl Showcase {
             push_constant_size: 64,
             ..Default::default()
         })?;
-        Ok(Showcase { pipeline, cube, triangle, title_updated: 0.0 })
+        let island =
+            lucerna::procedural::TerrainDesc { columns: 96, rows: 96, size: lucerna::glam::Vec2::splat(8.0), ..Default::default() };
+        let heights = lucerna::procedural::thesis_heights(7, 2.0, 0.35);
+        // An island: heights fall off towards the rim.
+        let mesh = lucerna::procedural::terrain(&island, |x, z| heights(x, z) + 0.2 - 0.03 * (x * x + z * z));
+        let terrain = lucerna::scene::Model::from_mesh(
+            gfx,
+            "island",
+            &mesh,
+            &lucerna::render::MaterialDesc { diffuse: glam::Vec4::ONE, specular: Vec3::splat(0.05), ..Default::default() },
+        )?;
+        let spot_dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/models/spot");
+        let options = lucerna::scene::ModelOptions { diffuse_map: Some(spot_dir.join("spot_texture.png")), ..Default::default() };
+        let spot = lucerna::scene::Model::load_with(gfx, spot_dir.join("spot_triangulated.obj"), &options)?;
+        Ok(Showcase { pipeline, cube, triangle, terrain, spot, title_updated: 0.0 })
     }
 }
 
@@ -62,14 +79,29 @@ impl App for Showcase {
     fn render(&mut self, frame: &mut Frame<'_>) -> lucerna::Result<()> {
         let t = frame.time() as f32;
         let projection = Mat4::perspective_rh(45f32.to_radians(), frame.aspect(), 0.1, 100.0);
-        let view = Mat4::look_at_rh(Vec3::new(0.0, 1.2, 4.0), Vec3::new(0.0, 0.2, 0.0), Vec3::Y);
+        let eye = Vec3::new(0.0, 1.6, 4.6);
+        let view = Mat4::look_at_rh(eye, Vec3::new(0.0, 0.2, 0.0), Vec3::Y);
         let view_projection = projection * view;
+        frame.set_camera(view_projection, eye);
+        frame.set_ambient(Vec3::splat(0.3));
+        frame.add_light(lucerna::render::Light::Directional {
+            direction: Vec3::new(-0.4, -0.8, -0.5),
+            color: Vec3::new(1.0, 0.96, 0.9),
+            intensity: 0.9,
+        });
+        self.terrain.draw(frame, Mat4::from_translation(Vec3::new(0.0, -1.4, -3.0)) * Mat4::from_rotation_y(1.2));
+        let spot =
+            Mat4::from_translation(Vec3::new(0.0, -0.55, -0.6)) * Mat4::from_rotation_y(2.6 + t * 0.3) * Mat4::from_scale(Vec3::splat(0.7));
+        self.spot.draw(frame, spot);
 
-        let spin = Mat4::from_translation(Vec3::new(0.9, 0.3, 0.0)) * Mat4::from_rotation_y(t * 0.9) * Mat4::from_rotation_x(0.5 + t * 0.4);
+        let spin = Mat4::from_translation(Vec3::new(1.5, 0.9, 0.0))
+            * Mat4::from_rotation_y(t * 0.9)
+            * Mat4::from_rotation_x(0.5 + t * 0.4)
+            * Mat4::from_scale(Vec3::splat(0.7));
         let (vertices, indices) = &self.cube;
         frame.draw_indexed(&self.pipeline, &[vertices], indices, 0..indices.len, &(view_projection * spin));
 
-        let left = Mat4::from_translation(Vec3::new(-1.1, 0.2, 0.0)) * Mat4::from_scale(Vec3::splat(1.4));
+        let left = Mat4::from_translation(Vec3::new(-1.5, 0.9, 0.0)) * Mat4::from_scale(Vec3::splat(0.9));
         frame.draw_with(&self.pipeline, &[&self.triangle], 0..3, &(view_projection * left));
 
         // Live FPS goes to the window title only: headless images stay reproducible.
@@ -87,7 +119,7 @@ impl App for Showcase {
 
 /// The showcase's window.
 pub fn settings() -> Settings {
-    Settings { title: "lucerna showcase".into(), clear_color: [0.06, 0.07, 0.09, 1.0], msaa: Msaa::X4, ..Default::default() }
+    Settings { title: "lucerna showcase".into(), clear_color: [0.45, 0.62, 0.85, 1.0], msaa: Msaa::X4, ..Default::default() }
 }
 
 #[allow(dead_code)] // unused when tests include this file as a module
