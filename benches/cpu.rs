@@ -38,7 +38,9 @@ fn meshing(c: &mut Criterion) {
     let chunk = Chunk::generate(IVec3::ZERO, 32, |p| u8::from(p.y < 16 + (p.x + p.z) % 5));
     let atlas = Atlas { tiles: 4, tile: |_, _| 0 };
     c.bench_function("voxel chunk 32^3", |b| b.iter(|| mesh_chunk(&chunk, |_| 0, &atlas)));
-    c.bench_function("surface nets sphere 32^3", |b| b.iter(|| surface_nets(|p| p.length() - 10.0, Vec3::splat(-12.0), Vec3::splat(12.0), UVec3::splat(32))));
+    c.bench_function("surface nets sphere 32^3", |b| {
+        b.iter(|| surface_nets(|p| p.length() - 10.0, Vec3::splat(-12.0), Vec3::splat(12.0), UVec3::splat(32)))
+    });
 }
 
 criterion_group!(cpu, reference_compare, shader_reflection, noise, meshing);

@@ -464,6 +464,16 @@ fn procedural_bench() -> lucerna::Result<()> {
         t_upload * 1e3,
         mesh.positions.len()
     );
+    let big = TerrainDesc { columns: 2048, rows: 2048, size: Vec2::splat(2048.0), ..Default::default() };
+    let start = std::time::Instant::now();
+    let big_mesh = terrain(&big, &heights);
+    let valid = big_mesh.validate("terrain-2048").is_ok();
+    println!(
+        "scene=procedural kind=terrain-2048 generate_ms={:.1} vertices={} valid={valid}",
+        start.elapsed().as_secs_f64() * 1e3,
+        big_mesh.positions.len()
+    );
+    drop(big_mesh);
     let fbm = Fbm::new(3, 4);
     let world = |p: IVec3| u8::from(p.y as f32 <= 16.0 + fbm.noise2(p.x as f32 * 0.05, p.z as f32 * 0.05) * 10.0 && p.y >= 0);
     let chunks: Vec<Chunk> = (0..16).map(|i| Chunk::generate(IVec3::new(i % 4, 0, i / 4) * 32, 32, world)).collect();
