@@ -17,7 +17,7 @@ pub fn density(noise: &Fbm, p: Vec3) -> f32 {
 pub struct Caves {
     model: Model,
     camera: FpsCamera,
-    /// Debug mode (F3).
+    /// Always draw wireframe (F3, the engine's debug mode, does so too).
     pub wireframe: bool,
 }
 
@@ -50,13 +50,12 @@ impl App for Caves {
     }
 
     fn render(&mut self, frame: &mut Frame<'_>) -> lucerna::Result<()> {
-        if frame.input().key_pressed(Key::F3) {
-            self.wireframe = !self.wireframe;
-        }
         let camera = self.camera.camera();
         let view_projection = camera.view_projection(frame.aspect());
         frame.set_camera(view_projection, camera.position);
-        frame.set_wireframe(self.wireframe);
+        if self.wireframe {
+            frame.set_wireframe(true); // F3 (the engine's debug mode) turns it on too
+        }
         frame.set_ambient(Vec3::splat(0.25));
         frame.add_light(Light::Directional { direction: Vec3::new(-0.5, -0.8, -0.2), color: Vec3::new(1.0, 0.95, 0.85), intensity: 0.8 });
         frame.add_light(Light::Point {

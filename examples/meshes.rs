@@ -116,7 +116,7 @@ pub struct Meshes {
     die: Model,
     cubes: Vec<Entity>,
     camera: FpsCamera,
-    /// Debug mode: triangles drawn as lines (F3).
+    /// Always draw wireframe (F3, the engine's debug mode, does so too).
     pub wireframe: bool,
 }
 
@@ -161,14 +161,13 @@ impl App for Meshes {
     }
 
     fn render(&mut self, frame: &mut Frame<'_>) -> lucerna::Result<()> {
-        if frame.input().key_pressed(Key::F3) {
-            self.wireframe = !self.wireframe;
-        }
         let t = frame.time() as f32;
         let camera = self.camera.camera();
         let view_projection = camera.view_projection(frame.aspect());
         frame.set_camera(view_projection, camera.position);
-        frame.set_wireframe(self.wireframe);
+        if self.wireframe {
+            frame.set_wireframe(true); // F3 (the engine's debug mode) turns it on too
+        }
         frame.set_ambient(Vec3::splat(0.08));
         frame.add_light(Light::Directional { direction: Vec3::new(-0.4, -1.0, -0.3), color: Vec3::new(1.0, 0.97, 0.9), intensity: 0.5 });
         let colors = [Vec3::new(1.0, 0.3, 0.2), Vec3::new(0.2, 1.0, 0.3), Vec3::new(0.3, 0.4, 1.0), Vec3::new(1.0, 0.9, 0.3)];

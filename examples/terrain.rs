@@ -17,7 +17,7 @@ pub struct Terrain {
     lit: Arc<Model>,
     unlit: Model,
     camera: FpsCamera,
-    /// Debug mode (F3): wireframe.
+    /// Always draw wireframe (F3, the engine's debug mode, does so too).
     pub wireframe: bool,
     /// Phong lighting on (L).
     pub lighting: bool,
@@ -52,16 +52,15 @@ impl App for Terrain {
     }
 
     fn render(&mut self, frame: &mut Frame<'_>) -> lucerna::Result<()> {
-        if frame.input().key_pressed(Key::F3) {
-            self.wireframe = !self.wireframe;
-        }
         if frame.input().key_pressed(Key::KeyL) {
             self.lighting = !self.lighting;
         }
         let camera = self.camera.camera();
         let view_projection = camera.view_projection(frame.aspect());
         frame.set_camera(view_projection, camera.position);
-        frame.set_wireframe(self.wireframe);
+        if self.wireframe {
+            frame.set_wireframe(true); // F3 (the engine's debug mode) turns it on too
+        }
         frame.set_ambient(Vec3::splat(0.35));
         frame.add_light(Light::Directional { direction: Vec3::new(-0.5, -0.7, -0.4), color: Vec3::new(1.0, 0.96, 0.88), intensity: 0.9 });
         let (mesh, _) = &self.lit.meshes[0];

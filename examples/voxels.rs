@@ -61,7 +61,7 @@ fn tile(block: u8, face: Face) -> u32 {
 pub struct Voxels {
     chunks: Vec<Model>,
     camera: FpsCamera,
-    /// Debug mode (F3).
+    /// Always draw wireframe (F3, the engine's debug mode, does so too).
     pub wireframe: bool,
 }
 
@@ -106,13 +106,12 @@ impl App for Voxels {
     }
 
     fn render(&mut self, frame: &mut Frame<'_>) -> lucerna::Result<()> {
-        if frame.input().key_pressed(Key::F3) {
-            self.wireframe = !self.wireframe;
-        }
         let camera = self.camera.camera();
         let view_projection = camera.view_projection(frame.aspect());
         frame.set_camera(view_projection, camera.position);
-        frame.set_wireframe(self.wireframe);
+        if self.wireframe {
+            frame.set_wireframe(true); // F3 (the engine's debug mode) turns it on too
+        }
         frame.set_ambient(Vec3::splat(0.4));
         frame.add_light(Light::Directional { direction: Vec3::new(-0.4, -0.8, -0.3), color: Vec3::ONE, intensity: 0.8 });
         for chunk in &self.chunks {

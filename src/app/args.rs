@@ -23,6 +23,8 @@ pub struct Args {
     pub size: Option<(u32, u32)>,
     /// `--help`.
     pub help: bool,
+    /// `--overlay`: show the debug overlay headless too.
+    pub overlay: bool,
     /// Anything not recognised as one of the above is an error, except options listed in
     /// `extra` when parsing with [`Args::parse_with`]: those land here as (name, value).
     pub extra: Vec<(String, String)>,
@@ -45,6 +47,7 @@ impl Args {
             match arg.as_str() {
                 "--headless" => parsed.headless = true,
                 "--help" | "-h" => parsed.help = true,
+                "--overlay" => parsed.overlay = true,
                 "--frames" => {
                     let v = value("--frames")?;
                     let n: u32 = v.parse().map_err(|_| Error::InvalidArgument(format!("--frames {v:?}: not a whole number; {USAGE}")))?;
@@ -79,6 +82,9 @@ impl Args {
     pub fn apply(&self, settings: &mut Settings, program: &str) {
         if self.headless {
             settings.headless = true;
+        }
+        if self.overlay {
+            settings.overlay = Some(true);
         }
         if let Some(n) = self.frames {
             settings.frames = n;
@@ -131,6 +137,7 @@ mod tests {
                 out: Some("x.png".into()),
                 size: Some((64, 48)),
                 help: false,
+                overlay: false,
                 extra: vec![],
                 positional: vec![]
             })

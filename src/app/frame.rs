@@ -18,6 +18,8 @@ pub struct Context {
     pub(crate) time: f64,
     pub(crate) dt: f64,
     pub(crate) screenshot: Option<PathBuf>,
+    pub(crate) debug_mode: bool,
+    pub(crate) overlay: bool,
 }
 
 impl Context {
@@ -31,6 +33,8 @@ impl Context {
             time: 0.0,
             dt: 0.0,
             screenshot: None,
+            debug_mode: false,
+            overlay: false,
         }
     }
 
@@ -77,6 +81,16 @@ impl Context {
     /// Seconds since the previous frame (1/60 when headless).
     pub fn dt(&self) -> f64 {
         self.dt
+    }
+
+    /// Debug mode (F3): wireframe and the overlay.
+    pub fn debug_mode(&self) -> bool {
+        self.debug_mode
+    }
+
+    /// Turns debug mode on or off from code.
+    pub fn set_debug_mode(&mut self, on: bool) {
+        self.debug_mode = on;
     }
 
     /// Writes the frame being rendered (or the next one, from `tick`) to `path` as PNG.

@@ -103,7 +103,17 @@ pub(crate) fn step<A: App>(
         return Ok(None); // minimized: nothing to draw into
     };
     let rendered = {
-        let pass = Pass::new(gfx, recording.cmd, recording.target.clone_target());
+        let mut pass = Pass::new(gfx, recording.cmd, recording.target.clone_target());
+        pass.overlay_on = ctx.overlay || ctx.debug_mode;
+        if ctx.debug_mode {
+            pass.set_wireframe(true);
+        }
+        if pass.overlay_on {
+            // Headless: virtual-clock figures, so frame N is still the same image every run.
+            let (fps, ms) =
+                if ctx.is_headless() { (1.0 / headless::HEADLESS_DT, headless::HEADLESS_DT * 1000.0) } else { (ctx.fps(), ctx.frame_ms()) };
+            pass.debug_text(format!("{fps:.0} fps  {ms:.2} ms{}", if ctx.debug_mode { "  [debug]" } else { "" }));
+        }
         let mut frame = Frame { pass, ctx: &mut *ctx };
         let rendered = app.render(&mut frame);
         // Scene draws are recorded even after a render error, so the pass ends consistently.

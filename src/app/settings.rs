@@ -38,6 +38,14 @@ pub struct Settings {
     pub tick_rate: f64,
     /// The key that closes the window (default Escape; `None` disables it).
     pub quit_key: Option<Key>,
+    /// The key that toggles debug mode: wireframe and the overlay (default F3).
+    pub debug_key: Option<Key>,
+    /// The key that writes a screenshot (default F12).
+    pub screenshot_key: Option<Key>,
+    /// The debug overlay (FPS, frame time, `debug_text` lines): `None` shows it in a window and
+    /// hides it headless (so reference images stay stable); `--overlay` turns it on headless,
+    /// with virtual-clock figures.
+    pub overlay: Option<bool>,
     /// Validation policy (default: `LUCERNA_VALIDATION`, else on in debug builds).
     pub validation: ValidationMode,
 }
@@ -58,6 +66,9 @@ impl Default for Settings {
             present_mode: PresentMode::Vsync,
             tick_rate: 100.0,
             quit_key: Some(Key::Escape),
+            debug_key: Some(Key::F3),
+            screenshot_key: Some(Key::F12),
+            overlay: None,
             validation: ValidationMode::Auto,
         }
     }

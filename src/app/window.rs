@@ -64,6 +64,7 @@ impl<A: App, F: FnOnce(&mut Gfx) -> Result<A>> Runner<A, F> {
         let mut gfx = Gfx::windowed(&s.gfx_desc(size.width, size.height), &*window)?;
         let app = init(&mut gfx)?;
         let mut ctx = Context::new(Some(window.clone()));
+        ctx.overlay = s.overlay.unwrap_or(true);
         if s.hide_cursor {
             capture_cursor(&window, &mut ctx);
         }
@@ -92,14 +93,24 @@ impl<A: App, F: FnOnce(&mut Gfx) -> Result<A>> Runner<A, F> {
 #[derive(Debug, PartialEq, Eq)]
 enum KeyAction {
     Quit,
+    DebugMode,
     Screenshot,
     None,
 }
 
-fn key_action(key: Key, quit_key: Option<Key>) -> KeyAction {
-    if Some(key) == quit_key {
+/// The engine's key bindings (each `None` when disabled).
+struct Keys {
+    quit: Option<Key>,
+    debug: Option<Key>,
+    screenshot: Option<Key>,
+}
+
+fn key_action(key: Key, keys: &Keys) -> KeyAction {
+    if Some(key) == keys.quit {
         KeyAction::Quit
-    } else if key == Key::F12 {
+    } else if Some(key) == keys.debug {
+        KeyAction::DebugMode
+    } else if Some(key) == keys.screenshot {
         KeyAction::Screenshot
     } else {
         KeyAction::None
@@ -125,7 +136,7 @@ impl<A: App, F: FnOnce(&mut Gfx) -> Result<A>> ApplicationHandler for Runner<A, 
     }
 
     fn window_event(&mut self, event_loop: &ActiveEventLoop, _id: WindowId, event: WindowEvent) {
-        let quit_key = self.settings.quit_key;
+        let keys = Keys { quit: self.settings.quit_key, debug: self.settings.debug_key, screenshot: self.settings.screenshot_key };
         let Some(r) = self.running.as_mut() else { return };
         match event {
             WindowEvent::CloseRequested => event_loop.exit(),
@@ -136,8 +147,9 @@ impl<A: App, F: FnOnce(&mut Gfx) -> Result<A>> ApplicationHandler for Runner<A, 
                 let down = event.state == ElementState::Pressed;
                 r.ctx.input.key(key, down);
                 if down && !event.repeat {
-                    match key_action(key, quit_key) {
+                    match key_action(key, &keys) {
                         KeyAction::Quit => event_loop.exit(),
+                        KeyAction::DebugMode => r.ctx.debug_mode = !r.ctx.debug_mode,
                         KeyAction::Screenshot => {
                             self.screenshots += 1;
                             let path = format!("screenshot-{:03}.png", self.screenshots);
@@ -190,11 +202,15 @@ mod tests {
     use super::*;
 
     #[test]
-    fn escape_quits_by_default_and_the_quit_key_can_be_rebound_or_disabled() {
-        assert_eq!(key_action(Key::Escape, Some(Key::Escape)), KeyAction::Quit);
-        assert_eq!(key_action(Key::Escape, Some(Key::KeyQ)), KeyAction::None);
-        assert_eq!(key_action(Key::KeyQ, Some(Key::KeyQ)), KeyAction::Quit);
-        assert_eq!(key_action(Key::Escape, None), KeyAction::None);
-        assert_eq!(key_action(Key::F12, Some(Key::Escape)), KeyAction::Screenshot);
+    fn default_keys_can_be_rebound_or_disabled() {
+        let defaults = Keys { quit: Some(Key::Escape), debug: Some(Key::F3), screenshot: Some(Key::F12) };
+        assert_eq!(key_action(Key::Escape, &defaults), KeyAction::Quit);
+        assert_eq!(key_action(Key::F3, &defaults), KeyAction::DebugMode);
+        assert_eq!(key_action(Key::F12, &defaults), KeyAction::Screenshot);
+        let rebound = Keys { quit: Some(Key::KeyQ), debug: None, screenshot: Some(Key::KeyP) };
+        assert_eq!(key_action(Key::Escape, &rebound), KeyAction::None);
+        assert_eq!(key_action(Key::KeyQ, &rebound), KeyAction::Quit);
+        assert_eq!(key_action(Key::F3, &rebound), KeyAction::None);
+        assert_eq!(key_action(Key::KeyP, &rebound), KeyAction::Screenshot);
     }
 }

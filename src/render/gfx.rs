@@ -89,6 +89,8 @@ pub struct Gfx {
     cache: std::cell::RefCell<std::collections::HashMap<String, std::sync::Weak<dyn std::any::Any + Send + Sync>>>,
     scene: Option<std::cell::RefCell<SceneRenderer>>,
     spare_scene_frame: std::cell::RefCell<super::scene::SceneFrame>,
+    text: Option<std::cell::RefCell<super::text::TextRenderer>>,
+    spare_text_frame: std::cell::RefCell<super::text::TextFrame>,
     frames: FrameRing,
     target: Option<Target>,
     readback: Option<Readback>,
@@ -152,6 +154,8 @@ impl Gfx {
             cache: Default::default(),
             scene: None,
             spare_scene_frame: Default::default(),
+            text: None,
+            spare_text_frame: Default::default(),
             frames,
             target: Some(target),
             readback: None,
@@ -163,6 +167,14 @@ impl Gfx {
         let white = gfx.create_texture_rgba("white", 1, 1, &[255; 4], TextureOptions { mipmaps: false, ..Default::default() })?;
         let scene = SceneRenderer::new(gfx.device.clone(), gfx.color_format(), samples, white)?;
         gfx.scene = Some(std::cell::RefCell::new(scene));
+        let atlas = super::text::builtin_atlas();
+        let font_texture = gfx.create_texture(
+            "builtin font",
+            &atlas,
+            TextureOptions { srgb: true, mipmaps: false, linear: false, wrap: super::texture::Wrap::Clamp },
+        )?;
+        let text = super::text::TextRenderer::new(gfx.device.clone(), gfx.color_format(), samples, font_texture)?;
+        gfx.text = Some(std::cell::RefCell::new(text));
         Ok(gfx)
     }
 
@@ -349,6 +361,36 @@ impl Gfx {
         scene.borrow_mut().record(cmd, self.frames.index(), frame)
     }
 
+    /// The built-in 8 × 8 bitmap font (ASCII and Latin-1).
+    pub fn builtin_font(&self) -> Result<Arc<super::text::Font>> {
+        self.text.as_ref().map(|t| t.borrow().builtin.clone()).ok_or_else(|| Error::InvalidArgument("the text renderer is gone".into()))
+    }
+
+    /// Loads a bitmap font from a PNG atlas and its grid; cells outside the image are an error.
+    pub fn load_font(&self, path: impl AsRef<Path>, layout: super::text::GridLayout) -> Result<super::text::Font> {
+        let text = self.text.as_ref().ok_or_else(|| Error::InvalidArgument("the text renderer is gone".into()))?;
+        text.borrow().load_font(self, path.as_ref(), layout)
+    }
+
+    /// Draw calls the text of the last frame took.
+    pub fn text_draw_calls(&self) -> u32 {
+        self.text.as_ref().map_or(0, |t| t.borrow().last_draws)
+    }
+
+    pub(crate) fn record_text(&self, cmd: vk::CommandBuffer, extent: vk::Extent2D, frame: &super::text::TextFrame) -> Result<()> {
+        let Some(text) = &self.text else { return Ok(()) };
+        text.borrow_mut().record(cmd, self.frames.index(), extent, frame)
+    }
+
+    pub(crate) fn take_text_frame(&self) -> super::text::TextFrame {
+        std::mem::take(&mut *self.spare_text_frame.borrow_mut())
+    }
+
+    pub(crate) fn recycle_text_frame(&self, mut frame: super::text::TextFrame) {
+        frame.clear();
+        *self.spare_text_frame.borrow_mut() = frame;
+    }
+
     /// The scene frame a pass fills (last frame's, emptied: its allocations are reused).
     pub(crate) fn take_scene_frame(&self) -> super::scene::SceneFrame {
         std::mem::take(&mut *self.spare_scene_frame.borrow_mut())
@@ -490,6 +532,7 @@ impl Drop for Gfx {
         let device = self.device.clone();
         let _ = device.wait_idle();
         drop(self.scene.take());
+        drop(self.text.take());
         // SAFETY: the device is idle.
         unsafe {
             self.frames.destroy(&device);

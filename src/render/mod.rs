@@ -9,6 +9,7 @@ pub mod pass;
 pub mod resources;
 pub(crate) mod scene;
 pub mod shaders;
+pub mod text;
 pub mod texture;
 pub mod vertex;
 
@@ -19,4 +20,5 @@ pub use mesh::Mesh;
 pub use mesh_data::{Bounds, MeshData, RESTART_INDEX, Topology};
 pub use pass::{Pass, RawFrame};
 pub use resources::{Buffer, Pipeline};
+pub use text::{Font, GridLayout, TextStyle};
 pub use texture::{Texture, TextureOptions, Wrap};

@@ -14,6 +14,7 @@ use super::mesh::Mesh;
 use super::mesh_data::Topology;
 use super::resources::{Buffer, Pipeline};
 use super::scene::{DrawHeader, PipelineKey, SceneFrame, topology_code};
+use super::text::{Font, TextFrame, TextStyle};
 use crate::backend::vulkan::{Device, FrameTarget};
 
 /// Vertex buffers one draw may bind.
@@ -39,11 +40,76 @@ pub struct Pass<'a> {
     target: FrameTarget,
     bound: vk::Pipeline,
     scene: SceneFrame,
+    text: TextFrame,
+    font: Option<std::sync::Arc<Font>>,
+    overlay: Vec<String>,
+    pub(crate) overlay_on: bool,
+    text_error: Option<crate::Error>,
 }
 
 impl<'a> Pass<'a> {
     pub(crate) fn new(gfx: &'a Gfx, cmd: vk::CommandBuffer, target: FrameTarget) -> Self {
-        Pass { gfx, cmd, target, bound: vk::Pipeline::null(), scene: gfx.take_scene_frame() }
+        Pass {
+            gfx,
+            cmd,
+            target,
+            bound: vk::Pipeline::null(),
+            scene: gfx.take_scene_frame(),
+            text: gfx.take_text_frame(),
+            font: None,
+            overlay: Vec::new(),
+            overlay_on: false,
+            text_error: None,
+        }
+    }
+
+    /// Draws `text` with the built-in font at pixel `(x, y)` from the top-left (`\n` starts a
+    /// new line). All text of a frame is batched and drawn after the scene.
+    pub fn draw_text(&mut self, text: &str, x: f32, y: f32, style: &TextStyle) {
+        if self.font.is_none() {
+            match self.gfx.builtin_font() {
+                Ok(f) => self.font = Some(f),
+                Err(e) => {
+                    self.text_error.get_or_insert(e);
+                    return;
+                }
+            }
+        }
+        if let Some(font) = self.font.clone() {
+            self.draw_text_with(&font, text, x, y, style);
+        }
+    }
+
+    /// Draws `text` with `font` (see [`Pass::draw_text`]).
+    pub fn draw_text_with(&mut self, font: &Font, text: &str, x: f32, y: f32, style: &TextStyle) {
+        let solid = match &self.font {
+            Some(f) => f.solid_uv(),
+            None => match self.gfx.builtin_font() {
+                Ok(f) => {
+                    let uv = f.solid_uv();
+                    self.font = Some(f);
+                    uv
+                }
+                Err(e) => {
+                    self.text_error.get_or_insert(e);
+                    return;
+                }
+            },
+        };
+        let mut boxes = std::mem::take(&mut self.text.boxes);
+        font.layout_text(text, glam::Vec2::new(x, y), style, self.text.batch(font), &mut boxes, solid);
+        self.text.boxes = boxes;
+    }
+
+    /// Adds a line to the debug overlay (top-left, drawn last). It shows when the overlay is on:
+    /// in a window by default, in debug mode (F3), or headless with `--overlay`.
+    pub fn debug_text(&mut self, line: impl Into<String>) {
+        self.overlay.push(line.into());
+    }
+
+    /// Whether the debug overlay is shown this frame.
+    pub fn overlay_enabled(&self) -> bool {
+        self.overlay_on
     }
 
     /// The camera for this frame's scene draws: its view-projection matrix and world position.
@@ -96,7 +162,17 @@ impl<'a> Pass<'a> {
     pub(crate) fn finish(mut self) -> crate::Result<()> {
         let result = self.gfx.record_scene(self.cmd, &mut self.scene);
         self.gfx.recycle_scene_frame(std::mem::take(&mut self.scene));
-        result
+        if self.overlay_on && !self.overlay.is_empty() {
+            let lines = std::mem::take(&mut self.overlay).join("\n");
+            let style = TextStyle { scale: 1, color: glam::Vec4::ONE, background: Some(glam::Vec4::new(0.0, 0.0, 0.0, 0.6)), padding: 3 };
+            self.draw_text(&lines, 6.0, 6.0, &style);
+        }
+        let text = self.gfx.record_text(self.cmd, self.target.extent, &self.text);
+        self.gfx.recycle_text_frame(std::mem::take(&mut self.text));
+        match self.text_error.take() {
+            Some(e) => result.and(Err(e)),
+            None => result.and(text),
+        }
     }
 
     /// The graphics context (create resources mid-frame).

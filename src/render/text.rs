@@ -1,0 +1,458 @@
+//! Bitmap-font text: the built-in 8×8 font (public-domain `font8x8` glyphs, ASCII and Latin-1,
+//! embedded), user PNG atlases with a grid description, layout and measuring, and batched
+//! drawing (one draw per font per frame, boxes in one more).
+
+use std::path::Path;
+use std::sync::Arc;
+
+use ash::vk;
+use bytemuck::{Pod, Zeroable};
+use glam::{Vec2, Vec4};
+
+use super::light::linear_rgb;
+use super::texture::{Texture, TextureOptions, Wrap};
+use crate::backend::vulkan::descriptor::{PooledSet, create_set_layout};
+use crate::backend::vulkan::{
+    Blend, BufferDesc, Device, FRAMES_IN_FLIGHT, Garbage, GraphicsPipelineDesc, MemoryIntent, RawBuffer, RawPipeline, VertexLayout,
+};
+use crate::error::{Error, Result};
+
+/// Where glyphs sit in an atlas image: cell `i` (code point `first + i`) has its top-left at
+/// `origin + (i % per_row, i / per_row) · stride` and is `cell` pixels big. The thesis' font:
+/// `cell (7, 11), origin (98, 66), stride (14, 13), first 0, per_row 16`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct GridLayout {
+    /// Glyph cell size in pixels.
+    pub cell: (u32, u32),
+    /// Top-left of cell 0.
+    pub origin: (u32, u32),
+    /// Distance between neighbouring cells.
+    pub stride: (u32, u32),
+    /// Code point of cell 0.
+    pub first: u32,
+    /// Cells per row.
+    pub per_row: u32,
+    /// Number of glyphs.
+    pub count: u32,
+}
+
+impl GridLayout {
+    /// Checks every cell lies inside a `width × height` image.
+    pub fn validate(&self, name: &str, width: u32, height: u32) -> Result<()> {
+        let bad = |why: String| Err(Error::InvalidArgument(format!("font {name}: {why}")));
+        if self.cell.0 == 0 || self.cell.1 == 0 || self.per_row == 0 || self.count == 0 {
+            return bad(format!("cell size {:?}, {} per row and {} glyphs must all be non-zero", self.cell, self.per_row, self.count));
+        }
+        let last = self.count - 1;
+        let right =
+            u64::from(self.origin.0) + u64::from(self.per_row.min(self.count) - 1) * u64::from(self.stride.0) + u64::from(self.cell.0);
+        let bottom = u64::from(self.origin.1) + u64::from(last / self.per_row) * u64::from(self.stride.1) + u64::from(self.cell.1);
+        if right > u64::from(width) || bottom > u64::from(height) {
+            return bad(format!("the grid reaches {right}x{bottom} pixels but the image is {width}x{height}: cells lie outside it"));
+        }
+        Ok(())
+    }
+
+    fn cell_rect(&self, i: u32) -> (u32, u32) {
+        (self.origin.0 + (i % self.per_row) * self.stride.0, self.origin.1 + (i / self.per_row) * self.stride.1)
+    }
+}
+
+/// A bitmap font on the GPU.
+pub struct Font {
+    /// Keeps the atlas alive as long as the font.
+    _texture: Arc<Texture>,
+    pub(crate) set: Option<PooledSet>,
+    layout: GridLayout,
+    atlas_size: Vec2,
+    replacement: u32,
+    /// Glyph cell size in pixels (advance and line height at scale 1).
+    pub cell: (u32, u32),
+    pub(crate) id: u64,
+    device: Arc<Device>,
+}
+
+impl Drop for Font {
+    fn drop(&mut self) {
+        if let Some(set) = self.set.take() {
+            self.device.defer_destroy(Garbage::DescriptorSet(set));
+        }
+    }
+}
+
+/// How text looks.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TextStyle {
+    /// Whole-number pixel scale (crisp: nearest filtering).
+    pub scale: u32,
+    /// sRGB colour and alpha.
+    pub color: Vec4,
+    /// A box behind the text (sRGB + alpha), for legibility.
+    pub background: Option<Vec4>,
+    /// Pixels of box around the text.
+    pub padding: u32,
+}
+
+impl Default for TextStyle {
+    fn default() -> Self {
+        TextStyle { scale: 1, color: Vec4::ONE, background: None, padding: 2 }
+    }
+}
+
+/// The size in pixels `text` takes with a font of `cell` pixels at `scale` (lines split at `\n`).
+pub fn measure(text: &str, cell: (u32, u32), scale: u32) -> (u32, u32) {
+    let lines = text.split('\n');
+    let (mut width, mut count) = (0, 0);
+    for line in lines {
+        width = width.max(line.chars().count() as u32);
+        count += 1;
+    }
+    (width * cell.0 * scale, count * cell.1 * scale)
+}
+
+/// The built-in font's atlas: 16 × 16 cells of 8 × 8 px for code points 0–255; cell 0x7F holds
+/// the replacement glyph (a hollow box) and cell 0x80 is solid (for boxes).
+pub fn builtin_atlas() -> image::RgbaImage {
+    let mut image = image::RgbaImage::new(128, 128);
+    let mut put = |cell: u32, rows: [u8; 8]| {
+        let (cx, cy) = ((cell % 16) * 8, (cell / 16) * 8);
+        for (y, row) in rows.iter().enumerate() {
+            for x in 0..8 {
+                let on = row & (1 << x) != 0; // font8x8: bit 0 is the leftmost pixel
+                image.put_pixel(cx + x, cy + y as u32, image::Rgba([255, 255, 255, if on { 255 } else { 0 }]));
+            }
+        }
+    };
+    for (c, rows) in font8x8::legacy::BASIC_LEGACY.iter().enumerate() {
+        put(c as u32, *rows);
+    }
+    for (i, rows) in font8x8::legacy::LATIN_LEGACY.iter().enumerate() {
+        put(0xA0 + i as u32, *rows);
+    }
+    put(0x7F, [0x7E, 0x42, 0x42, 0x42, 0x42, 0x42, 0x7E, 0x00]);
+    put(0x80, [0xFF; 8]);
+    image
+}
+
+/// The built-in font's grid.
+pub const BUILTIN_LAYOUT: GridLayout = GridLayout { cell: (8, 8), origin: (0, 0), stride: (8, 8), first: 0, per_row: 16, count: 256 };
+const SOLID_CELL: u32 = 0x80;
+
+/// One corner of a glyph or box quad.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, Pod, Zeroable)]
+pub(crate) struct TextVertex {
+    position: Vec2,
+    uv: Vec2,
+    color: Vec4,
+}
+
+impl Font {
+    pub(crate) fn new(device: &Arc<Device>, texture: Arc<Texture>, layout: GridLayout, replacement: u32, set: PooledSet) -> Self {
+        let (w, h) = texture.size();
+        Font {
+            _texture: texture,
+            set: Some(set),
+            layout,
+            atlas_size: Vec2::new(w as f32, h as f32),
+            replacement,
+            cell: layout.cell,
+            id: super::mesh::next_id(),
+            device: device.clone(),
+        }
+    }
+
+    /// The size in pixels `text` takes at `scale`.
+    pub fn measure(&self, text: &str, scale: u32) -> (u32, u32) {
+        measure(text, self.cell, scale)
+    }
+
+    fn glyph_index(&self, c: char) -> u32 {
+        let code = c as u32;
+        if code >= self.layout.first
+            && code - self.layout.first < self.layout.count
+            && !(code == 0x7F || (0x80..0xA0).contains(&code) && self.layout.count == 256)
+        {
+            code - self.layout.first
+        } else {
+            self.replacement
+        }
+    }
+
+    fn uv_rect(&self, index: u32) -> (Vec2, Vec2) {
+        let (x, y) = self.layout.cell_rect(index);
+        let min = Vec2::new(x as f32, y as f32) / self.atlas_size;
+        let max = Vec2::new((x + self.layout.cell.0) as f32, (y + self.layout.cell.1) as f32) / self.atlas_size;
+        (min, max)
+    }
+
+    /// Appends the quads of `text` at pixel `at` (top-left) to `glyphs`, and its box (from
+    /// `solid`, the built-in font's solid cell) to `boxes`.
+    pub(crate) fn layout_text(
+        &self,
+        text: &str,
+        at: Vec2,
+        style: &TextStyle,
+        glyphs: &mut Vec<TextVertex>,
+        boxes: &mut Vec<TextVertex>,
+        solid: (Vec2, Vec2),
+    ) {
+        let (x, y) = (at.x, at.y);
+        let scale = style.scale.max(1) as f32;
+        let (cw, ch) = (self.cell.0 as f32 * scale, self.cell.1 as f32 * scale);
+        if let Some(bg) = style.background {
+            let (w, h) = self.measure(text, style.scale.max(1));
+            let p = style.padding as f32;
+            let center = (solid.0 + solid.1) * 0.5; // any texel of the solid cell
+            quad(boxes, Vec2::new(x - p, y - p), Vec2::new(x + w as f32 + p, y + h as f32 + p), (center, center), linear(bg));
+        }
+        let color = linear(style.color);
+        for (row, line) in text.split('\n').enumerate() {
+            for (col, c) in line.chars().enumerate() {
+                if c == ' ' {
+                    continue;
+                }
+                let min = Vec2::new(x + col as f32 * cw, y + row as f32 * ch);
+                quad(glyphs, min, min + Vec2::new(cw, ch), self.uv_rect(self.glyph_index(c)), color);
+            }
+        }
+    }
+
+    pub(crate) fn solid_uv(&self) -> (Vec2, Vec2) {
+        self.uv_rect(SOLID_CELL)
+    }
+}
+
+fn linear(c: Vec4) -> Vec4 {
+    linear_rgb(c.truncate()).extend(c.w)
+}
+
+fn quad(out: &mut Vec<TextVertex>, min: Vec2, max: Vec2, uv: (Vec2, Vec2), color: Vec4) {
+    let v = |p: Vec2, t: Vec2| TextVertex { position: p, uv: t, color };
+    let (a, b, c, d) = (
+        v(min, uv.0),
+        v(Vec2::new(max.x, min.y), Vec2::new(uv.1.x, uv.0.y)),
+        v(max, uv.1),
+        v(Vec2::new(min.x, max.y), Vec2::new(uv.0.x, uv.1.y)),
+    );
+    out.extend_from_slice(&[a, d, c, a, c, b]);
+}
+
+/// Everything text of one frame: box quads, then glyph quads per font.
+#[derive(Default)]
+pub(crate) struct TextFrame {
+    pub boxes: Vec<TextVertex>,
+    pub batches: Vec<(u64, vk::DescriptorSet, Vec<TextVertex>)>,
+}
+
+impl TextFrame {
+    pub fn batch(&mut self, font: &Font) -> &mut Vec<TextVertex> {
+        let set = font.set.map_or(vk::DescriptorSet::null(), |s| s.set);
+        let i = match self.batches.iter().position(|(id, _, _)| *id == font.id) {
+            Some(i) => i,
+            None => {
+                self.batches.push((font.id, set, Vec::new()));
+                self.batches.len() - 1
+            }
+        };
+        &mut self.batches[i].2
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.boxes.is_empty() && self.batches.iter().all(|(_, _, v)| v.is_empty())
+    }
+
+    pub fn clear(&mut self) {
+        self.boxes.clear();
+        self.batches.clear();
+    }
+}
+
+/// The text pipeline and per-frame vertex buffers.
+pub(crate) struct TextRenderer {
+    device: Arc<Device>,
+    pub set_layout: vk::DescriptorSetLayout,
+    pipeline: RawPipeline,
+    buffers: Vec<(RawBuffer, u64)>,
+    pub builtin: Arc<Font>,
+    /// Draw calls recorded last frame (for the benchmark).
+    pub last_draws: u32,
+}
+
+impl TextRenderer {
+    pub fn new(device: Arc<Device>, color_format: vk::Format, samples: vk::SampleCountFlags, builtin_texture: Texture) -> Result<Self> {
+        let set_layout =
+            create_set_layout(&device, "text.layout", &[(0, vk::DescriptorType::COMBINED_IMAGE_SAMPLER, vk::ShaderStageFlags::FRAGMENT)])?;
+        let layouts = [set_layout];
+        let pipeline = device.create_graphics_pipeline(&GraphicsPipelineDesc {
+            name: "text",
+            vertex_spirv: super::shaders::builtin("text.vert")?,
+            fragment_spirv: super::shaders::builtin("text.frag")?,
+            vertex_layout: VertexLayout::interleaved(&[
+                vk::Format::R32G32_SFLOAT,
+                vk::Format::R32G32_SFLOAT,
+                vk::Format::R32G32B32A32_SFLOAT,
+            ]),
+            cull_mode: vk::CullModeFlags::NONE,
+            depth_test: false,
+            depth_write: false,
+            blend: Blend::Alpha,
+            push_constant_size: 8,
+            set_layouts: &layouts,
+            color_format,
+            samples,
+            ..Default::default()
+        })?;
+        let mut buffers = Vec::new();
+        for i in 0..FRAMES_IN_FLIGHT {
+            buffers.push((create_vertex_buffer(&device, i, 4096)?, 4096));
+        }
+        let set = font_set(&device, set_layout, &builtin_texture, "text.builtin font")?;
+        let builtin = Arc::new(Font::new(&device, Arc::new(builtin_texture), BUILTIN_LAYOUT, 0x7F, set));
+        Ok(TextRenderer { device, set_layout, pipeline, buffers, builtin, last_draws: 0 })
+    }
+
+    /// Records the frame's text (inside rendering, after the scene).
+    pub fn record(&mut self, cmd: vk::CommandBuffer, slot: usize, extent: vk::Extent2D, frame: &TextFrame) -> Result<()> {
+        self.last_draws = 0;
+        if frame.is_empty() {
+            return Ok(());
+        }
+        let total = frame.boxes.len() + frame.batches.iter().map(|(_, _, v)| v.len()).sum::<usize>();
+        if total as u64 > self.buffers[slot].1 {
+            let capacity = (total as u64).next_power_of_two();
+            let fresh = create_vertex_buffer(&self.device, slot, capacity)?;
+            let (old, _) = std::mem::replace(&mut self.buffers[slot], (fresh, capacity));
+            self.device.defer_destroy(Garbage::Buffer(old));
+        }
+        let (buffer, _) = &mut self.buffers[slot];
+        let handle = buffer.handle;
+        let name = buffer.name.clone();
+        let mapped = buffer.mapped_mut().ok_or_else(|| Error::InvalidArgument(format!("{name}: not host-visible")))?;
+        let mut draws = Vec::new();
+        let mut offset = 0usize;
+        let mut push = |verts: &[TextVertex], set: vk::DescriptorSet| {
+            if verts.is_empty() {
+                return;
+            }
+            let bytes: &[u8] = bytemuck::cast_slice(verts);
+            let start = offset * std::mem::size_of::<TextVertex>();
+            mapped[start..start + bytes.len()].copy_from_slice(bytes);
+            draws.push((set, offset as u32, verts.len() as u32));
+            offset += verts.len();
+        };
+        let builtin_set = self.builtin.set.map_or(vk::DescriptorSet::null(), |s| s.set);
+        push(&frame.boxes, builtin_set);
+        for (_, set, verts) in &frame.batches {
+            push(verts, *set);
+        }
+        let raw = &self.device.raw;
+        let viewport = [extent.width as f32, extent.height as f32];
+        // SAFETY: cmd is recording inside rendering; buffers and sets outlive the frame.
+        unsafe {
+            raw.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, self.pipeline.handle);
+            raw.cmd_push_constants(
+                cmd,
+                self.pipeline.layout,
+                vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::FRAGMENT,
+                0,
+                bytemuck::cast_slice(&viewport),
+            );
+            raw.cmd_bind_vertex_buffers(cmd, 0, &[handle], &[0]);
+            for (set, first, count) in &draws {
+                raw.cmd_bind_descriptor_sets(cmd, vk::PipelineBindPoint::GRAPHICS, self.pipeline.layout, 0, &[*set], &[]);
+                raw.cmd_draw(cmd, *count, 1, *first, 0);
+            }
+        }
+        self.last_draws = draws.len() as u32;
+        Ok(())
+    }
+
+    /// Loads a user atlas (PNG) with a grid description; cells outside the image are an error.
+    pub fn load_font(&self, gfx: &super::Gfx, path: &Path, layout: GridLayout) -> Result<Font> {
+        let image = crate::asset::load_image(path)?;
+        layout.validate(&path.display().to_string(), image.width(), image.height())?;
+        let texture = gfx.create_texture(
+            &path.display().to_string(),
+            &image,
+            TextureOptions { srgb: true, mipmaps: false, linear: false, wrap: Wrap::Clamp },
+        )?;
+        let set = font_set(&self.device, self.set_layout, &texture, &format!("{}.set", path.display()))?;
+        // Code points outside the atlas draw its first glyph: a user atlas has no spare cell.
+        Ok(Font::new(&self.device, Arc::new(texture), layout, 0, set))
+    }
+}
+
+fn create_vertex_buffer(device: &Device, slot: usize, vertices: u64) -> Result<RawBuffer> {
+    let size = vertices * std::mem::size_of::<TextVertex>() as u64;
+    device.create_buffer(&BufferDesc {
+        name: &format!("text.frame {slot}.vertices"),
+        size,
+        usage: vk::BufferUsageFlags::VERTEX_BUFFER,
+        intent: MemoryIntent::Upload,
+    })
+}
+
+fn font_set(device: &Device, layout: vk::DescriptorSetLayout, texture: &Texture, name: &str) -> Result<PooledSet> {
+    let set = device.descriptors.lock().unwrap_or_else(|e| e.into_inner()).allocate(device, layout, name)?;
+    let info = [texture.descriptor()];
+    let write = [vk::WriteDescriptorSet::default()
+        .dst_set(set.set)
+        .dst_binding(0)
+        .descriptor_type(vk::DescriptorType::COMBINED_IMAGE_SAMPLER)
+        .image_info(&info)];
+    // SAFETY: a new, unused set.
+    unsafe { device.raw.update_descriptor_sets(&write, &[]) };
+    Ok(set)
+}
+
+impl Drop for TextRenderer {
+    fn drop(&mut self) {
+        // Gfx idles the device first.
+        let device = self.device.clone();
+        unsafe {
+            device.destroy_pipeline(std::mem::replace(
+                &mut self.pipeline,
+                RawPipeline {
+                    handle: vk::Pipeline::null(),
+                    layout: vk::PipelineLayout::null(),
+                    push_constant_size: 0,
+                    name: String::new(),
+                },
+            ));
+            for (b, _) in self.buffers.drain(..) {
+                device.destroy_buffer(b);
+            }
+            device.raw.destroy_descriptor_set_layout(self.set_layout, None);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn measuring_counts_the_longest_line_and_the_lines() {
+        assert_eq!(measure("abc\nde", (8, 8), 2), (48, 32));
+        assert_eq!(measure("", (7, 11), 1), (0, 11));
+    }
+
+    #[test]
+    fn a_grid_reaching_outside_the_image_is_an_error() {
+        let thesis = GridLayout { cell: (7, 11), origin: (98, 66), stride: (14, 13), first: 0, per_row: 16, count: 128 };
+        assert!(thesis.validate("thesis.png", 98 + 14 * 15 + 7, 66 + 13 * 7 + 11).is_ok());
+        let e = thesis.validate("thesis.png", 256, 128).err().map(|e| e.to_string()).unwrap_or_default();
+        assert!(e.contains("thesis.png") && e.contains("outside"), "{e}");
+    }
+
+    #[test]
+    fn the_builtin_atlas_has_glyphs_a_replacement_and_a_solid_cell() {
+        let atlas = builtin_atlas();
+        let lit = |cell: u32| (0..64).filter(|i| atlas.get_pixel((cell % 16) * 8 + i % 8, (cell / 16) * 8 + i / 8).0[3] == 255).count();
+        assert_eq!(lit(b' ' as u32), 0);
+        assert!(lit(b'A' as u32) > 10 && lit(0xE9) > 8, "ASCII and Latin-1 (é) glyphs");
+        assert_eq!(lit(0x80), 64);
+        assert!(lit(0x7F) > 10);
+    }
+}
