@@ -372,6 +372,12 @@ impl Gfx {
         text.borrow().load_font(self, path.as_ref(), layout)
     }
 
+    /// A bitmap font from an atlas image in memory (coverage in alpha) and its grid.
+    pub fn font_from_image(&self, name: &str, image: &image::RgbaImage, layout: super::text::GridLayout) -> Result<super::text::Font> {
+        let text = self.text.as_ref().ok_or_else(|| Error::InvalidArgument("the text renderer is gone".into()))?;
+        text.borrow().font_from_image(self, name, image, layout)
+    }
+
     /// Draw calls the text of the last frame took.
     pub fn text_draw_calls(&self) -> u32 {
         self.text.as_ref().map_or(0, |t| t.borrow().last_draws)

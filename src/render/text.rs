@@ -371,13 +371,15 @@ impl TextRenderer {
     /// Loads a user atlas (PNG) with a grid description; cells outside the image are an error.
     pub fn load_font(&self, gfx: &super::Gfx, path: &Path, layout: GridLayout) -> Result<Font> {
         let image = crate::asset::load_image(path)?;
-        layout.validate(&path.display().to_string(), image.width(), image.height())?;
-        let texture = gfx.create_texture(
-            &path.display().to_string(),
-            &image,
-            TextureOptions { srgb: true, mipmaps: false, linear: false, wrap: Wrap::Clamp },
-        )?;
-        let set = font_set(&self.device, self.set_layout, &texture, &format!("{}.set", path.display()))?;
+        self.font_from_image(gfx, &path.display().to_string(), &image, layout)
+    }
+
+    /// A font from an atlas image in memory (glyph coverage in alpha).
+    pub fn font_from_image(&self, gfx: &super::Gfx, name: &str, image: &image::RgbaImage, layout: GridLayout) -> Result<Font> {
+        layout.validate(name, image.width(), image.height())?;
+        let options = TextureOptions { srgb: true, mipmaps: false, linear: false, wrap: Wrap::Clamp };
+        let texture = gfx.create_texture(name, image, options)?;
+        let set = font_set(&self.device, self.set_layout, &texture, &format!("{name}.set"))?;
         // Code points outside the atlas draw its first glyph: a user atlas has no spare cell.
         Ok(Font::new(&self.device, Arc::new(texture), layout, 0, set))
     }
