@@ -54,6 +54,7 @@ dependent:
 
 bench: deps
 	$(CARGO) run --release --example bench -- --scene triangle --frames 2000
+	$(CARGO) run --release --example bench -- --scene text-10k --frames 300
 	$(CARGO) run --release --example bench -- --scene showcase --frames 300
 	$(CARGO) run --release --example bench -- --scene cubes-1k --frames 120
 	$(CARGO) run --release --example bench -- --scene cubes-10k --frames 60
@@ -70,4 +71,5 @@ pictures: deps
 	$(CARGO) run --release --example showcase -- --headless --frames 60 --size 800x450 --out examples/pictures/showcase.png
 	$(CARGO) run --release --example meshes -- --headless --frames 60 --size 400x300 --out examples/pictures/meshes.png
 	$(CARGO) run --release --example viewer -- tests/data/obj/spot/spot_triangulated.obj --texture tests/data/obj/spot/spot_texture.png --headless --size 400x300 --out examples/pictures/viewer.png
+	$(CARGO) run --release --example text -- --headless --size 480x200 --out examples/pictures/text.png
 	for e in terrain voxels caves; do $(CARGO) run --release --example $$e -- --headless --size 400x300 --out examples/pictures/$$e.png; done

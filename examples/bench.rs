@@ -43,7 +43,7 @@ use lucerna::render::{Attenuation, Light, MaterialDesc, MeshData};
 use lucerna::scene::{Camera, Entity, Model, ModelOptions, Transform};
 use lucerna::{Settings, ValidationMode};
 
-const SCENES: &str = "triangle, showcase, cubes-1k, cubes-10k, terrain-256, model, obj-load, noise, procedural";
+const SCENES: &str = "triangle, text-10k, showcase, cubes-1k, cubes-10k, terrain-256, model, obj-load, noise, procedural";
 
 /// Interleaved runs per path; the fastest of each is reported.
 const ROUNDS: usize = 3;
@@ -164,6 +164,25 @@ fn run() -> lucerna::Result<()> {
             write_grid_obj(&generated, 700)?;
             obj_load(&generated)?;
             let _ = std::fs::remove_file(&generated);
+        }
+        "text-10k" => {
+            let settings = Settings { clear_color: triangle::CLEAR, ..base };
+            let (mut plain, mut text) = (None, None);
+            let mut draws = 0;
+            for _ in 0..ROUNDS {
+                plain = Some(best(plain, engine(&settings, triangle::Triangle::new)?));
+                let r = lucerna::run_headless(&settings, |gfx| triangle::Triangle::new(gfx).map(|t| TextLoad { triangle: t, draws: 0 }))?;
+                text = Some(best(text, Figures::new(r.frames, r.steady_time, r.steady_cpu_time, r.first_frame)));
+                draws = TEXT_DRAWS.load(std::sync::atomic::Ordering::Relaxed);
+            }
+            if let (Some(plain), Some(text)) = (plain, text) {
+                println!("{}", text.line(&scene, "engine"));
+                println!(
+                    "scene={scene} chars_per_frame=10000 text_draw_calls={draws} added_ms_per_frame={:.3} added_cpu_ms_per_frame={:.3}",
+                    1000.0 / text.fps - 1000.0 / plain.fps,
+                    text.cpu_ms_per_frame - plain.cpu_ms_per_frame
+                );
+            }
         }
         "noise" => noise_bench(),
         "procedural" => procedural_bench()?,
@@ -369,6 +388,29 @@ fn write_grid_obj(path: &std::path::Path, n: usize) -> lucerna::Result<()> {
         }
     }
     w.flush().map_err(io)
+}
+
+/// Text draw calls of the last measured frame (reported by `TextLoad`).
+static TEXT_DRAWS: std::sync::atomic::AtomicU32 = std::sync::atomic::AtomicU32::new(0);
+
+/// The triangle plus 10,000 characters of text per frame (125 lines of 80).
+struct TextLoad {
+    triangle: triangle::Triangle,
+    draws: u32,
+}
+
+impl lucerna::App for TextLoad {
+    fn render(&mut self, frame: &mut lucerna::Frame<'_>) -> lucerna::Result<()> {
+        self.triangle.render(frame)?;
+        let line: String = (0..80).map(|i| char::from(b'!' + (i % 90) as u8)).collect();
+        let style = lucerna::render::TextStyle::default();
+        for row in 0..125 {
+            frame.draw_text(&line, 0.0, row as f32 * 4.8, &style);
+        }
+        self.draws = frame.gfx().text_draw_calls();
+        TEXT_DRAWS.store(self.draws, std::sync::atomic::Ordering::Relaxed);
+        Ok(())
+    }
 }
 
 /// Best of five runs of `f`, in seconds.
