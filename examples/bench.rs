@@ -237,8 +237,7 @@ impl Cubes {
 
 impl lucerna::App for Cubes {
     fn render(&mut self, frame: &mut lucerna::Frame<'_>) -> lucerna::Result<()> {
-        let view_projection = self.camera.view_projection(frame.aspect());
-        frame.set_camera(view_projection, self.camera.position);
+        self.camera.apply(frame);
         for light in &self.lights {
             frame.add_light(*light);
         }
@@ -293,8 +292,7 @@ impl TerrainBench {
 
 impl lucerna::App for TerrainBench {
     fn render(&mut self, frame: &mut lucerna::Frame<'_>) -> lucerna::Result<()> {
-        let view_projection = self.camera.view_projection(frame.aspect());
-        frame.set_camera(view_projection, self.camera.position);
+        self.camera.apply(frame);
         frame.add_light(self.light);
         self.model.draw(frame, Mat4::IDENTITY);
         Ok(())

@@ -163,8 +163,7 @@ impl App for Meshes {
     fn render(&mut self, frame: &mut Frame<'_>) -> lucerna::Result<()> {
         let t = frame.time() as f32;
         let camera = self.camera.camera();
-        let view_projection = camera.view_projection(frame.aspect());
-        frame.set_camera(view_projection, camera.position);
+        camera.apply(frame);
         if self.wireframe {
             frame.set_wireframe(true); // F3 (the engine's debug mode) turns it on too
         }

@@ -37,8 +37,7 @@ impl App for Viewer {
         let input = frame.input().clone();
         self.camera.update(&input);
         let camera = self.camera.camera();
-        let view_projection = camera.view_projection(frame.aspect());
-        frame.set_camera(view_projection, camera.position);
+        camera.apply(frame);
         frame.set_ambient(Vec3::splat(0.25));
         // Key light from the upper left behind the viewer, a dimmer fill from the right.
         let view_dir = camera.forward;

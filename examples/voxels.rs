@@ -107,8 +107,7 @@ impl App for Voxels {
 
     fn render(&mut self, frame: &mut Frame<'_>) -> lucerna::Result<()> {
         let camera = self.camera.camera();
-        let view_projection = camera.view_projection(frame.aspect());
-        frame.set_camera(view_projection, camera.position);
+        camera.apply(frame);
         if self.wireframe {
             frame.set_wireframe(true); // F3 (the engine's debug mode) turns it on too
         }

@@ -54,8 +54,7 @@ struct DebugCube(Model);
 impl App for DebugCube {
     fn render(&mut self, frame: &mut Frame<'_>) -> lucerna::Result<()> {
         let camera = Camera { position: Vec3::new(1.6, 1.3, 2.2), forward: Vec3::new(-1.6, -1.3, -2.2).normalize(), ..Camera::default() };
-        let view_projection = camera.view_projection(frame.aspect());
-        frame.set_camera(view_projection, camera.position);
+        camera.apply(frame);
         frame.add_light(Light::Directional { direction: Vec3::new(-0.3, -1.0, -0.5), color: Vec3::ONE, intensity: 1.0 });
         self.0.draw(frame, Mat4::IDENTITY);
         Ok(())

@@ -4,7 +4,7 @@
 use glam::{Mat4, Vec3};
 
 use crate::app::{Input, Key, MouseButton};
-use crate::render::Bounds;
+use crate::render::{Bounds, Pass};
 
 /// A perspective camera: where it is, where it looks, and its lens.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -42,6 +42,12 @@ impl Camera {
     /// Projection × view, for `Pass::set_camera`.
     pub fn view_projection(&self, aspect: f32) -> Mat4 {
         self.projection(aspect) * self.view()
+    }
+
+    /// Uses this camera for the pass's scene draws (at the pass's aspect ratio).
+    pub fn apply(&self, pass: &mut Pass<'_>) {
+        let view_projection = self.view_projection(pass.aspect());
+        pass.set_camera(view_projection, self.position);
     }
 }
 
