@@ -169,14 +169,10 @@ impl Font {
 
     fn glyph_index(&self, c: char) -> u32 {
         let code = c as u32;
-        if code >= self.layout.first
-            && code - self.layout.first < self.layout.count
-            && !(code == 0x7F || (0x80..0xA0).contains(&code) && self.layout.count == 256)
-        {
-            code - self.layout.first
-        } else {
-            self.replacement
-        }
+        let inside = code >= self.layout.first && code - self.layout.first < self.layout.count;
+        // The built-in atlas keeps DEL and the C1 controls for its replacement and solid cells.
+        let reserved = self.layout == BUILTIN_LAYOUT && (code == 0x7F || (0x80..0xA0).contains(&code));
+        if inside && !reserved { code - self.layout.first } else { self.replacement }
     }
 
     fn uv_rect(&self, index: u32) -> (Vec2, Vec2) {
