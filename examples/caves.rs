@@ -44,9 +44,8 @@ impl Caves {
 
 impl App for Caves {
     fn tick(&mut self, ctx: &mut Context, _time: f64, dt: f64) {
-        if !ctx.is_headless() {
-            self.camera.update(ctx.input(), dt as f32);
-        }
+        // Headless runs have no input, so this leaves the camera where it is.
+        self.camera.update(ctx.input(), dt as f32);
     }
 
     fn render(&mut self, frame: &mut Frame<'_>) -> lucerna::Result<()> {

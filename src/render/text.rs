@@ -323,8 +323,10 @@ impl TextRenderer {
         }
         let (buffer, _) = &mut self.buffers[slot];
         let handle = buffer.handle;
-        let name = buffer.name.clone();
-        let mapped = buffer.mapped_mut().ok_or_else(|| Error::InvalidArgument(format!("{name}: not host-visible")))?;
+        if buffer.mapped().is_none() {
+            return Err(Error::InvalidArgument(format!("{}: not host-visible", buffer.name)));
+        }
+        let Some(mapped) = buffer.mapped_mut() else { return Ok(()) };
         let mut draws = Vec::new();
         let mut offset = 0usize;
         let mut push = |verts: &[TextVertex], set: vk::DescriptorSet| {
