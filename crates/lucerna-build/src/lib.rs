@@ -18,6 +18,7 @@
 //! }
 //! // shaders::SHADERS: &[(&str, &[u8])] = &[("triangle.vert", include_bytes!(...)), ...];
 //! // shaders::get("triangle.vert"): Option<&'static [u8]>
+//! // shaders::gl("triangle.vert"): Option<&'static str> (the OpenGL form, see [`gl`])
 //! ```
 
 #![warn(missing_docs)]
@@ -29,6 +30,8 @@ use std::fmt;
 use std::fs;
 use std::path::{Path, PathBuf};
 
+pub mod gl;
+
 /// One shader source that compiled.
 #[derive(Debug, Clone)]
 pub struct CompiledShader {
@@ -36,6 +39,8 @@ pub struct CompiledShader {
     pub name: String,
     /// Where the SPIR-V was written.
     pub spv_path: PathBuf,
+    /// Where the OpenGL form of the same source was written (see [`gl`]).
+    pub gl_path: PathBuf,
     /// Every file read to build it (the source and its includes), for `rerun-if-changed`.
     pub dependencies: Vec<PathBuf>,
 }
@@ -202,8 +207,11 @@ fn compile_one(
     }
     fs::write(&spv_path, artifact.as_binary_u8()).map_err(|source| BuildError::Io { path: spv_path.clone(), source })?;
     drop(opts);
+    let (gl_source, _) = gl::translate(path, &src_dir.join("include"), &options.defines)?;
+    let gl_path = out_dir.join(format!("{name}.gl"));
+    fs::write(&gl_path, gl_source).map_err(|source| BuildError::Io { path: gl_path.clone(), source })?;
     let dependencies = dependencies.borrow().clone();
-    Ok(CompiledShader { name, spv_path, dependencies })
+    Ok(CompiledShader { name, spv_path, gl_path, dependencies })
 }
 
 fn relative_name(src_dir: &Path, path: &Path) -> String {
@@ -222,6 +230,17 @@ fn write_index(path: &Path, compiled: &[CompiledShader]) -> Result<(), BuildErro
     text.push_str("#[allow(dead_code)]\n");
     text.push_str("pub fn get(name: &str) -> Option<&'static [u8]> {\n");
     text.push_str("    SHADERS.iter().find(|(n, _)| *n == name).map(|(_, bytes)| *bytes)\n");
+    text.push_str("}\n\n");
+    text.push_str("/// The OpenGL form of every shader (same source; see `lucerna_build::gl`).\n");
+    text.push_str("pub const GL_SOURCES: &[(&str, &str)] = &[\n");
+    for shader in compiled {
+        text.push_str(&format!("    ({:?}, include_str!({:?})),\n", shader.name, shader.gl_path.display().to_string()));
+    }
+    text.push_str("];\n\n");
+    text.push_str("/// The OpenGL GLSL of the shader `name`, for `GraphicsPipelineDesc::vertex_gl` / `fragment_gl`.\n");
+    text.push_str("#[allow(dead_code)]\n");
+    text.push_str("pub fn gl(name: &str) -> Option<&'static str> {\n");
+    text.push_str("    GL_SOURCES.iter().find(|(n, _)| *n == name).map(|(_, text)| *text)\n");
     text.push_str("}\n");
     fs::write(path, text).map_err(|source| BuildError::Io { path: path.to_path_buf(), source })
 }

@@ -1,0 +1,155 @@
+//! The OpenGL form of a shader: the same GLSL source, with includes expanded and the
+//! Vulkan-only qualifiers rewritten, so one source file serves both backends.
+//!
+//! - `#include "x"` is replaced by the file's text between `#line` directives; each file gets a
+//!   source-string number, listed in a `// lucerna-gl-files:` comment after `#version`, so a GL
+//!   compile log (`1:12(3): error …`) can be mapped back to `include/frame.glsl:12:3`.
+//! - `layout(set = S, binding = B)` becomes `layout(binding = S·8 + B)`: GL has one binding
+//!   space per resource kind and no sets ([`gl_binding`]).
+//! - `layout(push_constant)` becomes `layout(std140, binding = 30)`: the GL backend feeds push
+//!   constants through a uniform block there. std140 equals the push-constant layout for
+//!   `vec4`, `mat4` and vec4-aligned members; scalar arrays differ, so keep such blocks vec4-based.
+//! - Uniform blocks default to std140 and buffer blocks to std430, as in Vulkan GLSL.
+//! - `gl_VertexIndex` / `gl_InstanceIndex` are defined as GL's `gl_VertexID` / `gl_InstanceID`,
+//!   and `LUCERNA_GL` is defined (Vulkan compiles see `VULKAN` instead).
+
+use std::fs;
+use std::path::{Path, PathBuf};
+
+use crate::BuildError;
+
+/// The uniform-block binding GL push constants live at.
+pub const PUSH_CONSTANT_BINDING: u32 = 30;
+
+/// The GL binding of Vulkan's `(set, binding)`.
+pub const fn gl_binding(set: u32, binding: u32) -> u32 {
+    set * 8 + binding
+}
+
+/// The GL source of the shader at `path`, and every file it read.
+pub fn translate(path: &Path, include_dir: &Path, defines: &[(String, String)]) -> Result<(String, Vec<PathBuf>), BuildError> {
+    let mut files = Vec::new();
+    let mut body = String::new();
+    expand(path, include_dir, &mut files, &mut body, 0)?;
+    let mut lines = body.lines();
+    let version = lines.next().unwrap_or_default();
+    if !version.trim_start().starts_with("#version") {
+        return Err(BuildError::Compile { path: path.to_path_buf(), message: format!("{}:1: error: the first line must be #version", path.display()) });
+    }
+    let names: Vec<String> = files.iter().enumerate().map(|(i, f)| format!("{i}={}", f.display())).collect();
+    let mut out = format!("{version}\n// lucerna-gl-files: {}\n#define LUCERNA_GL 1\n", names.join(" "));
+    out.push_str("#define gl_VertexIndex gl_VertexID\n#define gl_InstanceIndex gl_InstanceID\n");
+    // Vulkan GLSL's block layouts; GL would default uniform blocks to `shared`.
+    out.push_str("layout(std140) uniform;\nlayout(std430) buffer;\n");
+    for (key, value) in defines {
+        out.push_str(&format!("#define {key} {value}\n"));
+    }
+    out.push_str("#line 2 0\n");
+    for line in lines {
+        out.push_str(line);
+        out.push('\n');
+    }
+    Ok((out, files))
+}
+
+fn expand(path: &Path, include_dir: &Path, files: &mut Vec<PathBuf>, out: &mut String, depth: u32) -> Result<(), BuildError> {
+    if depth > 32 {
+        return Err(BuildError::Compile { path: path.to_path_buf(), message: "includes nested deeper than 32 (a cycle?)".into() });
+    }
+    let source = fs::read_to_string(path).map_err(|source| BuildError::Io { path: path.to_path_buf(), source })?;
+    let number = files.len();
+    files.push(path.to_path_buf());
+    for (i, line) in source.lines().enumerate() {
+        let trimmed = line.trim_start();
+        if let Some(rest) = trimmed.strip_prefix("#include") {
+            let requested = rest.trim().trim_matches(|c| c == '"' || c == '<' || c == '>');
+            let dir = path.parent().unwrap_or(Path::new(""));
+            let candidates = [dir.join(requested), include_dir.join(requested)];
+            let Some(found) = candidates.iter().find(|c| c.is_file()) else {
+                let message = format!("{}:{}: error: cannot find include \"{requested}\"", path.display(), i + 1);
+                return Err(BuildError::Compile { path: path.to_path_buf(), message });
+            };
+            out.push_str(&format!("#line 1 {}\n", files.len()));
+            expand(found, include_dir, files, out, depth + 1)?;
+            out.push_str(&format!("#line {} {number}\n", i + 2));
+        } else if trimmed.starts_with("#extension GL_GOOGLE_include_directive") {
+            out.push('\n');
+        } else {
+            out.push_str(&rewrite_layouts(line));
+            out.push('\n');
+        }
+    }
+    Ok(())
+}
+
+/// Rewrites every `layout(...)` qualifier list on a line (see the module docs).
+pub fn rewrite_layouts(line: &str) -> String {
+    let mut out = String::with_capacity(line.len());
+    let mut rest = line;
+    while let Some(start) = rest.find("layout") {
+        let after = &rest[start + 6..];
+        let open = after.len() - after.trim_start().len();
+        let Some(inner_start) = after[open..].strip_prefix('(') else {
+            out.push_str(&rest[..start + 6]);
+            rest = after;
+            continue;
+        };
+        let Some(close) = inner_start.find(')') else { break };
+        out.push_str(&rest[..start]);
+        out.push_str("layout(");
+        out.push_str(&rewrite_qualifiers(&inner_start[..close]));
+        out.push(')');
+        rest = &inner_start[close + 1..];
+    }
+    out.push_str(rest);
+    out
+}
+
+fn rewrite_qualifiers(list: &str) -> String {
+    let mut set = 0;
+    let mut binding = None;
+    let mut kept = Vec::new();
+    for item in list.split(',') {
+        let (key, value) = match item.split_once('=') {
+            Some((k, v)) => (k.trim(), Some(v.trim())),
+            None => (item.trim(), None),
+        };
+        match (key, value) {
+            ("set", Some(v)) => set = v.parse().unwrap_or(0),
+            ("binding", Some(v)) => binding = v.parse::<u32>().ok(),
+            ("push_constant", None) => kept.push(format!("std140, binding = {PUSH_CONSTANT_BINDING}")),
+            ("std430", None) if list.contains("push_constant") => {}
+            _ => kept.push(item.trim().to_string()),
+        }
+    }
+    if let Some(b) = binding {
+        kept.push(format!("binding = {}", gl_binding(set, b)));
+    }
+    kept.join(", ")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn sets_fold_into_bindings_and_push_constants_become_a_block() {
+        assert_eq!(rewrite_layouts("layout(set = 1, binding = 2) uniform sampler2D m;"), "layout(binding = 10) uniform sampler2D m;");
+        assert_eq!(rewrite_layouts("layout(std430, set = 0, binding = 1) readonly buffer L {"), "layout(std430, binding = 1) readonly buffer L {");
+        assert_eq!(rewrite_layouts("layout(push_constant) uniform Push {"), "layout(std140, binding = 30) uniform Push {");
+        assert_eq!(rewrite_layouts("layout(location = 0) in vec3 p; // layout stays"), "layout(location = 0) in vec3 p; // layout stays");
+    }
+
+    #[test]
+    fn includes_are_expanded_with_line_directives() {
+        let dir = std::env::temp_dir().join(format!("lucerna-build-gl-{}", std::process::id()));
+        fs::create_dir_all(dir.join("include")).unwrap();
+        fs::write(dir.join("include/a.glsl"), "float a() { return 1.0; }\n").unwrap();
+        fs::write(dir.join("s.frag"), "#version 450\n#include \"a.glsl\"\nvoid main() {}\n").unwrap();
+        let (text, files) = translate(&dir.join("s.frag"), &dir.join("include"), &[]).unwrap();
+        assert_eq!(files.len(), 2);
+        assert!(text.starts_with("#version 450\n// lucerna-gl-files: 0="), "{text}");
+        assert!(text.contains("#line 1 1\nfloat a() { return 1.0; }\n#line 3 0\nvoid main() {}"), "{text}");
+        fs::remove_dir_all(dir).unwrap();
+    }
+}
