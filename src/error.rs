@@ -81,6 +81,12 @@ pub enum Error {
     /// A caller passed an invalid value (bad command-line argument, out-of-range setting).
     #[error("{0}")]
     InvalidArgument(String),
+    /// No backend could start: each one tried, and why it failed.
+    #[error("no graphics backend could start: {0}")]
+    NoBackend(String),
+    /// An OpenGL or EGL call failed: what was being done, and the driver's reason.
+    #[error("OpenGL: {0}")]
+    Gl(String),
 }
 
 /// `Result` with lucerna's [`Error`].

@@ -88,7 +88,7 @@ struct RawDraw(triangle::Triangle);
 
 impl lucerna::App for RawDraw {
     fn render(&mut self, frame: &mut lucerna::Frame<'_>) -> lucerna::Result<()> {
-        let raw = frame.raw();
+        let raw = frame.raw().ok_or_else(|| lucerna::Error::InvalidArgument("raw Vulkan needs the Vulkan backend".into()))?;
         let (device, cmd) = (&raw.device.raw, raw.command_buffer);
         // SAFETY: rendering is active on `cmd`; the pipeline and buffer live past the frame.
         unsafe {

@@ -71,7 +71,7 @@ pub fn run_headless<A: App>(settings: &Settings, init: impl FnOnce(&mut Gfx) -> 
     let (steady_wall, steady_cpu) = steady_start.unwrap_or_else(|| (Instant::now(), thread_cpu_time()));
     let steady_time = steady_wall.elapsed();
     let steady_cpu_time = thread_cpu_time().saturating_sub(steady_cpu);
-    let counter = gfx.device().validation_counter();
+    let counter = gfx.debug_counter();
     let frames = (ctx.frame_index as u32).max(1);
     drop(app);
     drop(gfx);

@@ -1,5 +1,6 @@
 //! `Settings`: everything `lucerna::run` is configured with.
 
+use crate::backend::select::BackendKind;
 use std::path::PathBuf;
 
 use super::input::Key;
@@ -48,6 +49,9 @@ pub struct Settings {
     pub overlay: Option<bool>,
     /// Validation policy (default: `LUCERNA_VALIDATION`, else on in debug builds).
     pub validation: ValidationMode,
+    /// The backend: `None` picks Vulkan, then OpenGL (with the `opengl` feature) when Vulkan
+    /// cannot start. `LUCERNA_BACKEND=vulkan|gl` overrides this.
+    pub backend: Option<BackendKind>,
 }
 
 impl Default for Settings {
@@ -70,6 +74,7 @@ impl Default for Settings {
             screenshot_key: Some(Key::F12),
             overlay: None,
             validation: ValidationMode::Auto,
+            backend: None,
         }
     }
 }
@@ -89,6 +94,7 @@ impl Settings {
             clear_color: self.clear_color,
             present_mode: self.present_mode,
             validation: self.validation,
+            backend: self.backend,
         }
     }
 }

@@ -1,3 +1,7 @@
-//! Rendering backends. Only Vulkan for now; the OpenGL path will sit beside it behind a feature.
+//! Rendering backends: explicit Vulkan, and OpenGL 4.5 behind the `opengl` feature. [`select`]
+//! picks one per `Gfx`.
 
+#[cfg(feature = "opengl")]
+pub mod gl;
+pub mod select;
 pub mod vulkan;

@@ -90,9 +90,11 @@ impl MaterialUniforms {
     }
 }
 
-/// A material on the GPU (its uniform block and descriptor set).
+/// A material on the GPU (its uniform block and, on Vulkan, its descriptor set).
 pub struct Material {
-    pub(crate) set: Option<PooledSet>,
+    pub(crate) binding: super::binding::MaterialBinding,
+    /// The Vulkan descriptor set to free (None on GL: the binding is plain names).
+    pub(crate) set: Option<(PooledSet, Arc<Device>)>,
     pub(crate) _uniforms: Buffer,
     pub(crate) _textures: Vec<Arc<Texture>>,
     /// Alpha handling.
@@ -100,13 +102,12 @@ pub struct Material {
     /// Back faces drawn.
     pub double_sided: bool,
     pub(crate) id: u64,
-    pub(crate) device: Arc<Device>,
 }
 
 impl Drop for Material {
     fn drop(&mut self) {
-        if let Some(set) = self.set.take() {
-            self.device.defer_destroy(Garbage::DescriptorSet(set));
+        if let Some((set, device)) = self.set.take() {
+            device.defer_destroy(Garbage::DescriptorSet(set));
         }
     }
 }

@@ -1,5 +1,6 @@
 //! The renderer: GPU resources users hold, the graphics context and per-frame draw recording.
 
+pub(crate) mod binding;
 pub mod gfx;
 pub mod light;
 pub mod material;
@@ -12,6 +13,7 @@ pub mod shaders;
 pub mod text;
 pub mod texture;
 pub mod vertex;
+pub(crate) mod vulkan_gfx;
 
 pub use gfx::{Gfx, GfxDesc, Msaa, save_png, srgb_to_linear};
 pub use light::{Attenuation, Light};

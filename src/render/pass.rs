@@ -7,7 +7,7 @@ use bytemuck::Pod;
 
 use glam::{Mat4, Vec3};
 
-use super::gfx::Gfx;
+use super::gfx::{Core, Gfx};
 use super::light::Light;
 use super::material::{AlphaMode, Material};
 use super::mesh::Mesh;
@@ -147,11 +147,11 @@ impl<'a> Pass<'a> {
         };
         let header = DrawHeader {
             key,
-            vertex_buffer: mesh.vertices.handle(),
+            vertex_buffer: mesh.vertices.raw_handle(),
             offsets: mesh.offsets,
-            index_buffer: mesh.indices.handle(),
+            index_buffer: mesh.indices.raw_handle(),
             index_count: mesh.index_count,
-            material_set: material.set.map_or(vk::DescriptorSet::null(), |s| s.set),
+            material: material.binding,
         };
         let point_size = if let Topology::Points { size } = mesh.topology { size } else { 1.0 };
         let center = if blend { transform.transform_point3(mesh.bounds.map_or(Vec3::ZERO, |b| b.center())) } else { Vec3::ZERO };
@@ -192,16 +192,13 @@ impl<'a> Pass<'a> {
 
     /// Draws `vertices` of `vertex_buffers` with `pipeline`.
     pub fn draw(&mut self, pipeline: &Pipeline, vertex_buffers: &[&Buffer], vertices: Range<u32>) {
-        self.bind(pipeline, vertex_buffers);
-        unsafe { self.gfx.device().raw.cmd_draw(self.cmd, vertices.len() as u32, 1, vertices.start, 0) };
+        self.custom_draw(pipeline, vertex_buffers, None, vertices, &[]);
     }
 
     /// Draws with `pipeline` after pushing `constants` (a `#[repr(C)]` Pod struct matching the
     /// shader's push-constant block).
     pub fn draw_with<T: Pod>(&mut self, pipeline: &Pipeline, vertex_buffers: &[&Buffer], vertices: Range<u32>, constants: &T) {
-        self.bind(pipeline, vertex_buffers);
-        self.push(pipeline, constants);
-        unsafe { self.gfx.device().raw.cmd_draw(self.cmd, vertices.len() as u32, 1, vertices.start, 0) };
+        self.custom_draw(pipeline, vertex_buffers, None, vertices, bytemuck::bytes_of(constants));
     }
 
     /// Draws `indices` of `index_buffer` (u32) after pushing `constants`.
@@ -213,31 +210,64 @@ impl<'a> Pass<'a> {
         indices: Range<u32>,
         constants: &T,
     ) {
-        self.bind(pipeline, vertex_buffers);
-        self.push(pipeline, constants);
-        let raw = &self.gfx.device().raw;
-        unsafe {
-            raw.cmd_bind_index_buffer(self.cmd, index_buffer.handle(), 0, vk::IndexType::UINT32);
-            raw.cmd_draw_indexed(self.cmd, indices.len() as u32, 1, indices.start, 0, 0);
+        self.custom_draw(pipeline, vertex_buffers, Some(index_buffer), indices, bytemuck::bytes_of(constants));
+    }
+
+    fn custom_draw(
+        &mut self,
+        pipeline: &Pipeline,
+        vertex_buffers: &[&Buffer],
+        index_buffer: Option<&Buffer>,
+        range: Range<u32>,
+        constants: &[u8],
+    ) {
+        // 16 is Vulkan's guaranteed minimum of vertex bindings; no allocation per draw.
+        assert!(vertex_buffers.len() <= MAX_VERTEX_BUFFERS, "at most {MAX_VERTEX_BUFFERS} vertex buffers per draw");
+        assert!(
+            constants.len() as u32 <= pipeline.push_constant_size(),
+            "pipeline {} declares {} bytes of push constants but {} were pushed: set GraphicsPipelineDesc::push_constant_size",
+            pipeline.name(),
+            pipeline.push_constant_size(),
+            constants.len()
+        );
+        match &self.gfx.core {
+            Core::Vulkan(v) => {
+                let raw = &v.device().raw;
+                self.bind(raw, pipeline, vertex_buffers);
+                // SAFETY: cmd is recording inside rendering; the buffers outlive the frame (deferred destruction).
+                unsafe {
+                    if !constants.is_empty() {
+                        let stages = vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::FRAGMENT;
+                        raw.cmd_push_constants(self.cmd, pipeline.layout(), stages, 0, constants);
+                    }
+                    match index_buffer {
+                        Some(indices) => {
+                            raw.cmd_bind_index_buffer(self.cmd, indices.handle(), 0, vk::IndexType::UINT32);
+                            raw.cmd_draw_indexed(self.cmd, range.len() as u32, 1, range.start, 0, 0);
+                        }
+                        None => raw.cmd_draw(self.cmd, range.len() as u32, 1, range.start, 0),
+                    }
+                }
+            }
+            #[cfg(feature = "opengl")]
+            Core::Gl(g) => g.draw_custom(pipeline, vertex_buffers, index_buffer, range, constants),
         }
     }
 
-    /// Raw Vulkan access to this frame (the escape hatch). Bind what you need: afterwards the
-    /// pass assumes nothing about the bound state and rebinds on its next draw.
-    pub fn raw(&mut self) -> RawFrame<'_> {
+    /// Raw Vulkan access to this frame (the escape hatch); `None` on the GL backend. Bind what
+    /// you need: afterwards the pass assumes nothing about the bound state and rebinds on its next draw.
+    pub fn raw(&mut self) -> Option<RawFrame<'_>> {
         self.bound = vk::Pipeline::null();
-        RawFrame { device: self.gfx.device(), command_buffer: self.cmd, target: &self.target, samples: self.gfx.samples() }
+        let device = self.gfx.device()?;
+        Some(RawFrame { device, command_buffer: self.cmd, target: &self.target, samples: self.gfx.samples() })
     }
 
-    fn bind(&mut self, pipeline: &Pipeline, vertex_buffers: &[&Buffer]) {
-        let raw = &self.gfx.device().raw;
+    fn bind(&mut self, raw: &ash::Device, pipeline: &Pipeline, vertex_buffers: &[&Buffer]) {
         if self.bound != pipeline.handle() {
             unsafe { raw.cmd_bind_pipeline(self.cmd, vk::PipelineBindPoint::GRAPHICS, pipeline.handle()) };
             self.bound = pipeline.handle();
         }
         if !vertex_buffers.is_empty() {
-            // 16 is Vulkan's guaranteed minimum of vertex bindings; no allocation per draw.
-            assert!(vertex_buffers.len() <= MAX_VERTEX_BUFFERS, "at most {MAX_VERTEX_BUFFERS} vertex buffers per draw");
             let mut handles = [vk::Buffer::null(); MAX_VERTEX_BUFFERS];
             for (slot, buffer) in handles.iter_mut().zip(vertex_buffers) {
                 *slot = buffer.handle();
@@ -245,25 +275,5 @@ impl<'a> Pass<'a> {
             let n = vertex_buffers.len();
             unsafe { raw.cmd_bind_vertex_buffers(self.cmd, 0, &handles[..n], &[0; MAX_VERTEX_BUFFERS][..n]) };
         }
-    }
-
-    fn push<T: Pod>(&mut self, pipeline: &Pipeline, constants: &T) {
-        let bytes = bytemuck::bytes_of(constants);
-        assert!(
-            bytes.len() as u32 <= pipeline.push_constant_size(),
-            "pipeline {} declares {} bytes of push constants but {} were pushed: set GraphicsPipelineDesc::push_constant_size",
-            pipeline.name(),
-            pipeline.push_constant_size(),
-            bytes.len()
-        );
-        unsafe {
-            self.gfx.device().raw.cmd_push_constants(
-                self.cmd,
-                pipeline.layout(),
-                vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::FRAGMENT,
-                0,
-                bytes,
-            )
-        };
     }
 }

@@ -10,9 +10,11 @@ use std::collections::HashMap;
 use std::sync::Arc;
 
 use ash::vk;
+use ash::vk::Handle;
 use bytemuck::{Pod, Zeroable};
 use glam::{Mat4, UVec4, Vec3, Vec4};
 
+use super::binding::MaterialBinding;
 use super::light::GpuLight;
 use super::mesh_data::Topology;
 use super::shaders::builtin;
@@ -34,6 +36,9 @@ pub(crate) struct FrameUniforms {
     counts: UVec4,
 }
 
+/// Size of [`FrameUniforms`] in bytes.
+pub(crate) const FRAME_UNIFORMS_SIZE: u64 = std::mem::size_of::<FrameUniforms>() as u64;
+
 /// Per-instance data (`shaders/lit.vert`, locations 4–8): 80 bytes.
 #[repr(C)]
 #[derive(Debug, Clone, Copy, Pod, Zeroable)]
@@ -42,8 +47,8 @@ pub(crate) struct Instance {
     params: Vec4,
 }
 
-const INSTANCE_SIZE: u64 = std::mem::size_of::<Instance>() as u64;
-const LIGHT_SIZE: u64 = std::mem::size_of::<GpuLight>() as u64;
+pub(crate) const INSTANCE_SIZE: u64 = std::mem::size_of::<Instance>() as u64;
+pub(crate) const LIGHT_SIZE: u64 = std::mem::size_of::<GpuLight>() as u64;
 
 /// What selects a pipeline.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -57,16 +62,20 @@ pub(crate) struct PipelineKey {
 }
 
 /// What one draw of a mesh with a material needs, as copies of handles (the resources outlive
-/// the frame through deferred destruction, so no borrow is held).
+/// the frame through deferred destruction, so no borrow is held). Buffers are the backend's
+/// handles as numbers (`Buffer::raw_handle`).
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct DrawHeader {
     pub key: PipelineKey,
-    pub vertex_buffer: vk::Buffer,
+    pub vertex_buffer: u64,
     pub offsets: [Option<u64>; 4],
-    pub index_buffer: vk::Buffer,
+    pub index_buffer: u64,
     pub index_count: u32,
-    pub material_set: vk::DescriptorSet,
+    pub material: MaterialBinding,
 }
+
+/// One instanced draw of a frame: its header, first instance and instance count.
+pub(crate) type PreparedDraw = (DrawHeader, u32, u32);
 
 /// Draws of one mesh with one material under one pipeline: one instanced draw.
 #[derive(Debug, Clone)]
@@ -147,8 +156,50 @@ impl SceneFrame {
             (defaults.view_projection, defaults.camera_position, defaults.ambient, defaults.wireframe);
     }
 
-    fn is_empty(&self) -> bool {
+    pub fn is_empty(&self) -> bool {
         self.groups.is_empty() && self.blended.is_empty()
+    }
+
+    /// Sorts blended draws back to front and lists the frame's draws: opaque groups in arrival
+    /// order, then blended ones, with their ranges in the instance stream ([`Self::write_instances`]).
+    pub fn prepare(&mut self, draws: &mut Vec<PreparedDraw>) -> usize {
+        self.blended.sort_by(|a, b| b.2.total_cmp(&a.2));
+        draws.clear();
+        let mut first = 0u32;
+        for g in &self.groups {
+            draws.push((g.header, first, g.instances.len() as u32));
+            first += g.instances.len() as u32;
+        }
+        for (header, _, _) in &self.blended {
+            draws.push((*header, first, 1));
+            first += 1;
+        }
+        first as usize
+    }
+
+    /// Writes every instance, in [`Self::prepare`] order, into `out` (at least `count × INSTANCE_SIZE` bytes).
+    pub fn write_instances(&self, out: &mut [u8]) {
+        let mut offset = 0;
+        let mut put = |bytes: &[u8]| {
+            out[offset..offset + bytes.len()].copy_from_slice(bytes);
+            offset += bytes.len();
+        };
+        for g in &self.groups {
+            put(bytemuck::cast_slice(&g.instances));
+        }
+        for (_, instance, _) in &self.blended {
+            put(bytemuck::bytes_of(instance));
+        }
+    }
+
+    /// The frame's uniform block.
+    pub fn uniforms(&self) -> FrameUniforms {
+        FrameUniforms {
+            view_projection: self.view_projection,
+            camera_position: self.camera_position.extend(1.0),
+            ambient: super::light::linear_rgb(self.ambient).extend(1.0),
+            counts: UVec4::new(self.lights.len() as u32, 0, 0, 0),
+        }
     }
 }
 
@@ -171,6 +222,8 @@ pub(crate) struct SceneRenderer {
     slots: Vec<Slot>,
     color_format: vk::Format,
     samples: vk::SampleCountFlags,
+    /// The last frame's draw list (its allocation is reused).
+    draws: Vec<PreparedDraw>,
 }
 
 /// Default attribute values for meshes that lack them: normal +Y, white, uv 0.
@@ -209,6 +262,7 @@ impl SceneRenderer {
             slots: Vec::new(),
             color_format,
             samples,
+            draws: Vec::new(),
         };
         for i in 0..FRAMES_IN_FLIGHT {
             let slot = renderer.create_slot(i, 16, 1024)?;
@@ -231,8 +285,7 @@ impl SceneRenderer {
     }
 
     fn write_frame_set(&self, slot: &Slot) {
-        let ubo =
-            [vk::DescriptorBufferInfo { buffer: slot.uniforms.handle, offset: 0, range: std::mem::size_of::<FrameUniforms>() as u64 }];
+        let ubo = [vk::DescriptorBufferInfo { buffer: slot.uniforms.handle, offset: 0, range: FRAME_UNIFORMS_SIZE }];
         let ssbo = [vk::DescriptorBufferInfo { buffer: slot.lights.handle, offset: 0, range: vk::WHOLE_SIZE }];
         let writes = [
             vk::WriteDescriptorSet::default()
@@ -296,6 +349,8 @@ impl SceneRenderer {
             name: &name,
             vertex_spirv: builtin("lit.vert")?,
             fragment_spirv: builtin(if key.cutout { "lit_mask.frag" } else { "lit.frag" })?,
+            vertex_gl: None,
+            fragment_gl: None,
             vertex_layout: layout,
             topology,
             primitive_restart: restart,
@@ -321,19 +376,8 @@ impl SceneRenderer {
         if frame.is_empty() {
             return Ok(());
         }
-        // Opaque groups in arrival order, then blended draws back to front.
-        frame.blended.sort_by(|a, b| b.2.total_cmp(&a.2));
-        let total = frame.groups.iter().map(|g| g.instances.len()).sum::<usize>() + frame.blended.len();
-        let mut draws: Vec<(DrawHeader, u32, u32)> = Vec::with_capacity(frame.groups.len() + frame.blended.len());
-        let mut first = 0u32;
-        for g in &frame.groups {
-            draws.push((g.header, first, g.instances.len() as u32));
-            first += g.instances.len() as u32;
-        }
-        for (header, _, _) in &frame.blended {
-            draws.push((*header, first, 1));
-            first += 1;
-        }
+        let mut draws = std::mem::take(&mut self.draws);
+        let total = frame.prepare(&mut draws);
         self.upload_frame_data(slot_index, frame, total)?;
 
         let device = self.device.clone();
@@ -342,26 +386,28 @@ impl SceneRenderer {
         let instance_buffer = self.slots[slot_index].instances.handle;
         let defaults = self.defaults.handle;
         let (mut bound_pipeline, mut bound_material) = (vk::Pipeline::null(), vk::DescriptorSet::null());
-        for (item, first_instance, count) in draws {
+        for &(item, first_instance, count) in &draws {
             let pipeline = self.pipeline(item.key)?;
             let (handle, layout) = (pipeline.handle, pipeline.layout);
+            #[allow(irrefutable_let_patterns)] // one variant without the opengl feature
+            let MaterialBinding::Vulkan(material_set) = item.material else { continue };
             // SAFETY: cmd is recording inside rendering; every handle is kept alive by deferred destruction.
             unsafe {
                 if handle != bound_pipeline {
                     raw.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, handle);
-                    raw.cmd_bind_descriptor_sets(cmd, vk::PipelineBindPoint::GRAPHICS, layout, 0, &[frame_set, item.material_set], &[]);
+                    raw.cmd_bind_descriptor_sets(cmd, vk::PipelineBindPoint::GRAPHICS, layout, 0, &[frame_set, material_set], &[]);
                     bound_pipeline = handle;
-                    bound_material = item.material_set;
-                } else if item.material_set != bound_material {
-                    raw.cmd_bind_descriptor_sets(cmd, vk::PipelineBindPoint::GRAPHICS, layout, 1, &[item.material_set], &[]);
-                    bound_material = item.material_set;
+                    bound_material = material_set;
+                } else if material_set != bound_material {
+                    raw.cmd_bind_descriptor_sets(cmd, vk::PipelineBindPoint::GRAPHICS, layout, 1, &[material_set], &[]);
+                    bound_material = material_set;
                 }
                 let mut buffers = [defaults; 5];
                 let mut offsets = [0u64; 5];
                 for a in 0..4 {
                     match item.offsets[a] {
                         Some(o) => {
-                            buffers[a] = item.vertex_buffer;
+                            buffers[a] = vk::Buffer::from_raw(item.vertex_buffer);
                             offsets[a] = o;
                         }
                         None => offsets[a] = DEFAULT_OFFSETS[a],
@@ -369,10 +415,11 @@ impl SceneRenderer {
                 }
                 buffers[4] = instance_buffer;
                 raw.cmd_bind_vertex_buffers(cmd, 0, &buffers, &offsets);
-                raw.cmd_bind_index_buffer(cmd, item.index_buffer, 0, vk::IndexType::UINT32);
+                raw.cmd_bind_index_buffer(cmd, vk::Buffer::from_raw(item.index_buffer), 0, vk::IndexType::UINT32);
                 raw.cmd_draw_indexed(cmd, item.index_count, count, 0, 0, first_instance);
             }
         }
+        self.draws = draws;
         Ok(())
     }
 
@@ -391,25 +438,12 @@ impl SceneRenderer {
             self.device.defer_destroy(Garbage::DescriptorSet(old.set));
         }
         let slot = &mut self.slots[slot_index];
-        let uniforms = FrameUniforms {
-            view_projection: frame.view_projection,
-            camera_position: frame.camera_position.extend(1.0),
-            ambient: super::light::linear_rgb(frame.ambient).extend(1.0),
-            counts: UVec4::new(frame.lights.len() as u32, 0, 0, 0),
-        };
-        write(&mut slot.uniforms, 0, bytemuck::bytes_of(&uniforms))?;
+        write(&mut slot.uniforms, 0, bytemuck::bytes_of(&frame.uniforms()))?;
         write(&mut slot.lights, 0, bytemuck::cast_slice(&frame.lights))?;
         // Instances straight into the mapped buffer: groups in order, then blended back to front.
-        let mut offset = 0;
-        for g in &frame.groups {
-            let bytes: &[u8] = bytemuck::cast_slice(&g.instances);
-            write(&mut slot.instances, offset, bytes)?;
-            offset += bytes.len();
-        }
-        for (_, instance, _) in &frame.blended {
-            let bytes = bytemuck::bytes_of(instance);
-            write(&mut slot.instances, offset, bytes)?;
-            offset += bytes.len();
+        match slot.instances.mapped_mut() {
+            Some(mapped) => frame.write_instances(mapped),
+            None => return Err(Error::InvalidArgument(format!("{}: not host-visible", slot.instances.name))),
         }
         Ok(())
     }

@@ -6,3 +6,8 @@ include!(concat!(env!("OUT_DIR"), "/shaders.rs"));
 pub fn builtin(name: &str) -> crate::Result<&'static [u8]> {
     get(name).ok_or_else(|| crate::Error::Shader { name: name.into(), reason: "no such built-in shader (see shaders/)".into() })
 }
+
+/// The OpenGL GLSL of a built-in shader (the same source; see `lucerna_build::gl`).
+pub fn builtin_gl(name: &str) -> crate::Result<&'static str> {
+    gl(name).ok_or_else(|| crate::Error::Shader { name: name.into(), reason: "no such built-in shader (see shaders/)".into() })
+}

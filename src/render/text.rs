@@ -2,13 +2,13 @@
 //! embedded), user PNG atlases with a grid description, layout and measuring, and batched
 //! drawing (one draw per font per frame, boxes in one more).
 
-use std::path::Path;
 use std::sync::Arc;
 
 use ash::vk;
 use bytemuck::{Pod, Zeroable};
 use glam::{Vec2, Vec4};
 
+use super::binding::TextureBinding;
 use super::light::linear_rgb;
 use super::texture::{Texture, TextureOptions, Wrap};
 use crate::backend::vulkan::descriptor::{PooledSet, create_set_layout};
@@ -62,20 +62,21 @@ impl GridLayout {
 pub struct Font {
     /// Keeps the atlas alive as long as the font.
     _texture: Arc<Texture>,
-    pub(crate) set: Option<PooledSet>,
+    pub(crate) binding: TextureBinding,
+    /// The Vulkan descriptor set to free (None on GL).
+    set: Option<(PooledSet, Arc<Device>)>,
     layout: GridLayout,
     atlas_size: Vec2,
     replacement: u32,
     /// Glyph cell size in pixels (advance and line height at scale 1).
     pub cell: (u32, u32),
     pub(crate) id: u64,
-    device: Arc<Device>,
 }
 
 impl Drop for Font {
     fn drop(&mut self) {
-        if let Some(set) = self.set.take() {
-            self.device.defer_destroy(Garbage::DescriptorSet(set));
+        if let Some((set, device)) = self.set.take() {
+            device.defer_destroy(Garbage::DescriptorSet(set));
         }
     }
 }
@@ -136,6 +137,8 @@ pub fn builtin_atlas() -> image::RgbaImage {
 
 /// The built-in font's grid.
 pub const BUILTIN_LAYOUT: GridLayout = GridLayout { cell: (8, 8), origin: (0, 0), stride: (8, 8), first: 0, per_row: 16, count: 256 };
+/// The cell the built-in font draws for code points it lacks.
+pub(crate) const BUILTIN_REPLACEMENT: u32 = 0x7F;
 const SOLID_CELL: u32 = 0x80;
 
 /// One corner of a glyph or box quad.
@@ -148,17 +151,23 @@ pub(crate) struct TextVertex {
 }
 
 impl Font {
-    pub(crate) fn new(device: &Arc<Device>, texture: Arc<Texture>, layout: GridLayout, replacement: u32, set: PooledSet) -> Self {
+    /// A font on `texture`; `set` is the Vulkan descriptor set holding it (None on GL).
+    pub(crate) fn new(texture: Arc<Texture>, layout: GridLayout, replacement: u32, set: Option<(PooledSet, Arc<Device>)>) -> Self {
         let (w, h) = texture.size();
+        #[cfg(feature = "opengl")]
+        let gl_binding = TextureBinding::Gl(texture.gl_names());
+        #[cfg(not(feature = "opengl"))]
+        let gl_binding = TextureBinding::Vulkan(vk::DescriptorSet::null());
+        let binding = set.as_ref().map_or(gl_binding, |(s, _)| TextureBinding::Vulkan(s.set));
         Font {
             _texture: texture,
-            set: Some(set),
+            binding,
+            set,
             layout,
             atlas_size: Vec2::new(w as f32, h as f32),
             replacement,
             cell: layout.cell,
             id: super::mesh::next_id(),
-            device: device.clone(),
         }
     }
 
@@ -238,16 +247,21 @@ fn quad(out: &mut Vec<TextVertex>, min: Vec2, max: Vec2, uv: (Vec2, Vec2), color
 #[derive(Default)]
 pub(crate) struct TextFrame {
     pub boxes: Vec<TextVertex>,
-    pub batches: Vec<(u64, vk::DescriptorSet, Vec<TextVertex>)>,
+    pub batches: Vec<(u64, TextureBinding, Vec<TextVertex>)>,
 }
+
+/// One text draw: the atlas, first vertex and vertex count.
+pub(crate) type TextDraw = (TextureBinding, u32, u32);
+
+/// Bytes of one text vertex.
+pub(crate) const TEXT_VERTEX_SIZE: u64 = std::mem::size_of::<TextVertex>() as u64;
 
 impl TextFrame {
     pub fn batch(&mut self, font: &Font) -> &mut Vec<TextVertex> {
-        let set = font.set.map_or(vk::DescriptorSet::null(), |s| s.set);
         let i = match self.batches.iter().position(|(id, _, _)| *id == font.id) {
             Some(i) => i,
             None => {
-                self.batches.push((font.id, set, Vec::new()));
+                self.batches.push((font.id, font.binding, Vec::new()));
                 self.batches.len() - 1
             }
         };
@@ -262,6 +276,32 @@ impl TextFrame {
         self.boxes.clear();
         self.batches.clear();
     }
+
+    /// Vertices in all: boxes, then every font's glyphs.
+    pub fn vertex_count(&self) -> usize {
+        self.boxes.len() + self.batches.iter().map(|(_, _, v)| v.len()).sum::<usize>()
+    }
+
+    /// Writes every vertex into `out` (boxes first, drawn with `boxes_atlas`, the built-in font
+    /// whose solid cell they sample) and lists one draw per non-empty batch.
+    pub fn pack(&self, boxes_atlas: TextureBinding, out: &mut [u8], draws: &mut Vec<TextDraw>) {
+        draws.clear();
+        let mut offset = 0usize;
+        let mut push = |verts: &[TextVertex], binding: TextureBinding| {
+            if verts.is_empty() {
+                return;
+            }
+            let bytes: &[u8] = bytemuck::cast_slice(verts);
+            let start = offset * TEXT_VERTEX_SIZE as usize;
+            out[start..start + bytes.len()].copy_from_slice(bytes);
+            draws.push((binding, offset as u32, verts.len() as u32));
+            offset += verts.len();
+        };
+        push(&self.boxes, boxes_atlas);
+        for (_, binding, verts) in &self.batches {
+            push(verts, *binding);
+        }
+    }
 }
 
 /// The text pipeline and per-frame vertex buffers.
@@ -273,6 +313,7 @@ pub(crate) struct TextRenderer {
     pub builtin: Arc<Font>,
     /// Draw calls recorded last frame (for the benchmark).
     pub last_draws: u32,
+    draws: Vec<TextDraw>,
 }
 
 impl TextRenderer {
@@ -304,8 +345,8 @@ impl TextRenderer {
             buffers.push((create_vertex_buffer(&device, i, 4096)?, 4096));
         }
         let set = font_set(&device, set_layout, &builtin_texture, "text.builtin font")?;
-        let builtin = Arc::new(Font::new(&device, Arc::new(builtin_texture), BUILTIN_LAYOUT, 0x7F, set));
-        Ok(TextRenderer { device, set_layout, pipeline, buffers, builtin, last_draws: 0 })
+        let builtin = Arc::new(Font::new(Arc::new(builtin_texture), BUILTIN_LAYOUT, BUILTIN_REPLACEMENT, Some((set, device.clone()))));
+        Ok(TextRenderer { device, set_layout, pipeline, buffers, builtin, last_draws: 0, draws: Vec::new() })
     }
 
     /// Records the frame's text (inside rendering, after the scene).
@@ -314,7 +355,7 @@ impl TextRenderer {
         if frame.is_empty() {
             return Ok(());
         }
-        let total = frame.boxes.len() + frame.batches.iter().map(|(_, _, v)| v.len()).sum::<usize>();
+        let total = frame.vertex_count();
         if total as u64 > self.buffers[slot].1 {
             let capacity = (total as u64).next_power_of_two();
             let fresh = create_vertex_buffer(&self.device, slot, capacity)?;
@@ -323,27 +364,10 @@ impl TextRenderer {
         }
         let (buffer, _) = &mut self.buffers[slot];
         let handle = buffer.handle;
-        if buffer.mapped().is_none() {
-            return Err(Error::InvalidArgument(format!("{}: not host-visible", buffer.name)));
-        }
-        let Some(mapped) = buffer.mapped_mut() else { return Ok(()) };
-        let mut draws = Vec::new();
-        let mut offset = 0usize;
-        let mut push = |verts: &[TextVertex], set: vk::DescriptorSet| {
-            if verts.is_empty() {
-                return;
-            }
-            let bytes: &[u8] = bytemuck::cast_slice(verts);
-            let start = offset * std::mem::size_of::<TextVertex>();
-            mapped[start..start + bytes.len()].copy_from_slice(bytes);
-            draws.push((set, offset as u32, verts.len() as u32));
-            offset += verts.len();
-        };
-        let builtin_set = self.builtin.set.map_or(vk::DescriptorSet::null(), |s| s.set);
-        push(&frame.boxes, builtin_set);
-        for (_, set, verts) in &frame.batches {
-            push(verts, *set);
-        }
+        let name = buffer.name.clone();
+        let Some(mapped) = buffer.mapped_mut() else { return Err(Error::InvalidArgument(format!("{name}: not host-visible"))) };
+        let mut draws = std::mem::take(&mut self.draws);
+        frame.pack(self.builtin.binding, mapped, &mut draws);
         let raw = &self.device.raw;
         let viewport = [extent.width as f32, extent.height as f32];
         // SAFETY: cmd is recording inside rendering; buffers and sets outlive the frame.
@@ -357,31 +381,26 @@ impl TextRenderer {
                 bytemuck::cast_slice(&viewport),
             );
             raw.cmd_bind_vertex_buffers(cmd, 0, &[handle], &[0]);
-            for (set, first, count) in &draws {
+            for (binding, first, count) in &draws {
+                #[allow(irrefutable_let_patterns)] // one variant without the opengl feature
+                let TextureBinding::Vulkan(set) = binding else { continue };
                 raw.cmd_bind_descriptor_sets(cmd, vk::PipelineBindPoint::GRAPHICS, self.pipeline.layout, 0, &[*set], &[]);
                 raw.cmd_draw(cmd, *count, 1, *first, 0);
             }
         }
         self.last_draws = draws.len() as u32;
+        self.draws = draws;
         Ok(())
     }
 
-    /// Loads a user atlas (PNG) with a grid description; cells outside the image are an error.
-    pub fn load_font(&self, gfx: &super::Gfx, path: &Path, layout: GridLayout) -> Result<Font> {
-        let image = crate::asset::load_image(path)?;
-        self.font_from_image(gfx, &path.display().to_string(), &image, layout)
-    }
-
-    /// A font from an atlas image in memory (glyph coverage in alpha).
-    pub fn font_from_image(&self, gfx: &super::Gfx, name: &str, image: &image::RgbaImage, layout: GridLayout) -> Result<Font> {
-        layout.validate(name, image.width(), image.height())?;
-        let options = TextureOptions { srgb: true, mipmaps: false, linear: false, wrap: Wrap::Clamp };
-        let texture = gfx.create_texture(name, image, options)?;
-        let set = font_set(&self.device, self.set_layout, &texture, &format!("{name}.set"))?;
-        // Code points outside the atlas draw its first glyph: a user atlas has no spare cell.
-        Ok(Font::new(&self.device, Arc::new(texture), layout, 0, set))
+    /// The descriptor set a user atlas is drawn with.
+    pub fn atlas_set(&self, texture: &Texture, name: &str) -> Result<(PooledSet, Arc<Device>)> {
+        Ok((font_set(&self.device, self.set_layout, texture, &format!("{name}.set"))?, self.device.clone()))
     }
 }
+
+/// How font atlases are sampled: crisp (nearest), no mips, clamped.
+pub(crate) const ATLAS_OPTIONS: TextureOptions = TextureOptions { srgb: true, mipmaps: false, linear: false, wrap: Wrap::Clamp };
 
 fn create_vertex_buffer(device: &Device, slot: usize, vertices: u64) -> Result<RawBuffer> {
     let size = vertices * std::mem::size_of::<TextVertex>() as u64;

@@ -34,7 +34,10 @@ pub fn translate(path: &Path, include_dir: &Path, defines: &[(String, String)]) 
     let mut lines = body.lines();
     let version = lines.next().unwrap_or_default();
     if !version.trim_start().starts_with("#version") {
-        return Err(BuildError::Compile { path: path.to_path_buf(), message: format!("{}:1: error: the first line must be #version", path.display()) });
+        return Err(BuildError::Compile {
+            path: path.to_path_buf(),
+            message: format!("{}:1: error: the first line must be #version", path.display()),
+        });
     }
     let names: Vec<String> = files.iter().enumerate().map(|(i, f)| format!("{i}={}", f.display())).collect();
     let mut out = format!("{version}\n// lucerna-gl-files: {}\n#define LUCERNA_GL 1\n", names.join(" "));
@@ -135,7 +138,10 @@ mod tests {
     #[test]
     fn sets_fold_into_bindings_and_push_constants_become_a_block() {
         assert_eq!(rewrite_layouts("layout(set = 1, binding = 2) uniform sampler2D m;"), "layout(binding = 10) uniform sampler2D m;");
-        assert_eq!(rewrite_layouts("layout(std430, set = 0, binding = 1) readonly buffer L {"), "layout(std430, binding = 1) readonly buffer L {");
+        assert_eq!(
+            rewrite_layouts("layout(std430, set = 0, binding = 1) readonly buffer L {"),
+            "layout(std430, binding = 1) readonly buffer L {"
+        );
         assert_eq!(rewrite_layouts("layout(push_constant) uniform Push {"), "layout(std140, binding = 30) uniform Push {");
         assert_eq!(rewrite_layouts("layout(location = 0) in vec3 p; // layout stays"), "layout(location = 0) in vec3 p; // layout stays");
     }

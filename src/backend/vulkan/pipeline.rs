@@ -49,6 +49,11 @@ pub struct GraphicsPipelineDesc<'a> {
     pub vertex_spirv: &'a [u8],
     /// Fragment shader SPIR-V, entry point `main`.
     pub fragment_spirv: &'a [u8],
+    /// The vertex shader's GLSL for the GL backend (`shaders::gl("x.vert")` from `lucerna_build`);
+    /// Vulkan ignores it.
+    pub vertex_gl: Option<&'a str>,
+    /// The fragment shader's GLSL for the GL backend; Vulkan ignores it.
+    pub fragment_gl: Option<&'a str>,
     /// Vertex input.
     pub vertex_layout: VertexLayout,
     /// Primitive topology.
@@ -83,6 +88,8 @@ impl Default for GraphicsPipelineDesc<'_> {
             name: "pipeline",
             vertex_spirv: &[],
             fragment_spirv: &[],
+            vertex_gl: None,
+            fragment_gl: None,
             vertex_layout: VertexLayout::default(),
             topology: vk::PrimitiveTopology::TRIANGLE_LIST,
             primitive_restart: false,

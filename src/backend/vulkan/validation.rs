@@ -3,11 +3,12 @@
 //! Counting rules: messages of *validation* type with severity warning or error are counted;
 //! general and performance messages are only logged. Every process that enabled validation
 //! prints `lucerna: validation: E errors, W warnings` as its last stderr line (an `atexit`
-//! handler, so error exits print it too) and exits 1 when E > 0.
+//! handler, so error exits print it too) and exits 1 when E > 0. The GL backend's debug output
+//! is counted here too, on its own line: `lucerna: gl debug: E errors, W warnings`.
 
 use std::ffi::{CStr, c_void};
 use std::sync::Once;
-use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 
 use ash::vk;
 
@@ -15,6 +16,11 @@ use super::suppressions;
 
 static PROCESS_ERRORS: AtomicU64 = AtomicU64::new(0);
 static PROCESS_WARNINGS: AtomicU64 = AtomicU64::new(0);
+static VULKAN_USED: AtomicBool = AtomicBool::new(false);
+// The GL backend's debug output, counted the same way and reported on its own line.
+static GL_ERRORS: AtomicU64 = AtomicU64::new(0);
+static GL_WARNINGS: AtomicU64 = AtomicU64::new(0);
+static GL_USED: AtomicBool = AtomicBool::new(false);
 static REPORT_AT_EXIT: Once = Once::new();
 
 /// Validation message counts of one instance.
@@ -24,6 +30,8 @@ pub struct ValidationCounter {
     warnings: AtomicU64,
     /// Whether this counter also feeds the process totals (false only in unit tests).
     feeds_process: bool,
+    /// Counts GL debug messages (the `gl debug` line) instead of Vulkan validation.
+    gl: bool,
 }
 
 /// A snapshot of a [`ValidationCounter`].
@@ -55,8 +63,21 @@ pub enum Severity {
 impl ValidationCounter {
     /// A counter that feeds the process totals printed at exit.
     pub fn for_instance() -> Self {
+        VULKAN_USED.store(true, Ordering::Relaxed);
         register_exit_report();
         ValidationCounter { feeds_process: true, ..Default::default() }
+    }
+
+    /// A counter for a GL context's debug output, feeding the `lucerna: gl debug:` line.
+    pub fn for_gl_context() -> Self {
+        GL_USED.store(true, Ordering::Relaxed);
+        register_exit_report();
+        ValidationCounter { feeds_process: true, gl: true, ..Default::default() }
+    }
+
+    /// Counts and logs one GL debug message already classified.
+    pub fn record_gl(&self, counted: Severity, text: &str) -> Severity {
+        self.count(counted, text)
     }
 
     /// A counter that stays out of the process totals (for tests of the counting itself).
@@ -91,11 +112,20 @@ impl ValidationCounter {
         } else {
             Severity::Info
         };
+        self.count(counted, text)
+    }
+
+    fn count(&self, counted: Severity, text: &str) -> Severity {
+        let (errors, warnings, target, what) = if self.gl {
+            (&GL_ERRORS, &GL_WARNINGS, "lucerna::gl", "gl debug")
+        } else {
+            (&PROCESS_ERRORS, &PROCESS_WARNINGS, "lucerna::validation", "validation")
+        };
         let (counter, total) = match counted {
-            Severity::Error => (&self.errors, &PROCESS_ERRORS),
-            Severity::Warning => (&self.warnings, &PROCESS_WARNINGS),
+            Severity::Error => (&self.errors, errors),
+            Severity::Warning => (&self.warnings, warnings),
             Severity::Info => {
-                log::debug!(target: "lucerna::validation", "{text}");
+                log::debug!(target: target, "{text}");
                 return counted;
             }
         };
@@ -106,11 +136,11 @@ impl ValidationCounter {
         let label = if counted == Severity::Error { "error" } else { "warning" };
         if log::max_level() == log::LevelFilter::Off {
             // No logger installed: a validation message must never vanish.
-            eprintln!("lucerna: validation {label}: {text}");
+            eprintln!("lucerna: {what} {label}: {text}");
         } else if counted == Severity::Error {
-            log::error!(target: "lucerna::validation", "{text}");
+            log::error!(target: target, "{text}");
         } else {
-            log::warn!(target: "lucerna::validation", "{text}");
+            log::warn!(target: target, "{text}");
         }
         counted
     }
@@ -130,13 +160,23 @@ fn register_exit_report() {
     });
 }
 
+/// The process-wide totals of GL debug output.
+pub fn gl_process_counts() -> ValidationCounts {
+    ValidationCounts { errors: GL_ERRORS.load(Ordering::Relaxed), warnings: GL_WARNINGS.load(Ordering::Relaxed) }
+}
+
 extern "C" fn report_at_exit() {
     use std::io::Write;
-    let counts = process_counts();
+    let (counts, gl) = (process_counts(), gl_process_counts());
     let mut err = std::io::stderr().lock();
-    let _ = writeln!(err, "lucerna: validation: {counts}");
+    if VULKAN_USED.load(Ordering::Relaxed) {
+        let _ = writeln!(err, "lucerna: validation: {counts}");
+    }
+    if GL_USED.load(Ordering::Relaxed) {
+        let _ = writeln!(err, "lucerna: gl debug: {gl}");
+    }
     let _ = err.flush();
-    if counts.errors > 0 {
+    if counts.errors > 0 || gl.errors > 0 {
         // SAFETY: `_exit` ends the process at once; calling `exit` again from an atexit handler
         // would be undefined behaviour. Rust flushed stdout before the handlers ran.
         unsafe { libc::_exit(1) }

@@ -1,0 +1,217 @@
+//! The scene renderer on GL: the same shaders (`lit.vert`, `lit.frag`, `lit_mask.frag` in
+//! their GL form), the same frame batches as Vulkan (`SceneFrame`), the same instanced draws.
+//! Absent vertex attributes read a constant generic value (what Vulkan's stride-0 default
+//! binding gives); pipeline state is set per draw from the same `PipelineKey`.
+
+use std::sync::Arc;
+
+use glow::HasContext;
+
+use super::program;
+use super::stream::Stream;
+use crate::error::{Error, Result};
+use crate::render::binding::MaterialBinding;
+use crate::render::scene::{INSTANCE_SIZE, PipelineKey, PreparedDraw, SceneFrame};
+use crate::render::shaders::builtin_gl;
+use crate::render::texture::Texture;
+
+/// GL bindings of the lit shaders' resources (`set × 8 + binding`, see `lucerna_build::gl`).
+const FRAME_UNIFORMS: u32 = 0;
+const LIGHTS: u32 = 1;
+const MATERIAL_UNIFORMS: u32 = 8;
+const DIFFUSE_UNIT: u32 = 9;
+const SPECULAR_UNIT: u32 = 10;
+/// The vertex-buffer binding of the instance stream (locations 4–8).
+const INSTANCE_BINDING: u32 = 4;
+
+pub(crate) struct GlScene {
+    lit: glow::Program,
+    lit_mask: glow::Program,
+    vao: glow::VertexArray,
+    frame_uniforms: Stream,
+    lights: Stream,
+    instances: Stream,
+    pub white: Arc<Texture>,
+    draws: Vec<PreparedDraw>,
+    scratch: Vec<u8>,
+}
+
+impl GlScene {
+    pub unsafe fn new(gl: &glow::Context, white: Texture) -> Result<Self> {
+        // SAFETY: the caller guarantees a current context.
+        unsafe {
+            let vert = ("lit.vert", builtin_gl("lit.vert")?);
+            let lit = program::link(gl, "scene.lit", vert, ("lit.frag", builtin_gl("lit.frag")?))?;
+            let lit_mask = program::link(gl, "scene.lit_mask", vert, ("lit_mask.frag", builtin_gl("lit_mask.frag")?))?;
+            let vao = gl.create_vertex_array().map_err(|e| Error::Gl(format!("glCreateVertexArray scene: {e}")))?;
+            gl.bind_vertex_array(Some(vao));
+            // Locations 0–3 (position, normal, colour, uv) each from their own binding.
+            for (location, components) in [(0u32, 3), (1, 3), (2, 4), (3, 2)] {
+                gl.vertex_attrib_format_f32(location, components, glow::FLOAT, false, 0);
+                gl.vertex_attrib_binding(location, location);
+            }
+            for column in 0..5u32 {
+                gl.enable_vertex_attrib_array(4 + column);
+                gl.vertex_attrib_format_f32(4 + column, 4, glow::FLOAT, false, column * 16);
+                gl.vertex_attrib_binding(4 + column, INSTANCE_BINDING);
+            }
+            gl.vertex_binding_divisor(INSTANCE_BINDING, 1);
+            gl.bind_vertex_array(None);
+            Ok(GlScene {
+                lit,
+                lit_mask,
+                vao,
+                frame_uniforms: Stream::new(gl, "scene.frame uniforms", glow::UNIFORM_BUFFER)?,
+                lights: Stream::new(gl, "scene.lights", glow::SHADER_STORAGE_BUFFER)?,
+                instances: Stream::new(gl, "scene.instances", glow::ARRAY_BUFFER)?,
+                white: Arc::new(white),
+                draws: Vec::new(),
+                scratch: Vec::new(),
+            })
+        }
+    }
+
+    /// Draws the frame's scene into the bound framebuffer.
+    pub unsafe fn record(&mut self, gl: &glow::Context, frame: &mut SceneFrame) -> Result<()> {
+        if frame.is_empty() {
+            return Ok(());
+        }
+        let total = frame.prepare(&mut self.draws);
+        self.scratch.clear();
+        self.scratch.resize(total * INSTANCE_SIZE as usize, 0);
+        frame.write_instances(&mut self.scratch);
+        // SAFETY: the caller guarantees a current context; every name drawn with is alive
+        // (deletion waits for the next frame's garbage collection).
+        unsafe {
+            self.frame_uniforms.upload(gl, bytemuck::bytes_of(&frame.uniforms()));
+            self.lights.upload(gl, bytemuck::cast_slice(&frame.lights));
+            self.instances.upload(gl, &self.scratch);
+            gl.bind_buffer_base(glow::UNIFORM_BUFFER, FRAME_UNIFORMS, Some(self.frame_uniforms.buffer));
+            gl.bind_buffer_base(glow::SHADER_STORAGE_BUFFER, LIGHTS, Some(self.lights.buffer));
+            gl.bind_vertex_array(Some(self.vao));
+            gl.enable(glow::DEPTH_TEST);
+            gl.depth_func(glow::LESS);
+            let mut bound: Option<(glow::Program, PipelineKey)> = None;
+            let mut bound_material = None;
+            for &(item, first_instance, count) in &self.draws {
+                let program = if item.key.cutout { self.lit_mask } else { self.lit };
+                if bound.map(|b| b.0) != Some(program) {
+                    gl.use_program(Some(program));
+                }
+                if bound.map(|b| b.1) != Some(item.key) {
+                    apply_state(gl, item.key);
+                }
+                bound = Some((program, item.key));
+                if bound_material != Some(item.material) {
+                    bind_material(gl, item.material);
+                    bound_material = Some(item.material);
+                }
+                let vertices = name_of(item.vertex_buffer);
+                for (a, default) in DEFAULTS.iter().enumerate() {
+                    let a = a as u32;
+                    match item.offsets[a as usize] {
+                        Some(offset) => {
+                            gl.enable_vertex_attrib_array(a);
+                            gl.bind_vertex_buffer(a, vertices, offset as i32, STRIDES[a as usize]);
+                        }
+                        None => {
+                            gl.disable_vertex_attrib_array(a);
+                            gl.vertex_attrib_4_f32(a, default[0], default[1], default[2], default[3]);
+                        }
+                    }
+                }
+                let instance_offset = i32::try_from(u64::from(first_instance) * INSTANCE_SIZE)
+                    .map_err(|_| Error::InvalidArgument("more than 2 GiB of instances in one frame".into()))?;
+                gl.bind_vertex_buffer(INSTANCE_BINDING, Some(self.instances.buffer), instance_offset, INSTANCE_SIZE as i32);
+                gl.bind_buffer(glow::ELEMENT_ARRAY_BUFFER, name_of(item.index_buffer));
+                gl.draw_elements_instanced(mode(item.key.topology), item.index_count as i32, glow::UNSIGNED_INT, 0, count as i32);
+            }
+            gl.bind_vertex_array(None);
+            gl.polygon_mode(glow::FRONT_AND_BACK, glow::FILL);
+        }
+        Ok(())
+    }
+
+    pub unsafe fn destroy(&self, gl: &glow::Context) {
+        // SAFETY: the caller guarantees a current context.
+        unsafe {
+            gl.delete_program(self.lit);
+            gl.delete_program(self.lit_mask);
+            gl.delete_vertex_array(self.vao);
+            self.frame_uniforms.destroy(gl);
+            self.lights.destroy(gl);
+            self.instances.destroy(gl);
+        }
+    }
+}
+
+/// Bytes per vertex of each attribute stream, and the value of an absent one: normal +Y,
+/// white, uv 0 (the same defaults as the Vulkan renderer's default binding).
+const STRIDES: [i32; 4] = [12, 12, 16, 8];
+const DEFAULTS: [[f32; 4]; 4] = [[0.0, 0.0, 0.0, 1.0], [0.0, 1.0, 0.0, 1.0], [1.0; 4], [0.0, 0.0, 0.0, 1.0]];
+
+pub(crate) fn name_of(raw: u64) -> Option<glow::Buffer> {
+    std::num::NonZeroU32::new(raw as u32).map(glow::NativeBuffer)
+}
+
+/// The GL primitive mode of a topology code (`scene::topology_code`).
+pub(crate) fn mode(topology: u8) -> u32 {
+    match topology {
+        1 => glow::TRIANGLE_STRIP,
+        2 => glow::LINES,
+        3 => glow::POINTS,
+        _ => glow::TRIANGLES,
+    }
+}
+
+/// The fixed-function state of a pipeline key (the Vulkan pipeline's, set as GL state).
+unsafe fn apply_state(gl: &glow::Context, key: PipelineKey) {
+    let triangles = key.topology <= 1;
+    // SAFETY: the caller guarantees a current context.
+    unsafe {
+        if key.double_sided || !triangles || key.wireframe {
+            gl.disable(glow::CULL_FACE);
+        } else {
+            gl.enable(glow::CULL_FACE);
+            gl.cull_face(glow::BACK);
+        }
+        gl.polygon_mode(glow::FRONT_AND_BACK, if key.wireframe && triangles { glow::LINE } else { glow::FILL });
+        gl.depth_mask(!key.blend);
+        set_blend(gl, key.blend);
+    }
+}
+
+/// Alpha blending as the Vulkan pipelines do it: colour `src·α + dst·(1−α)`, alpha `src + dst·(1−α)`.
+pub(crate) unsafe fn set_blend(gl: &glow::Context, on: bool) {
+    // SAFETY: the caller guarantees a current context.
+    unsafe {
+        if on {
+            gl.enable(glow::BLEND);
+            gl.blend_equation(glow::FUNC_ADD);
+            gl.blend_func_separate(glow::SRC_ALPHA, glow::ONE_MINUS_SRC_ALPHA, glow::ONE, glow::ONE_MINUS_SRC_ALPHA);
+        } else {
+            gl.disable(glow::BLEND);
+        }
+    }
+}
+
+unsafe fn bind_material(gl: &glow::Context, material: MaterialBinding) {
+    #[allow(irrefutable_let_patterns)]
+    let MaterialBinding::Gl { uniforms, diffuse, specular } = material else { return };
+    // SAFETY: the caller guarantees a current context; the names are alive this frame.
+    unsafe {
+        gl.bind_buffer_base(glow::UNIFORM_BUFFER, MATERIAL_UNIFORMS, name_of(u64::from(uniforms)));
+        bind_texture(gl, DIFFUSE_UNIT, diffuse);
+        bind_texture(gl, SPECULAR_UNIT, specular);
+    }
+}
+
+/// Binds a (texture, sampler) pair of names to a texture unit.
+pub(crate) unsafe fn bind_texture(gl: &glow::Context, unit: u32, names: [u32; 2]) {
+    // SAFETY: the caller guarantees a current context.
+    unsafe {
+        gl.active_texture(glow::TEXTURE0 + unit);
+        gl.bind_texture(glow::TEXTURE_2D, std::num::NonZeroU32::new(names[0]).map(glow::NativeTexture));
+        gl.bind_sampler(unit, std::num::NonZeroU32::new(names[1]).map(glow::NativeSampler));
+    }
+}
