@@ -1,12 +1,13 @@
 # lucerna: the two commands of the README, and their parts.
 #   make demo   the showcase: a window if there is a display, else ./showcase.png (HEADLESS=1 forces it)
-#   make test   formatting, lints, every test (validation on), sync validation, soak, dependent crate
+#   make test   formatting, lints, every test (validation on) on Vulkan and again on OpenGL,
+#               sync validation, soak, dependent crate, no GL crates without the opengl feature
 # Each installs the Debian packages it needs first (scripts/install-deps.sh).
 
 CARGO ?= cargo
 SYNC_VALIDATION := VK_VALIDATION_FEATURE_ENABLE_SYNCHRONIZATION_VALIDATION_EXT
 
-.PHONY: demo test deps toolchain fmt clippy doc unit sync soak dependent bench pictures
+.PHONY: demo test deps toolchain fmt clippy doc unit gl no-gl-deps sync soak dependent bench pictures
 
 deps:
 	@bash scripts/install-deps.sh
@@ -22,7 +23,7 @@ demo: deps
 		$(CARGO) run --release --example showcase; \
 	fi
 
-test: deps toolchain fmt clippy doc unit sync soak dependent
+test: deps toolchain fmt clippy doc unit gl no-gl-deps sync soak dependent
 	@echo "make test: all passed"
 
 fmt:
@@ -31,14 +32,26 @@ fmt:
 
 clippy:
 	$(CARGO) clippy --workspace --all-targets -- -D warnings
+	$(CARGO) clippy --workspace --all-targets --features opengl -- -D warnings
 
 # API docs build without broken links.
 doc:
-	RUSTDOCFLAGS="-D warnings" $(CARGO) doc --no-deps -p lucerna -p lucerna-build
+	RUSTDOCFLAGS="-D warnings" $(CARGO) doc --no-deps -p lucerna -p lucerna-build --features lucerna/opengl
 
 # Every test with validation on, the windowed one under a private Xvfb when DISPLAY is unset.
 unit:
 	LUCERNA_VALIDATION=1 LUCERNA_REQUIRE_DISPLAY=1 bash scripts/with-display.sh $(CARGO) test --workspace
+
+# Every test again on the OpenGL backend (GL debug output on: any error or warning fails), against
+# the same reference images; Vulkan-only tests say they are skipped.
+gl:
+	LUCERNA_BACKEND=gl LUCERNA_VALIDATION=1 LUCERNA_REQUIRE_DISPLAY=1 bash scripts/with-display.sh $(CARGO) test --features opengl --tests
+
+# Without the feature, not one GL crate is in the build.
+no-gl-deps:
+	@if $(CARGO) tree -p lucerna -e normal,build --prefix none | grep -E '^(glow|glutin|khronos-egl|glutin_[a-z]+) '; then \
+		echo "GL crates in a build without the opengl feature" >&2; exit 1; \
+	else echo "no-gl-deps: no GL crates without --features opengl"; fi
 
 # The GPU tests again with synchronization validation.
 sync:

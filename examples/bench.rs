@@ -9,6 +9,8 @@
 //! the start of that path's run (instance creation included) until its first frame had finished.
 //! For `triangle`, a last line gives the time from starting a fresh process until its first
 //! frame has finished: `scene=NAME process_start_to_first_frame_ms=F`.
+//! With `--features opengl`, `triangle`, `cubes-1k`, `cubes-10k` and `terrain-256` also run the
+//! engine on the GL backend in the same rounds: a `backend=gl` line and `scene=NAME gl_vs_vulkan=R`.
 //! Each path runs three times, interleaved (raw, engine, raw, engine, …), and the fastest run is reported,
 //! so a burst of machine noise hurts neither side alone.
 
@@ -68,8 +70,12 @@ impl Figures {
     }
 
     fn line(&self, scene: &str, path: &str) -> String {
+        self.line_on(scene, path, "vulkan")
+    }
+
+    fn line_on(&self, scene: &str, path: &str, backend: &str) -> String {
         format!(
-            "scene={scene} path={path} backend=vulkan fps={:.1} ms_per_frame={:.3} cpu_ms_per_frame={:.3} first_frame_ms={:.1}",
+            "scene={scene} path={path} backend={backend} fps={:.1} ms_per_frame={:.3} cpu_ms_per_frame={:.3} first_frame_ms={:.1}",
             self.fps,
             1000.0 / self.fps,
             self.cpu_ms_per_frame,
@@ -90,6 +96,38 @@ fn engine<A: lucerna::App>(settings: &Settings, init: impl FnOnce(&mut lucerna::
     Ok(Figures::new(r.frames, r.steady_time, r.steady_cpu_time, r.first_frame))
 }
 
+/// The engine path again on the OpenGL backend, when it is compiled in (`--features opengl`):
+/// one more interleaved run per round, so both backends see the same machine noise.
+#[derive(Default)]
+struct GlSide(Option<Figures>);
+
+impl GlSide {
+    #[allow(unused_variables)]
+    fn round<A: lucerna::App>(
+        &mut self,
+        settings: &Settings,
+        init: impl FnOnce(&mut lucerna::Gfx) -> lucerna::Result<A>,
+    ) -> lucerna::Result<()> {
+        #[cfg(feature = "opengl")]
+        {
+            let gl = Settings { backend: Some(lucerna::backend::select::BackendKind::Gl), ..settings.clone() };
+            self.0 = Some(best(self.0.take(), engine(&gl, init)?));
+        }
+        Ok(())
+    }
+
+    /// Prints `backend=gl` and `scene=NAME gl_vs_vulkan=R` (GL fps / Vulkan fps, same run).
+    fn report(&self, scene: &str, vulkan: &Figures) {
+        match &self.0 {
+            Some(gl) => {
+                println!("{}", gl.line_on(scene, "engine", "gl"));
+                println!("scene={scene} gl_vs_vulkan={:.3}", gl.fps / vulkan.fps);
+            }
+            None => println!("scene={scene} backend=gl skipped (build with --features opengl)"),
+        }
+    }
+}
+
 fn run() -> lucerna::Result<()> {
     let args = Args::parse_with(std::env::args().skip(1), &["scene"])?;
     if args.help {
@@ -103,16 +141,18 @@ fn run() -> lucerna::Result<()> {
     match scene.as_str() {
         "triangle" => {
             let settings = Settings { clear_color: triangle::CLEAR, ..base };
-            let (mut raw, mut eng) = (None, None);
+            let (mut raw, mut eng, mut gl) = (None, None, GlSide::default());
             for _ in 0..ROUNDS {
                 let r = triangle_raw::render(width, height, frames, ValidationMode::Off)?;
                 raw = Some(best(raw, Figures::new(r.frames, r.steady_time, r.steady_cpu_time, r.first_frame)));
                 eng = Some(best(eng, engine(&settings, triangle::Triangle::new)?));
+                gl.round(&settings, triangle::Triangle::new)?;
             }
             if let (Some(raw), Some(eng)) = (raw, eng) {
                 println!("{}", eng.line(&scene, "engine"));
                 println!("{}", raw.line(&scene, "raw"));
                 println!("scene={scene} ratio={:.3}", eng.fps / raw.fps);
+                gl.report(&scene, &eng);
                 println!("scene={scene} process_start_to_first_frame_ms={:.1}", process_start_to_first_frame()?.as_secs_f64() * 1000.0);
             }
         }
@@ -125,30 +165,34 @@ fn run() -> lucerna::Result<()> {
         "cubes-1k" | "cubes-10k" => {
             let n = if scene == "cubes-1k" { 1_000 } else { 10_000 };
             let raw_scene = raw_cube_scene(n, width, height);
-            let (mut raw, mut eng) = (None, None);
+            let (mut raw, mut eng, mut gl) = (None, None, GlSide::default());
             for _ in 0..ROUNDS {
                 let r = raw_cubes::render(&raw_scene, width, height, frames, ValidationMode::Off)?;
                 raw = Some(best(raw, Figures::new(r.frames, r.steady, r.steady_cpu, r.first_frame)));
                 eng = Some(best(eng, engine(&base, |gfx| Cubes::new(gfx, n))?));
+                gl.round(&base, |gfx| Cubes::new(gfx, n))?;
             }
             if let (Some(raw), Some(eng)) = (raw, eng) {
                 println!("{}", eng.line(&scene, "engine"));
                 println!("{}", raw.line(&scene, "raw"));
                 println!("scene={scene} ratio={:.3}", eng.fps / raw.fps);
+                gl.report(&scene, &eng);
             }
         }
         "terrain-256" => {
             let raw_scene = terrain_scene(width, height);
-            let (mut raw, mut eng) = (None, None);
+            let (mut raw, mut eng, mut gl) = (None, None, GlSide::default());
             for _ in 0..ROUNDS {
                 let r = raw_cubes::render(&raw_scene, width, height, frames, ValidationMode::Off)?;
                 raw = Some(best(raw, Figures::new(r.frames, r.steady, r.steady_cpu, r.first_frame)));
                 eng = Some(best(eng, engine(&base, TerrainBench::new)?));
+                gl.round(&base, TerrainBench::new)?;
             }
             if let (Some(raw), Some(eng)) = (raw, eng) {
                 println!("{}", eng.line(&scene, "engine"));
                 println!("{}", raw.line(&scene, "raw"));
                 println!("scene={scene} ratio={:.3}", eng.fps / raw.fps);
+                gl.report(&scene, &eng);
             }
         }
         "model" => {

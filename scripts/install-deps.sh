@@ -11,6 +11,8 @@ packages=(
   libshaderc-dev glslang-dev spirv-tools
   # Windowed runs under X11, and the headless X server the tests start.
   xvfb xauth libxkbcommon-x11-0 libxcursor1 libxi6 libxrandr2 libx11-xcb1
+  # The OpenGL backend (feature opengl): EGL (glvnd + Mesa's EGL) and Mesa's GL drivers (llvmpipe).
+  libegl1 libegl-mesa0 libgl1-mesa-dri
 )
 
 missing=()

@@ -11,7 +11,8 @@
 //! }
 //! ```
 //!
-//! The scene is rendered headless with validation on (any validation message fails the test)
+//! The scene is rendered headless with validation on (any validation message, or GL debug
+//! error or warning on the GL backend, fails the test)
 //! and compared with `tests/reference/NAME.png` under the crate root. On a mismatch the actual
 //! image and a diff image are written to `target/lucerna-test-output/NAME.actual.png` and
 //! `NAME.diff.png`, and the test fails with the mismatch figures. `LUCERNA_BLESS=1 cargo test`
@@ -22,6 +23,7 @@ use std::path::{Path, PathBuf};
 use image::{Rgba, RgbaImage};
 
 use crate::app::{App, HeadlessReport, Settings, run_headless};
+use crate::backend::select::{self, BackendKind};
 use crate::backend::vulkan::ValidationMode;
 use crate::error::Result;
 use crate::render::{Gfx, save_png};
@@ -166,6 +168,22 @@ fn write_output(dirs: &Dirs, name: &str, kind: &str, image: &RgbaImage) -> Strin
         Ok(()) => path.display().to_string(),
         Err(e) => format!("(could not write {}: {e})", path.display()),
     }
+}
+
+/// The backend test renders use here: `LUCERNA_BACKEND` when set, else Vulkan (what a machine
+/// with a Vulkan device picks). Tests use it to state per-backend tolerances.
+pub fn active_backend() -> BackendKind {
+    select::requested(None).ok().flatten().unwrap_or(BackendKind::Vulkan)
+}
+
+/// For tests of Vulkan-only behaviour (SPIR-V reflection, raw Vulkan): true, after saying so,
+/// when this run uses another backend (`make test` runs every test on Vulkan too).
+pub fn skip_unless_vulkan(test: &str) -> bool {
+    let backend = active_backend();
+    if backend != BackendKind::Vulkan {
+        eprintln!("{test}: skipped on {backend} (Vulkan-only; the Vulkan pass runs it)");
+    }
+    backend != BackendKind::Vulkan
 }
 
 /// Renders a scene headless with validation forced on. `settings.frames` frames are rendered;

@@ -19,6 +19,14 @@ fn run(name: &str, args: &[&str], env: &[(&str, &str)]) -> Output {
     cmd.output().unwrap_or_else(|e| panic!("cannot run example {name} ({}): {e}", example(name).display()))
 }
 
+/// The summary line a clean run ends with on the backend this test run uses.
+fn clean_summary() -> &'static str {
+    match lucerna::testing::active_backend() {
+        lucerna::backend::select::BackendKind::Vulkan => "lucerna: validation: 0 errors, 0 warnings",
+        lucerna::backend::select::BackendKind::Gl => "lucerna: gl debug: 0 errors, 0 warnings",
+    }
+}
+
 fn last_stderr_line(out: &Output) -> String {
     String::from_utf8_lossy(&out.stderr).lines().last().unwrap_or_default().to_string()
 }
@@ -29,7 +37,7 @@ fn triangle_headless_writes_a_png_and_ends_with_the_validation_line() {
     let out_path = dir.join("t.png");
     let out = run("triangle", &["--headless", "--out", out_path.to_str().unwrap_or_default(), "--size", "64x48", "--frames", "2"], &[]);
     assert_eq!(out.status.code(), Some(0), "stderr: {}", String::from_utf8_lossy(&out.stderr));
-    assert_eq!(last_stderr_line(&out), "lucerna: validation: 0 errors, 0 warnings");
+    assert_eq!(last_stderr_line(&out), clean_summary());
     let image = lucerna::testing::load_png(&out_path).unwrap_or_else(|e| panic!("{e}"));
     assert_eq!(image.dimensions(), (64, 48));
     assert!(image.pixels().all(|p| p.0[3] == 255), "PNGs are written opaque");
@@ -48,7 +56,9 @@ fn bad_arguments_exit_1_with_a_message_not_a_panic() {
 
 #[test]
 fn an_unknown_device_name_lists_the_devices_found() {
-    let out = run("triangle", &["--headless", "--size", "8x8", "--out", "/dev/null"], &[("LUCERNA_DEVICE", "no-such-gpu")]);
+    // Vulkan device selection: forced to Vulkan whichever backend the rest of the run uses.
+    let env = [("LUCERNA_DEVICE", "no-such-gpu"), ("LUCERNA_BACKEND", "vulkan")];
+    let out = run("triangle", &["--headless", "--size", "8x8", "--out", "/dev/null"], &env);
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(1), "{stderr}");
     assert!(stderr.contains("no-such-gpu") && stderr.contains("devices found: ["), "{stderr}");
@@ -78,13 +88,15 @@ fn triangle_raw_writes_the_same_picture() {
 #[test]
 fn a_missing_validation_layer_is_an_error_when_forced_and_a_warning_otherwise() {
     // The loader (1.3.234+) hides every layer with this filter, as if none were installed.
+    // A Vulkan matter: forced to Vulkan whichever backend the rest of the run uses.
     let hide = ("VK_LOADER_LAYERS_DISABLE", "~all~");
-    let forced = run("triangle", &["--headless", "--size", "8x8", "--out", "/dev/null"], &[hide]);
+    let vulkan = ("LUCERNA_BACKEND", "vulkan");
+    let forced = run("triangle", &["--headless", "--size", "8x8", "--out", "/dev/null"], &[hide, vulkan]);
     let stderr = String::from_utf8_lossy(&forced.stderr);
     assert_eq!(forced.status.code(), Some(1), "{stderr}");
     assert!(stderr.contains("VK_LAYER_KHRONOS_validation") && stderr.contains("not installed"), "{stderr}");
     if cfg!(debug_assertions) {
-        let auto = run("triangle", &["--headless", "--size", "8x8", "--out", "/dev/null"], &[hide, ("LUCERNA_VALIDATION", "")]);
+        let auto = run("triangle", &["--headless", "--size", "8x8", "--out", "/dev/null"], &[hide, vulkan, ("LUCERNA_VALIDATION", "")]);
         let stderr = String::from_utf8_lossy(&auto.stderr);
         assert_eq!(auto.status.code(), Some(0), "{stderr}");
         assert!(stderr.contains("warn") && stderr.contains("running without it"), "{stderr}");
@@ -102,7 +114,7 @@ fn validation_off_prints_no_summary_and_lucerna_headless_needs_no_flag() {
     );
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(0), "{stderr}");
-    assert!(!stderr.contains("lucerna: validation:"), "{stderr}");
+    assert!(!stderr.contains("lucerna: validation:") && !stderr.contains("lucerna: gl debug:"), "{stderr}");
     assert!(out_path.exists(), "LUCERNA_HEADLESS=1 must render headless");
     let _ = std::fs::remove_dir_all(dir);
 }
@@ -131,6 +143,6 @@ fn examples_run_windowed_and_close_after_their_frames() {
         let out = run(name, args, &[]);
         let stderr = String::from_utf8_lossy(&out.stderr);
         assert_eq!(out.status.code(), Some(0), "{name} windowed: {stderr}");
-        assert_eq!(last_stderr_line(&out), "lucerna: validation: 0 errors, 0 warnings", "{name} windowed");
+        assert_eq!(last_stderr_line(&out), clean_summary(), "{name} windowed");
     }
 }

@@ -31,6 +31,9 @@ fn colored(name: &str) -> &'static [u8] {
 
 #[test]
 fn a_vertex_layout_missing_a_shader_input_is_an_error_naming_the_shader() {
+    if lucerna::testing::skip_unless_vulkan("a_vertex_layout_missing_a_shader_input_is_an_error_naming_the_shader") {
+        return;
+    }
     let msg = error_of(|gfx| {
         gfx.create_pipeline(&GraphicsPipelineDesc {
             name: "cube",
@@ -47,6 +50,9 @@ fn a_vertex_layout_missing_a_shader_input_is_an_error_naming_the_shader() {
 
 #[test]
 fn too_few_push_constant_bytes_is_an_error() {
+    if lucerna::testing::skip_unless_vulkan("too_few_push_constant_bytes_is_an_error") {
+        return;
+    }
     let msg = error_of(|gfx| {
         gfx.create_pipeline(&GraphicsPipelineDesc {
             name: "cube",
@@ -63,6 +69,9 @@ fn too_few_push_constant_bytes_is_an_error() {
 
 #[test]
 fn garbage_spirv_is_an_error() {
+    if lucerna::testing::skip_unless_vulkan("garbage_spirv_is_an_error") {
+        return;
+    }
     let msg = error_of(|gfx| {
         gfx.create_pipeline(&GraphicsPipelineDesc {
             name: "junk",

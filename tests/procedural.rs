@@ -26,8 +26,11 @@ fn terrain_matches_its_reference() {
 
 #[test]
 fn terrain_debug_mode_shows_the_strips_as_wireframe() {
-    // Lines rasterize differently between drivers: ±8 on 1 % of pixels.
-    let tolerance = Tolerance { channel: 8, max_bad_fraction: 0.01 };
+    // Lines rasterize differently between drivers: ±8 on 1 % of pixels. GL's llvmpipe picks
+    // other pixels for about 2 % of this grid of thin lines than lavapipe (scattered single
+    // pixels, measured 2.1 %): 3 % there.
+    let lines = if lucerna::testing::active_backend() == lucerna::backend::select::BackendKind::Gl { 0.03 } else { 0.01 };
+    let tolerance = Tolerance { channel: 8, max_bad_fraction: lines };
     assert_scene(
         "terrain_wireframe",
         &small(terrain::settings()),

@@ -102,6 +102,9 @@ impl lucerna::App for RawDraw {
 
 #[test]
 fn raw_vulkan_from_inside_render_draws_the_same_triangle() {
+    if lucerna::testing::skip_unless_vulkan("raw_vulkan_from_inside_render_draws_the_same_triangle") {
+        return;
+    }
     let settings = small(triangle::settings(), 1);
     assert_scene("triangle", &settings, |gfx| triangle::Triangle::new(gfx).map(RawDraw), Tolerance::default());
 }

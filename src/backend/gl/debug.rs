@@ -9,8 +9,12 @@ use glow::HasContext;
 use crate::backend::vulkan::ValidationCounter;
 use crate::backend::vulkan::validation::Severity;
 
-/// How a debug message counts.
-pub fn classify(kind: u32, severity: u32) -> Severity {
+/// How a debug message counts. Shader-compiler messages are only logged: a failed compile or
+/// link is returned as `Error::Shader` with the whole log, so it is not counted twice.
+pub fn classify(source: u32, kind: u32, severity: u32) -> Severity {
+    if source == glow::DEBUG_SOURCE_SHADER_COMPILER {
+        return Severity::Info;
+    }
     match kind {
         glow::DEBUG_TYPE_ERROR => Severity::Error,
         glow::DEBUG_TYPE_UNDEFINED_BEHAVIOR | glow::DEBUG_TYPE_DEPRECATED_BEHAVIOR | glow::DEBUG_TYPE_PORTABILITY => Severity::Warning,
@@ -30,8 +34,8 @@ pub unsafe fn install(gl: &mut glow::Context, counter: Arc<ValidationCounter>) {
         gl.enable(glow::DEBUG_OUTPUT);
         gl.enable(glow::DEBUG_OUTPUT_SYNCHRONOUS);
         gl.debug_message_control(glow::DONT_CARE, glow::DONT_CARE, glow::DONT_CARE, &[], true);
-        gl.debug_message_callback(move |_source, kind, id, severity, message| {
-            counter.record_gl(classify(kind, severity), &format!("[{id}] {message}"));
+        gl.debug_message_callback(move |source, kind, id, severity, message| {
+            counter.record_gl(classify(source, kind, severity), &format!("[{id}] {message}"));
         });
     }
 }
@@ -42,10 +46,13 @@ mod tests {
 
     #[test]
     fn errors_and_misuse_count_and_performance_notes_do_not() {
-        assert_eq!(classify(glow::DEBUG_TYPE_ERROR, glow::DEBUG_SEVERITY_LOW), Severity::Error);
-        assert_eq!(classify(glow::DEBUG_TYPE_UNDEFINED_BEHAVIOR, glow::DEBUG_SEVERITY_MEDIUM), Severity::Warning);
-        assert_eq!(classify(glow::DEBUG_TYPE_PERFORMANCE, glow::DEBUG_SEVERITY_MEDIUM), Severity::Info);
-        assert_eq!(classify(glow::DEBUG_TYPE_OTHER, glow::DEBUG_SEVERITY_NOTIFICATION), Severity::Info);
-        assert_eq!(classify(glow::DEBUG_TYPE_OTHER, glow::DEBUG_SEVERITY_HIGH), Severity::Warning);
+        let api = glow::DEBUG_SOURCE_API;
+        assert_eq!(classify(api, glow::DEBUG_TYPE_ERROR, glow::DEBUG_SEVERITY_LOW), Severity::Error);
+        assert_eq!(classify(api, glow::DEBUG_TYPE_UNDEFINED_BEHAVIOR, glow::DEBUG_SEVERITY_MEDIUM), Severity::Warning);
+        assert_eq!(classify(api, glow::DEBUG_TYPE_PERFORMANCE, glow::DEBUG_SEVERITY_MEDIUM), Severity::Info);
+        assert_eq!(classify(api, glow::DEBUG_TYPE_OTHER, glow::DEBUG_SEVERITY_NOTIFICATION), Severity::Info);
+        assert_eq!(classify(api, glow::DEBUG_TYPE_OTHER, glow::DEBUG_SEVERITY_HIGH), Severity::Warning);
+        let compiler = glow::DEBUG_SOURCE_SHADER_COMPILER;
+        assert_eq!(classify(compiler, glow::DEBUG_TYPE_ERROR, glow::DEBUG_SEVERITY_HIGH), Severity::Info, "returned as Error::Shader");
     }
 }

@@ -421,3 +421,37 @@ impl GlParts {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_gl_error_reaches_the_debug_counter_with_its_text() {
+        let mut ctx = match GlContext::headless(true) {
+            Ok(c) => c,
+            Err(e) => panic!("a headless GL context (EGL device platform) must start here: {e}"),
+        };
+        let counter = Arc::new(ValidationCounter::detached_gl());
+        // SAFETY: the context is current on this thread.
+        unsafe {
+            debug::install(&mut ctx.gl, counter.clone());
+            ctx.gl.enable(0xDEAD); // GL_INVALID_ENUM
+        }
+        assert_eq!(counter.counts().errors, 1, "the invalid enum must be reported as one error");
+        assert_eq!(crate::backend::vulkan::validation::gl_process_counts().errors, 0, "a detached counter stays out of the exit line");
+    }
+
+    #[test]
+    fn a_bad_shader_names_its_file_and_line() {
+        let ctx = GlContext::headless(false).unwrap_or_else(|e| panic!("{e}"));
+        let vert = "#version 450\n// lucerna-gl-files: 0=shaders/bad.vert\n#line 2 0\nvoid main() {\n  gl_Position = nothing;\n}\n";
+        let frag = "#version 450\nlayout(location = 0) out vec4 c;\nvoid main() { c = vec4(1.0); }\n";
+        // SAFETY: the context is current on this thread.
+        let e = unsafe { program::link(&ctx.gl, "bad", ("bad.vert", vert), ("bad.frag", frag)) }
+            .err()
+            .map(|e| e.to_string())
+            .unwrap_or_default();
+        assert!(e.contains("bad.vert") && e.contains("shaders/bad.vert:3:") && e.contains("nothing"), "{e}");
+    }
+}

@@ -75,6 +75,11 @@ impl ValidationCounter {
         ValidationCounter { feeds_process: true, gl: true, ..Default::default() }
     }
 
+    /// A GL counter that stays out of the process totals (for tests of the counting itself).
+    pub fn detached_gl() -> Self {
+        ValidationCounter { gl: true, ..Default::default() }
+    }
+
     /// Counts and logs one GL debug message already classified.
     pub fn record_gl(&self, counted: Severity, text: &str) -> Severity {
         self.count(counted, text)

@@ -1,0 +1,105 @@
+//! The OpenGL backend's own behaviour (`--features opengl`). Every other test file runs on GL
+//! too in `make test` (`LUCERNA_BACKEND=gl`), against the same reference images as Vulkan.
+
+#![cfg(feature = "opengl")]
+
+#[allow(dead_code)]
+#[path = "../examples/triangle.rs"]
+mod triangle;
+
+use lucerna::backend::select::BackendKind;
+use lucerna::prelude::*;
+use lucerna::testing::{Tolerance, assert_reference, render_scene};
+
+/// Forces GL unless the run forces another backend through `LUCERNA_BACKEND`.
+fn gl_settings() -> Settings {
+    Settings { width: 96, height: 64, backend: Some(BackendKind::Gl), ..triangle::settings() }
+}
+
+fn on_gl() -> bool {
+    let forced = lucerna::backend::select::requested(None).ok().flatten();
+    if forced.is_some_and(|b| b != BackendKind::Gl) {
+        eprintln!("skipped: LUCERNA_BACKEND forces {forced:?}");
+        return false;
+    }
+    true
+}
+
+struct Inspect<F: FnMut(&mut Frame<'_>) -> lucerna::Result<()>>(F);
+
+impl<F: FnMut(&mut Frame<'_>) -> lucerna::Result<()>> App for Inspect<F> {
+    fn render(&mut self, frame: &mut Frame<'_>) -> lucerna::Result<()> {
+        (self.0)(frame)
+    }
+}
+
+#[test]
+fn the_setting_selects_gl_which_has_no_vulkan_escape_hatch() {
+    if !on_gl() {
+        return;
+    }
+    let report = render_scene(&gl_settings(), |gfx| {
+        assert_eq!(gfx.backend(), BackendKind::Gl);
+        assert!(gfx.device().is_none(), "no Vulkan device on GL");
+        Ok(Inspect(|frame: &mut Frame<'_>| {
+            assert!(frame.raw().is_none(), "no raw Vulkan frame on GL");
+            Ok(())
+        }))
+    })
+    .unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!((report.validation.errors, report.validation.warnings), (0, 0));
+}
+
+#[test]
+fn the_triangle_on_gl_matches_the_vulkan_reference_exactly() {
+    if !on_gl() {
+        return;
+    }
+    let report =
+        render_scene(&Settings { width: 160, height: 120, ..gl_settings() }, triangle::Triangle::new).unwrap_or_else(|e| panic!("{e}"));
+    assert_reference("triangle", &report.image, Tolerance::EXACT);
+}
+
+#[test]
+fn a_pipeline_without_gl_sources_is_an_error_naming_the_field() {
+    if !on_gl() {
+        return;
+    }
+    let result = render_scene(&gl_settings(), |gfx| {
+        gfx.create_pipeline(&GraphicsPipelineDesc {
+            name: "spirv only",
+            vertex_spirv: lucerna::render::shaders::get("colored.vert").unwrap_or_default(),
+            fragment_spirv: lucerna::render::shaders::get("colored.frag").unwrap_or_default(),
+            ..Default::default()
+        })
+        .map(|_| Inspect(|_: &mut Frame<'_>| Ok(())))
+    });
+    let e = result.err().map(|e| e.to_string()).unwrap_or_default();
+    assert!(e.contains("spirv only") && e.contains("vertex_gl"), "{e}");
+}
+
+#[test]
+fn a_gl_compile_error_names_the_shader_file_and_line() {
+    if !on_gl() {
+        return;
+    }
+    let broken = "#version 450\n// lucerna-gl-files: 0=examples/shaders/broken.frag\n#line 2 0\nlayout(location = 0) out vec4 c;\nvoid main() { c = undefined_thing; }\n";
+    let result = render_scene(&gl_settings(), |gfx| {
+        gfx.create_pipeline(&GraphicsPipelineDesc {
+            name: "broken",
+            vertex_gl: triangle_gl("triangle.vert"),
+            fragment_gl: Some(broken),
+            ..Default::default()
+        })
+        .map(|_| Inspect(|_: &mut Frame<'_>| Ok(())))
+    });
+    let e = result.err().map(|e| e.to_string()).unwrap_or_default();
+    assert!(e.contains("broken.frag") && e.contains("examples/shaders/broken.frag:3:") && e.contains("undefined_thing"), "{e}");
+}
+
+fn triangle_gl(name: &str) -> Option<&'static str> {
+    mod shaders {
+        include!(concat!(env!("OUT_DIR"), "/example_shaders.rs"));
+    }
+    shaders::gl(name)
+}
