@@ -66,13 +66,13 @@ dependent:
 	cd tests/dependent && CARGO_TARGET_DIR=$(CURDIR)/target LUCERNA_VALIDATION=1 $(CARGO) run
 
 bench: deps
-	$(CARGO) run --release --example bench -- --scene triangle --frames 2000
+	$(CARGO) run --release --features opengl --example bench -- --scene triangle --frames 2000
 	$(CARGO) run --release --example bench -- --scene text-10k --frames 300
 	$(CARGO) run --release --example bench -- --scene showcase --frames 300
-	$(CARGO) run --release --example bench -- --scene cubes-1k --frames 120
-	$(CARGO) run --release --example bench -- --scene cubes-10k --frames 60
+	$(CARGO) run --release --features opengl --example bench -- --scene cubes-1k --frames 120
+	$(CARGO) run --release --features opengl --example bench -- --scene cubes-10k --frames 60
 	$(CARGO) run --release --example bench -- --scene model --frames 300
-	$(CARGO) run --release --example bench -- --scene terrain-256 --frames 60
+	$(CARGO) run --release --features opengl --example bench -- --scene terrain-256 --frames 60
 	$(CARGO) run --release --example bench -- --scene obj-load
 	$(CARGO) run --release --example bench -- --scene noise
 	$(CARGO) run --release --example bench -- --scene procedural

@@ -22,7 +22,8 @@
 //! ```
 //!
 //! Layers (each uses only the one below): [`app`] (loop, input, settings) → [`render`] (GPU
-//! resources, the graphics context, draw recording) → [`backend::vulkan`] (explicit Vulkan).
+//! resources, the graphics context, draw recording) → [`backend::vulkan`] (explicit Vulkan), or
+//! `backend::gl` (OpenGL 4.5, feature `opengl`) as [`backend::select`] decides.
 //! [`testing`] renders scenes headless and compares them with reference images.
 #![warn(missing_docs)]
 

@@ -146,3 +146,34 @@ fn examples_run_windowed_and_close_after_their_frames() {
         assert_eq!(last_stderr_line(&out), clean_summary(), "{name} windowed");
     }
 }
+
+/// Without a Vulkan driver the engine falls back to GL (when compiled in), says so, and renders;
+/// with neither it fails with one error naming each backend tried.
+#[test]
+fn without_vulkan_the_gl_backend_takes_over_and_without_either_the_error_lists_both() {
+    let no_vulkan = ("VK_ICD_FILENAMES", "/nonexistent/icd.json");
+    let dir = std::env::temp_dir().join(format!("lucerna-cli-fallback-{}", std::process::id()));
+    let png = dir.join("fallback.png");
+    let mut cmd = Command::new(example("triangle"));
+    cmd.args(["--headless", "--size", "32x24", "--out", png.to_str().unwrap_or_default()]);
+    cmd.env("LUCERNA_VALIDATION", "1").env("LUCERNA_LOG", "warn").env_remove("LUCERNA_BACKEND").env(no_vulkan.0, no_vulkan.1);
+    let out = cmd.output().unwrap_or_else(|e| panic!("{e}"));
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    if cfg!(feature = "opengl") {
+        assert_eq!(out.status.code(), Some(0), "{stderr}");
+        assert!(stderr.contains("backend: gl (after vulkan:"), "the fallback is logged: {stderr}");
+        assert_eq!(last_stderr_line(&out), "lucerna: gl debug: 0 errors, 0 warnings");
+        assert!(png.exists());
+    } else {
+        assert_eq!(out.status.code(), Some(1), "{stderr}");
+        assert!(stderr.contains("no graphics backend could start: vulkan: ") && stderr.contains("gl: not compiled in"), "{stderr}");
+    }
+    // Neither: no Vulkan driver and no EGL vendor library for glvnd to load.
+    cmd.env("__EGL_VENDOR_LIBRARY_FILENAMES", "/nonexistent/egl.json");
+    let out = cmd.output().unwrap_or_else(|e| panic!("{e}"));
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{stderr}");
+    assert!(stderr.contains("no graphics backend could start: vulkan: ") && stderr.contains("; gl: "), "{stderr}");
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    let _ = std::fs::remove_dir_all(dir);
+}
