@@ -39,6 +39,9 @@ pub mod testing;
 pub use app::{App, Context, Frame, Input, Key, MouseButton, Settings, run, run_headless, run_main};
 pub use backend::vulkan::{GraphicsPipelineDesc, PresentMode, ValidationMode, VertexLayout, vk};
 pub use error::{Error, Result};
+/// The GL bindings the GL backend uses (for `Gfx::gl`, the raw GL escape hatch).
+#[cfg(feature = "opengl")]
+pub use glow;
 pub use render::{Buffer, Gfx, Msaa, Pipeline};
 pub use {ash, bytemuck, glam, image, log, winit};
 

@@ -1,7 +1,9 @@
 //! Proves the validation plumbing is live: a child process makes a deliberately invalid call
 //! (a zero-sized buffer, VUID-VkBufferCreateInfo-size-00912) with validation on; the parent
 //! checks that the child counted it in-process, printed the summary as its last stderr line,
-//! and exited 1 although its `main` returned success.
+//! and exited 1 although its `main` returned success. With the `opengl` feature a second child
+//! does the same on the GL backend (an invalid enum, GL_INVALID_ENUM) through `Gfx::gl`, and
+//! must end with `lucerna: gl debug: 1 errors, 0 warnings`.
 
 use std::process::{Command, ExitCode};
 
@@ -33,37 +35,77 @@ fn child() -> ExitCode {
     ExitCode::SUCCESS // the atexit summary must turn this into exit code 1
 }
 
-fn main() -> ExitCode {
-    if std::env::var_os(CHILD).is_some() {
-        return child();
-    }
-    let exe = std::env::current_exe().unwrap_or_default();
-    let out = match Command::new(exe).env(CHILD, "1").output() {
-        Ok(o) => o,
+#[cfg(feature = "opengl")]
+fn gl_child() -> ExitCode {
+    use lucerna::glow::HasContext;
+    let desc = lucerna::render::GfxDesc {
+        validation: ValidationMode::On,
+        backend: Some(lucerna::backend::select::BackendKind::Gl),
+        width: 8,
+        height: 8,
+        ..Default::default()
+    };
+    let gfx = match lucerna::Gfx::headless(&desc) {
+        Ok(g) => g,
         Err(e) => {
-            eprintln!("validation_canary: cannot spawn itself: {e}");
-            return ExitCode::FAILURE;
+            eprintln!("canary: {e}");
+            return ExitCode::from(3);
         }
+    };
+    if let Some(gl) = gfx.gl() {
+        // SAFETY: deliberately invalid but harmless: GL ignores the call and reports GL_INVALID_ENUM.
+        unsafe { gl.enable(0xDEAD) };
+    }
+    println!("canary: in-process counts {}", gfx.validation_counts());
+    ExitCode::SUCCESS
+}
+
+/// Runs this binary as a child in `mode` and checks what it reported.
+fn check(mode: &str, line: &str, message: &str) -> Vec<String> {
+    let exe = std::env::current_exe().unwrap_or_default();
+    let out = match Command::new(exe).env(CHILD, mode).output() {
+        Ok(o) => o,
+        Err(e) => return vec![format!("cannot spawn itself: {e}")],
     };
     let stdout = String::from_utf8_lossy(&out.stdout);
     let stderr = String::from_utf8_lossy(&out.stderr);
     let last = stderr.lines().last().unwrap_or_default();
     let mut failures = Vec::new();
     if out.status.code() != Some(1) {
-        failures.push(format!("child exit code {:?}, wanted 1", out.status.code()));
+        failures.push(format!("{mode} child exit code {:?}, wanted 1", out.status.code()));
     }
     if !stdout.contains("in-process counts 1 errors, 0 warnings") {
-        failures.push(format!("child stdout {stdout:?} lacks the in-process count"));
+        failures.push(format!("{mode} child stdout {stdout:?} lacks the in-process count"));
     }
-    if last != "lucerna: validation: 1 errors, 0 warnings" {
-        failures.push(format!("child's last stderr line {last:?}"));
+    if last != line {
+        failures.push(format!("{mode} child's last stderr line {last:?}, wanted {line:?}"));
     }
-    if !stderr.contains("VUID-VkBufferCreateInfo-size-00912") {
-        failures.push("the layer's message (with its VUID) was not shown".into());
+    if !stderr.contains(message) {
+        failures.push(format!("{mode}: the message ({message}) was not shown"));
+    }
+    if !failures.is_empty() {
+        failures.push(format!("--- {mode} child stderr ---\n{stderr}"));
+    }
+    failures
+}
+
+fn main() -> ExitCode {
+    match std::env::var(CHILD).as_deref() {
+        Ok("vulkan") => return child(),
+        #[cfg(feature = "opengl")]
+        Ok("gl") => return gl_child(),
+        _ => {}
+    }
+    let mut failures = check("vulkan", "lucerna: validation: 1 errors, 0 warnings", "VUID-VkBufferCreateInfo-size-00912");
+    let mut runs = 1;
+    if cfg!(feature = "opengl") {
+        failures.extend(check("gl", "lucerna: gl debug: 1 errors, 0 warnings", "GL_INVALID_ENUM"));
+        runs += 1;
     }
     for f in &failures {
-        eprintln!("validation_canary: FAILED: {f}\n--- child stderr ---\n{stderr}");
+        eprintln!("validation_canary: FAILED: {f}");
     }
-    println!("validation_canary: {} passed, {} failed", usize::from(failures.is_empty()), usize::from(!failures.is_empty()));
+    let failed = if failures.is_empty() { 0 } else { 1 };
+    println!("validation_canary: {} of {runs} children checked, {failed} failed", runs);
     if failures.is_empty() { ExitCode::SUCCESS } else { ExitCode::FAILURE }
 }

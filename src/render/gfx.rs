@@ -144,6 +144,17 @@ impl Gfx {
         }
     }
 
+    /// The GL context (escape hatch to raw GL through `glow`, current on this thread while
+    /// the app runs); `None` on Vulkan. GL state the engine sets is set again before its own
+    /// draws, so raw calls may change any of it.
+    #[cfg(feature = "opengl")]
+    pub fn gl(&self) -> Option<&glow::Context> {
+        match &self.core {
+            Core::Gl(g) => Some(g.context()),
+            Core::Vulkan(_) => None,
+        }
+    }
+
     /// Size of the target in pixels.
     pub fn size(&self) -> (u32, u32) {
         match &self.core {

@@ -143,6 +143,11 @@ impl GlGfx {
         &self.ctx.gl
     }
 
+    /// The glow context (the GL escape hatch).
+    pub fn context(&self) -> &glow::Context {
+        &self.ctx.gl
+    }
+
     fn parts(&self) -> GlParts {
         GlParts { garbage: self.garbage.clone(), max_anisotropy: self.max_anisotropy }
     }
