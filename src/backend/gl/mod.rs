@@ -10,7 +10,7 @@
 //! headless, a window surface otherwise; frames render into a framebuffer object and are
 //! copied (flipped) into the window.
 //!
-//! GL names are deleted on the GL thread: handles queue them ([`resources::GarbageQueue`]).
+//! GL names are deleted on the GL thread: handles queue them (`resources::GarbageQueue`).
 //! Debug output (`KHR_debug`) is on whenever Vulkan validation would be ([`debug`]).
 
 mod context;
