@@ -166,7 +166,10 @@ fn without_vulkan_the_gl_backend_takes_over_and_without_either_the_error_lists_b
         assert!(png.exists());
     } else {
         assert_eq!(out.status.code(), Some(1), "{stderr}");
-        assert!(stderr.contains("no graphics backend could start: vulkan: ") && stderr.contains("gl: not compiled in"), "{stderr}");
+        assert!(
+            stderr.contains("no graphics backend could start: vulkan: ") && stderr.contains("gl: the GL backend is not compiled in"),
+            "{stderr}"
+        );
     }
     // Neither: no Vulkan driver and no EGL vendor library for glvnd to load.
     cmd.env("__EGL_VENDOR_LIBRARY_FILENAMES", "/nonexistent/egl.json");

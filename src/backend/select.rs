@@ -62,7 +62,7 @@ pub fn order(forced: Option<BackendKind>, gl_compiled: bool) -> Vec<BackendKind>
 
 /// The error for the GL backend in a build without the `opengl` feature.
 pub fn not_compiled() -> Error {
-    Error::InvalidArgument("not compiled in (build with `--features opengl`)".into())
+    Error::InvalidArgument("the GL backend is not compiled in (build with `--features opengl`)".into())
 }
 
 /// Tries each backend of [`order`] with `attempt`; the first that works wins (and is logged).
@@ -137,6 +137,6 @@ mod tests {
         let e = choose(None, true, fails).unwrap_err().to_string();
         assert!(e.contains("vulkan: no vulkan here") && e.contains("gl: no gl here"), "{e}");
         let e = choose(None, false, fails).unwrap_err().to_string();
-        assert!(e.contains("vulkan: no vulkan here; gl: not compiled in"), "{e}");
+        assert!(e.contains("vulkan: no vulkan here; gl: the GL backend is not compiled in"), "{e}");
     }
 }

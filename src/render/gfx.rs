@@ -145,8 +145,9 @@ impl Gfx {
     }
 
     /// The GL context (escape hatch to raw GL through `glow`, current on this thread while
-    /// the app runs); `None` on Vulkan. GL state the engine sets is set again before its own
-    /// draws, so raw calls may change any of it.
+    /// the app runs); `None` on Vulkan. The engine sets again, before its own draws, the state
+    /// it uses (program, vertex array, buffers, textures, blend, depth, cull, polygon mode);
+    /// leave anything else (scissor, colour mask, framebuffer binding) as you found it.
     #[cfg(feature = "opengl")]
     pub fn gl(&self) -> Option<&glow::Context> {
         match &self.core {
