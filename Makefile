@@ -44,7 +44,9 @@ unit:
 
 # Every test again on the OpenGL backend (GL debug output on: any error or warning fails), against
 # the same reference images; Vulkan-only tests say they are skipped.
+# (The CLI tests run the example binaries: each pass builds them with its own features first.)
 gl:
+	$(CARGO) build --examples --features opengl
 	LUCERNA_BACKEND=gl LUCERNA_VALIDATION=1 LUCERNA_REQUIRE_DISPLAY=1 bash scripts/with-display.sh $(CARGO) test --features opengl --tests
 
 # Without the feature, not one GL crate is in the build.
@@ -55,6 +57,7 @@ no-gl-deps:
 
 # The GPU tests again with synchronization validation.
 sync:
+	$(CARGO) build --examples
 	VK_LAYER_ENABLES=$(SYNC_VALIDATION) LUCERNA_VALIDATION=1 LUCERNA_REQUIRE_DISPLAY=1 \
 		bash scripts/with-display.sh $(CARGO) test --tests
 
