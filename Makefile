@@ -63,6 +63,7 @@ sync:
 
 soak:
 	LUCERNA_VALIDATION=1 $(CARGO) test --release --test soak -- --ignored --nocapture
+	LUCERNA_BACKEND=gl LUCERNA_VALIDATION=1 $(CARGO) test --release --features opengl --test soak -- --ignored --nocapture
 
 # A crate depending on lucerna builds with plain `cargo build` and renders headless.
 dependent:
