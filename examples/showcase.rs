@@ -8,7 +8,7 @@
 use bytemuck::{Pod, Zeroable};
 use glam::{Mat4, Vec3};
 use lucerna::prelude::*;
-use lucerna::render::shaders::{builtin, builtin_gl};
+use lucerna::render::shaders::builtin;
 
 /// Position and sRGB colour, the layout of `shaders/colored.vert`.
 #[repr(C)]
@@ -53,8 +53,6 @@ impl Showcase {
             name: "colored",
             vertex_spirv: builtin("colored.vert")?,
             fragment_spirv: builtin("colored.frag")?,
-            vertex_gl: Some(builtin_gl("colored.vert")?),
-            fragment_gl: Some(builtin_gl("colored.frag")?),
             vertex_layout: VertexLayout::interleaved(&[vk::Format::R32G32B32_SFLOAT, vk::Format::R32G32B32_SFLOAT]),
             push_constant_size: 64,
             ..Default::default()

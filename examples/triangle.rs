@@ -43,9 +43,7 @@ impl Triangle {
         let pipeline = gfx.create_pipeline(&GraphicsPipelineDesc {
             name: "triangle",
             vertex_spirv: shaders::get("triangle.vert").unwrap_or_default(),
-            vertex_gl: shaders::gl("triangle.vert"),
             fragment_spirv: shaders::get("triangle.frag").unwrap_or_default(),
-            fragment_gl: shaders::gl("triangle.frag"),
             vertex_layout: VertexLayout::interleaved(&[vk::Format::R32G32_SFLOAT, vk::Format::R32G32B32_SFLOAT]),
             depth_test: false,
             ..Default::default()

@@ -61,15 +61,18 @@ fn the_triangle_on_gl_matches_the_vulkan_reference_exactly() {
 }
 
 #[test]
-fn a_pipeline_without_gl_sources_is_an_error_naming_the_field() {
+fn spirv_from_elsewhere_without_gl_source_is_an_error_naming_the_field() {
     if !on_gl() {
         return;
     }
+    // SPIR-V from lucerna_build carries its GL form (the triangle tests use that); a module
+    // made elsewhere does not.
+    let foreign: Vec<u8> = [0x0723_0203u32, 0x0001_0600, 0, 1, 0].iter().flat_map(|w| w.to_le_bytes()).collect();
     let result = render_scene(&gl_settings(), |gfx| {
         gfx.create_pipeline(&GraphicsPipelineDesc {
             name: "spirv only",
-            vertex_spirv: lucerna::render::shaders::get("colored.vert").unwrap_or_default(),
-            fragment_spirv: lucerna::render::shaders::get("colored.frag").unwrap_or_default(),
+            vertex_spirv: &foreign,
+            fragment_spirv: &foreign,
             ..Default::default()
         })
         .map(|_| Inspect(|_: &mut Frame<'_>| Ok(())))

@@ -229,8 +229,8 @@ impl Gfx {
     }
 
     /// A graphics pipeline for this target. `color_format`, `depth_format` and `samples` of
-    /// `desc` are replaced by the target's. The GL backend compiles `desc.vertex_gl` and
-    /// `desc.fragment_gl` (the GLSL `lucerna_build` writes beside the SPIR-V).
+    /// `desc` are replaced by the target's. The GL backend compiles the GL form of the shaders
+    /// that `lucerna_build` embeds in their SPIR-V (or `desc.vertex_gl` / `fragment_gl`).
     pub fn create_pipeline(&self, desc: &GraphicsPipelineDesc<'_>) -> Result<Pipeline> {
         match &self.core {
             Core::Vulkan(v) => v.create_pipeline(desc),

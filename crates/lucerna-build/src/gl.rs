@@ -10,6 +10,9 @@
 //!   constants through a uniform block there. std140 equals the push-constant layout for
 //!   `vec4`, `mat4` and vec4-aligned members; scalar arrays differ, so keep such blocks vec4-based.
 //! - Uniform blocks default to std140 and buffer blocks to std430, as in Vulkan GLSL.
+//! - The GL form also travels inside the SPIR-V, as an `OpSourceExtension` string starting
+//!   [`EMBED_PREFIX`] ([`embed`]): a source-level note with no semantic impact, which Vulkan
+//!   ignores and the GL backend reads, so pipelines made from `get(name)` run on GL unchanged.
 //! - `gl_VertexIndex` / `gl_InstanceIndex` are defined as GL's `gl_VertexID` / `gl_InstanceID`,
 //!   and `LUCERNA_GL` is defined (Vulkan compiles see `VULKAN` instead).
 
@@ -17,6 +20,47 @@ use std::fs;
 use std::path::{Path, PathBuf};
 
 use crate::BuildError;
+
+/// What the embedded GL source's `OpSourceExtension` string starts with.
+pub const EMBED_PREFIX: &str = "lucerna-gl:";
+
+const OP_SOURCE_EXTENSION: u32 = 4;
+
+/// `spirv` with `gl_source` embedded as an `OpSourceExtension` (see the module docs), placed
+/// where the debug section starts: after the capabilities, extensions, imports, memory model,
+/// entry points and execution modes.
+pub fn embed(spirv: &[u8], gl_source: &str) -> Result<Vec<u8>, String> {
+    if spirv.len() < 20 || !spirv.len().is_multiple_of(4) {
+        return Err(format!("{} bytes is not a SPIR-V module", spirv.len()));
+    }
+    let words: Vec<u32> = spirv.chunks_exact(4).map(|c| u32::from_le_bytes([c[0], c[1], c[2], c[3]])).collect();
+    let mut at = 5;
+    while at < words.len() {
+        let (count, opcode) = ((words[at] >> 16) as usize, words[at] & 0xffff);
+        // OpCapability, OpExtension, OpExtInstImport, OpMemoryModel, OpEntryPoint, OpExecutionMode(Id).
+        if count == 0 || !matches!(opcode, 17 | 10 | 11 | 14 | 15 | 16 | 331) {
+            break;
+        }
+        at += count;
+    }
+    let mut text = format!("{EMBED_PREFIX}{gl_source}").into_bytes();
+    text.push(0);
+    text.resize(text.len().div_ceil(4) * 4, 0);
+    let count = 1 + text.len() / 4;
+    if count > 0xFFFF {
+        return Err(format!("the GL source ({} bytes) is too long to embed in one SPIR-V instruction", gl_source.len()));
+    }
+    let mut out = Vec::with_capacity(spirv.len() + count * 4);
+    for w in &words[..at] {
+        out.extend_from_slice(&w.to_le_bytes());
+    }
+    out.extend_from_slice(&(((count as u32) << 16) | OP_SOURCE_EXTENSION).to_le_bytes());
+    out.extend_from_slice(&text);
+    for w in &words[at..] {
+        out.extend_from_slice(&w.to_le_bytes());
+    }
+    Ok(out)
+}
 
 /// The uniform-block binding GL push constants live at.
 pub const PUSH_CONSTANT_BINDING: u32 = 30;
@@ -144,6 +188,22 @@ mod tests {
         );
         assert_eq!(rewrite_layouts("layout(push_constant) uniform Push {"), "layout(std140, binding = 30) uniform Push {");
         assert_eq!(rewrite_layouts("layout(location = 0) in vec3 p; // layout stays"), "layout(location = 0) in vec3 p; // layout stays");
+    }
+
+    #[test]
+    fn the_gl_source_is_embedded_after_the_entry_points() {
+        // Header, OpCapability Shader, OpMemoryModel, OpEntryPoint (stub), OpName (debug section).
+        let mut words = vec![0x0723_0203u32, 0x0001_0600, 0, 10, 0];
+        words.extend([(2 << 16) | 17, 1, (3 << 16) | 14, 0, 1, (4 << 16) | 15, 0, 1, 0x6e69_616d, (3 << 16) | 5, 1, 0]);
+        let bytes: Vec<u8> = words.iter().flat_map(|w| w.to_le_bytes()).collect();
+        let out = embed(&bytes, "void main() {}").unwrap();
+        let out: Vec<u32> = out.chunks_exact(4).map(|c| u32::from_le_bytes([c[0], c[1], c[2], c[3]])).collect();
+        assert_eq!(out[..14], words[..14]);
+        assert_eq!(out[14] & 0xffff, OP_SOURCE_EXTENSION);
+        let count = (out[14] >> 16) as usize;
+        let text: Vec<u8> = out[15..14 + count].iter().flat_map(|w| w.to_le_bytes()).take_while(|&b| b != 0).collect();
+        assert_eq!(String::from_utf8(text).unwrap(), "lucerna-gl:void main() {}");
+        assert_eq!(out[14 + count..], words[14..], "the rest follows unchanged");
     }
 
     #[test]

@@ -205,9 +205,11 @@ fn compile_one(
     if let Some(parent) = spv_path.parent() {
         fs::create_dir_all(parent).map_err(|source| BuildError::Io { path: parent.to_path_buf(), source })?;
     }
-    fs::write(&spv_path, artifact.as_binary_u8()).map_err(|source| BuildError::Io { path: spv_path.clone(), source })?;
     drop(opts);
     let (gl_source, _) = gl::translate(path, &src_dir.join("include"), &options.defines)?;
+    let spirv =
+        gl::embed(artifact.as_binary_u8(), &gl_source).map_err(|message| BuildError::Compile { path: path.to_path_buf(), message })?;
+    fs::write(&spv_path, spirv).map_err(|source| BuildError::Io { path: spv_path.clone(), source })?;
     let gl_path = out_dir.join(format!("{name}.gl"));
     fs::write(&gl_path, gl_source).map_err(|source| BuildError::Io { path: gl_path.clone(), source })?;
     let dependencies = dependencies.borrow().clone();
@@ -237,7 +239,7 @@ fn write_index(path: &Path, compiled: &[CompiledShader]) -> Result<(), BuildErro
         text.push_str(&format!("    ({:?}, include_str!({:?})),\n", shader.name, shader.gl_path.display().to_string()));
     }
     text.push_str("];\n\n");
-    text.push_str("/// The OpenGL GLSL of the shader `name`, for `GraphicsPipelineDesc::vertex_gl` / `fragment_gl`.\n");
+    text.push_str("/// The OpenGL form of the shader `name` (also embedded in its SPIR-V; see `lucerna_build::gl`).\n");
     text.push_str("#[allow(dead_code)]\n");
     text.push_str("pub fn gl(name: &str) -> Option<&'static str> {\n");
     text.push_str("    GL_SOURCES.iter().find(|(n, _)| *n == name).map(|(_, text)| *text)\n");

@@ -1,6 +1,8 @@
-//! User pipelines on GL: the GL form of the pipeline's GLSL (`GraphicsPipelineDesc::vertex_gl`
-//! / `fragment_gl`, which `lucerna_build` writes beside the SPIR-V), a vertex array made from
-//! the same `VertexLayout`, and the fixed-function state set at each draw.
+//! User pipelines on GL: the GL form of the pipeline's GLSL, a vertex array made from the same
+//! `VertexLayout`, and the fixed-function state set at each draw. The GL source is the one
+//! `lucerna_build` embeds in the SPIR-V (an `OpSourceExtension` string, see
+//! `lucerna_build::gl::embed`), so a pipeline made for Vulkan runs on GL unchanged;
+//! `GraphicsPipelineDesc::vertex_gl` / `fragment_gl` override it (SPIR-V from elsewhere).
 
 use std::sync::Arc;
 
@@ -57,6 +59,34 @@ fn attribute_format(format: vk::Format) -> Option<(i32, u32, bool, bool)> {
     })
 }
 
+/// The GL source `lucerna_build` embedded in a SPIR-V module, if any.
+pub fn embedded_gl(spirv: &[u8]) -> Option<String> {
+    const PREFIX: &[u8] = b"lucerna-gl:"; // lucerna_build::gl::EMBED_PREFIX
+    if spirv.len() < 20 || spirv.len() % 4 != 0 {
+        return None;
+    }
+    let words: Vec<u32> = spirv.chunks_exact(4).map(|c| u32::from_le_bytes([c[0], c[1], c[2], c[3]])).collect();
+    let mut i = 5;
+    while i < words.len() {
+        let (count, opcode) = ((words[i] >> 16) as usize, words[i] & 0xffff);
+        if count == 0 || i + count > words.len() {
+            return None;
+        }
+        // OpSourceExtension, in the debug section before any type or function.
+        if opcode == 4 {
+            let bytes: Vec<u8> = words[i + 1..i + count].iter().flat_map(|w| w.to_le_bytes()).take_while(|&b| b != 0).collect();
+            if let Some(text) = bytes.strip_prefix(PREFIX) {
+                return String::from_utf8(text.to_vec()).ok();
+            }
+        }
+        if opcode == 54 {
+            return None; // OpFunction: past every debug instruction
+        }
+        i += count;
+    }
+    None
+}
+
 /// Builds `desc` for GL.
 ///
 /// # Safety
@@ -65,11 +95,12 @@ pub unsafe fn create(gl: &glow::Context, desc: &GraphicsPipelineDesc<'_>, garbag
     let missing = |stage: &str| Error::Shader {
         name: desc.name.into(),
         reason: format!(
-            "the GL backend needs the {stage} shader's GLSL: set GraphicsPipelineDesc::{stage}_gl (lucerna_build's generated `gl(name)` returns it)"
+            "the {stage} SPIR-V carries no GL source (it was not compiled by lucerna_build): set GraphicsPipelineDesc::{stage}_gl to its GLSL in the GL form (lucerna_build::gl)"
         ),
     };
-    let vertex = desc.vertex_gl.ok_or_else(|| missing("vertex"))?;
-    let fragment = desc.fragment_gl.ok_or_else(|| missing("fragment"))?;
+    let vertex = desc.vertex_gl.map(str::to_string).or_else(|| embedded_gl(desc.vertex_spirv)).ok_or_else(|| missing("vertex"))?;
+    let fragment = desc.fragment_gl.map(str::to_string).or_else(|| embedded_gl(desc.fragment_spirv)).ok_or_else(|| missing("fragment"))?;
+    let (vertex, fragment) = (vertex.as_str(), fragment.as_str());
     let mode = match desc.topology {
         vk::PrimitiveTopology::TRIANGLE_LIST => glow::TRIANGLES,
         vk::PrimitiveTopology::TRIANGLE_STRIP => glow::TRIANGLE_STRIP,
@@ -160,5 +191,18 @@ impl GlPipeline {
             }
             set_blend(gl, s.blend);
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_builtin_shader_carries_its_gl_form() {
+        for (name, spirv) in crate::render::shaders::SHADERS {
+            assert_eq!(embedded_gl(spirv).as_deref(), crate::render::shaders::gl(name), "{name}");
+        }
+        assert_eq!(embedded_gl(b"not spirv at all, no"), None);
     }
 }

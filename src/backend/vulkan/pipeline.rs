@@ -49,8 +49,8 @@ pub struct GraphicsPipelineDesc<'a> {
     pub vertex_spirv: &'a [u8],
     /// Fragment shader SPIR-V, entry point `main`.
     pub fragment_spirv: &'a [u8],
-    /// The vertex shader's GLSL for the GL backend (`shaders::gl("x.vert")` from `lucerna_build`);
-    /// Vulkan ignores it.
+    /// The vertex shader's GL-form GLSL for the GL backend, overriding the one `lucerna_build`
+    /// embeds in the SPIR-V (needed only for SPIR-V made elsewhere); Vulkan ignores it.
     pub vertex_gl: Option<&'a str>,
     /// The fragment shader's GLSL for the GL backend; Vulkan ignores it.
     pub fragment_gl: Option<&'a str>,

@@ -30,8 +30,6 @@ fn main() -> ExitCode {
             name: "flat",
             vertex_spirv: shaders::get("flat.vert").unwrap_or_default(),
             fragment_spirv: shaders::get("flat.frag").unwrap_or_default(),
-            vertex_gl: shaders::gl("flat.vert"),
-            fragment_gl: shaders::gl("flat.frag"),
             vertex_layout: VertexLayout::interleaved(&[vk::Format::R32G32_SFLOAT]),
             push_constant_size: 16,
             depth_test: false,
