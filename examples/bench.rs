@@ -102,7 +102,7 @@ fn engine<A: lucerna::App>(settings: &Settings, init: impl FnOnce(&mut lucerna::
 struct GlSide(Option<Figures>);
 
 impl GlSide {
-    #[allow(unused_variables)]
+    #[allow(unused_variables)] // settings and init are unused without the opengl feature
     fn round<A: lucerna::App>(
         &mut self,
         settings: &Settings,

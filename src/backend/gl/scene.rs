@@ -196,7 +196,6 @@ pub(crate) unsafe fn set_blend(gl: &glow::Context, on: bool) {
 }
 
 unsafe fn bind_material(gl: &glow::Context, material: MaterialBinding) {
-    #[allow(irrefutable_let_patterns)]
     let MaterialBinding::Gl { uniforms, diffuse, specular } = material else { return };
     // SAFETY: the caller guarantees a current context; the names are alive this frame.
     unsafe {

@@ -76,7 +76,6 @@ impl GlText {
             gl.polygon_mode(glow::FRONT_AND_BACK, glow::FILL);
             set_blend(gl, true);
             for &(binding, first, count) in &self.draws {
-                #[allow(irrefutable_let_patterns)]
                 let TextureBinding::Gl(names) = binding else { continue };
                 bind_texture(gl, ATLAS_UNIT, names);
                 gl.draw_arrays(glow::TRIANGLES, first as i32, count as i32);
