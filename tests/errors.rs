@@ -25,62 +25,63 @@ fn error_of(check: impl Fn(&mut Gfx) -> lucerna::Result<()>) -> String {
     }
 }
 
+/// The error of making `desc`: the SPIR-V checks are Vulkan's (reflection), so `None` (skipped,
+/// said on stderr) on another backend.
+fn vulkan_pipeline_error(test: &str, desc: GraphicsPipelineDesc<'_>) -> Option<String> {
+    if lucerna::testing::skip_unless_vulkan(test) {
+        return None;
+    }
+    Some(error_of(|gfx| gfx.create_pipeline(&desc).map(drop)))
+}
+
 fn colored(name: &str) -> &'static [u8] {
     lucerna::render::shaders::get(name).unwrap_or_default()
 }
 
 #[test]
 fn a_vertex_layout_missing_a_shader_input_is_an_error_naming_the_shader() {
-    if lucerna::testing::skip_unless_vulkan("a_vertex_layout_missing_a_shader_input_is_an_error_naming_the_shader") {
-        return;
-    }
-    let msg = error_of(|gfx| {
-        gfx.create_pipeline(&GraphicsPipelineDesc {
+    let Some(msg) = vulkan_pipeline_error(
+        "a_vertex_layout_missing_a_shader_input_is_an_error_naming_the_shader",
+        GraphicsPipelineDesc {
             name: "cube",
             vertex_spirv: colored("colored.vert"),
             fragment_spirv: colored("colored.frag"),
             vertex_layout: VertexLayout::interleaved(&[vk::Format::R32G32B32_SFLOAT]),
             push_constant_size: 64,
             ..Default::default()
-        })
-        .map(drop)
-    });
+        },
+    ) else {
+        return;
+    };
     assert!(msg.contains("cube.vert") && msg.contains("location 1"), "{msg}");
 }
 
 #[test]
 fn too_few_push_constant_bytes_is_an_error() {
-    if lucerna::testing::skip_unless_vulkan("too_few_push_constant_bytes_is_an_error") {
-        return;
-    }
-    let msg = error_of(|gfx| {
-        gfx.create_pipeline(&GraphicsPipelineDesc {
+    let Some(msg) = vulkan_pipeline_error(
+        "too_few_push_constant_bytes_is_an_error",
+        GraphicsPipelineDesc {
             name: "cube",
             vertex_spirv: colored("colored.vert"),
             fragment_spirv: colored("colored.frag"),
             vertex_layout: VertexLayout::interleaved(&[vk::Format::R32G32B32_SFLOAT, vk::Format::R32G32B32_SFLOAT]),
             push_constant_size: 16,
             ..Default::default()
-        })
-        .map(drop)
-    });
+        },
+    ) else {
+        return;
+    };
     assert!(msg.contains("64 bytes of push constants") && msg.contains("provides 16"), "{msg}");
 }
 
 #[test]
 fn garbage_spirv_is_an_error() {
-    if lucerna::testing::skip_unless_vulkan("garbage_spirv_is_an_error") {
+    let Some(msg) = vulkan_pipeline_error(
+        "garbage_spirv_is_an_error",
+        GraphicsPipelineDesc { name: "junk", vertex_spirv: b"not spirv!!!", fragment_spirv: b"nope", ..Default::default() },
+    ) else {
         return;
-    }
-    let msg = error_of(|gfx| {
-        gfx.create_pipeline(&GraphicsPipelineDesc {
-            name: "junk",
-            vertex_spirv: b"not spirv!!!",
-            fragment_spirv: b"nope",
-            ..Default::default()
-        })
-        .map(drop)
-    });
+    };
     assert!(msg.contains("junk.vert"), "{msg}");
 }
 

@@ -27,6 +27,17 @@ pub enum Attribute {
     Uv = 3,
 }
 
+/// Bytes per vertex of each attribute stream, by [`Attribute`].
+pub(crate) const ATTRIBUTE_SIZES: [u32; 4] = [12, 12, 16, 8];
+
+/// What the lit shaders read for an attribute a mesh lacks (both backends): normal +Y, white,
+/// uv 0.
+pub(crate) const ABSENT_NORMAL: Vec3 = Vec3::Y;
+/// See [`ABSENT_NORMAL`].
+pub(crate) const ABSENT_COLOR: Vec4 = Vec4::ONE;
+/// See [`ABSENT_NORMAL`].
+pub(crate) const ABSENT_UV: Vec2 = Vec2::ZERO;
+
 /// A mesh on the GPU: one vertex buffer holding each present attribute as its own stream, and
 /// an index buffer.
 pub struct Mesh {

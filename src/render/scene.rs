@@ -16,6 +16,7 @@ use glam::{Mat4, UVec4, Vec3, Vec4};
 
 use super::binding::MaterialBinding;
 use super::light::GpuLight;
+use super::mesh::{ABSENT_COLOR, ABSENT_NORMAL, ABSENT_UV, ATTRIBUTE_SIZES};
 use super::mesh_data::Topology;
 use super::shaders::builtin;
 use super::texture::Texture;
@@ -48,7 +49,7 @@ pub(crate) struct Instance {
 }
 
 pub(crate) const INSTANCE_SIZE: u64 = std::mem::size_of::<Instance>() as u64;
-pub(crate) const LIGHT_SIZE: u64 = std::mem::size_of::<GpuLight>() as u64;
+const LIGHT_SIZE: u64 = std::mem::size_of::<GpuLight>() as u64;
 
 /// What selects a pipeline.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -248,9 +249,9 @@ impl SceneRenderer {
             ],
         )?;
         let mut defaults = Vec::new();
-        defaults.extend_from_slice(bytemuck::bytes_of(&Vec3::Y));
-        defaults.extend_from_slice(bytemuck::bytes_of(&Vec4::ONE));
-        defaults.extend_from_slice(bytemuck::bytes_of(&glam::Vec2::ZERO));
+        defaults.extend_from_slice(bytemuck::bytes_of(&ABSENT_NORMAL));
+        defaults.extend_from_slice(bytemuck::bytes_of(&ABSENT_COLOR));
+        defaults.extend_from_slice(bytemuck::bytes_of(&ABSENT_UV));
         let defaults = device.create_buffer_with_data("scene.default attributes", vk::BufferUsageFlags::VERTEX_BUFFER, &defaults)?;
         let mut renderer = SceneRenderer {
             device: device.clone(),
@@ -312,7 +313,7 @@ impl SceneRenderer {
     }
 
     fn create_pipeline(&self, key: PipelineKey) -> Result<RawPipeline> {
-        let stride = |slot: u8, size: u32| if key.mask & (1 << slot) != 0 { size } else { 0 };
+        let stride = |slot: usize| if key.mask & (1 << slot) != 0 { ATTRIBUTE_SIZES[slot] } else { 0 };
         let attr = |location: u32, format: vk::Format| VertexAttribute { location, binding: location, format, offset: 0 };
         let mut attributes = vec![
             attr(0, vk::Format::R32G32B32_SFLOAT),
@@ -329,7 +330,7 @@ impl SceneRenderer {
             });
         }
         let layout = VertexLayout {
-            strides: vec![12, stride(1, 12), stride(2, 16), stride(3, 8), INSTANCE_SIZE as u32],
+            strides: vec![ATTRIBUTE_SIZES[0], stride(1), stride(2), stride(3), INSTANCE_SIZE as u32],
             instance_bindings: vec![4],
             attributes,
         };

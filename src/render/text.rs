@@ -364,8 +364,10 @@ impl TextRenderer {
         }
         let (buffer, _) = &mut self.buffers[slot];
         let handle = buffer.handle;
-        let name = buffer.name.clone();
-        let Some(mapped) = buffer.mapped_mut() else { return Err(Error::InvalidArgument(format!("{name}: not host-visible"))) };
+        if buffer.mapped().is_none() {
+            return Err(Error::InvalidArgument(format!("{}: not host-visible", buffer.name)));
+        }
+        let Some(mapped) = buffer.mapped_mut() else { return Ok(()) };
         let mut draws = std::mem::take(&mut self.draws);
         frame.pack(self.builtin.binding, mapped, &mut draws);
         let raw = &self.device.raw;

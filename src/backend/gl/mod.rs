@@ -65,7 +65,7 @@ pub(crate) struct GlGfx {
     fences: VecDeque<glow::Fence>,
     garbage: Arc<GarbageQueue>,
     counter: Arc<ValidationCounter>,
-    max_anisotropy: Option<f32>,
+    textures: TextureMaker,
     // Last: dropped after every GL object above was deleted (Drop).
     ctx: GlContext,
 }
@@ -112,11 +112,11 @@ impl GlGfx {
                 .then(|| gl.get_parameter_f32(glow::MAX_TEXTURE_MAX_ANISOTROPY_EXT));
             log::info!("OpenGL: {} ({})", gl.get_parameter_string(glow::VERSION), ctx.renderer);
             let c = desc.clear_color;
-            let mut partial = GlParts { garbage: garbage.clone(), max_anisotropy };
-            let white = partial.texture(gl, "white", 1, 1, &[255; 4], TextureOptions { mipmaps: false, ..Default::default() })?;
+            let textures = TextureMaker { garbage: garbage.clone(), max_anisotropy };
+            let white = textures.texture(gl, "white", 1, 1, &[255; 4], TextureOptions { mipmaps: false, ..Default::default() })?;
             let scene = scene::GlScene::new(gl, white)?;
             let atlas = crate::render::text::builtin_atlas();
-            let font_texture = partial.texture(gl, "builtin font", atlas.width(), atlas.height(), atlas.as_raw(), ATLAS_OPTIONS)?;
+            let font_texture = textures.texture(gl, "builtin font", atlas.width(), atlas.height(), atlas.as_raw(), ATLAS_OPTIONS)?;
             let builtin = Font::new(Arc::new(font_texture), BUILTIN_LAYOUT, BUILTIN_REPLACEMENT, None);
             let text = text::GlText::new(gl, builtin)?;
             let push_constants = stream::Stream::new(gl, "push constants", glow::UNIFORM_BUFFER)?;
@@ -133,7 +133,7 @@ impl GlGfx {
                 fences: VecDeque::new(),
                 garbage,
                 counter,
-                max_anisotropy,
+                textures,
                 ctx,
             })
         }
@@ -146,10 +146,6 @@ impl GlGfx {
     /// The glow context (the GL escape hatch).
     pub fn context(&self) -> &glow::Context {
         &self.ctx.gl
-    }
-
-    fn parts(&self) -> GlParts {
-        GlParts { garbage: self.garbage.clone(), max_anisotropy: self.max_anisotropy }
     }
 
     /// Size of the target in pixels.
@@ -191,7 +187,7 @@ impl GlGfx {
     /// A texture from RGBA8 pixels.
     pub fn create_texture_rgba(&self, name: &str, width: u32, height: u32, rgba: &[u8], options: TextureOptions) -> Result<Texture> {
         // SAFETY: the context is current on this thread.
-        unsafe { self.parts().texture(self.gl(), name, width, height, rgba, options) }
+        unsafe { self.textures.texture(self.gl(), name, width, height, rgba, options) }
     }
 
     /// The 1×1 white texture of materials without maps.
@@ -225,8 +221,7 @@ impl GlGfx {
     /// Draws the text batch.
     pub fn record_text(&self, extent: vk::Extent2D, frame: &TextFrame) -> Result<()> {
         // SAFETY: as record_scene.
-        unsafe { self.text.borrow_mut().record(self.gl(), extent.width, extent.height, frame) };
-        Ok(())
+        unsafe { self.text.borrow_mut().record(self.gl(), extent.width, extent.height, frame) }
     }
 
     /// A user pipeline's draw, now (GL draws as it goes).
@@ -354,15 +349,16 @@ impl Drop for GlGfx {
     }
 }
 
-/// What texture creation needs, separable from a finished `GlGfx` (it runs during assembly).
-struct GlParts {
+/// Makes textures; usable while `GlGfx` is being assembled (the white texture, the font).
+struct TextureMaker {
     garbage: Arc<GarbageQueue>,
     max_anisotropy: Option<f32>,
 }
 
-impl GlParts {
+impl TextureMaker {
+    /// A texture from RGBA8 pixels already checked (`render::texture::check_rgba`).
     unsafe fn texture(
-        &mut self,
+        &self,
         gl: &glow::Context,
         name: &str,
         width: u32,
@@ -370,7 +366,6 @@ impl GlParts {
         rgba: &[u8],
         options: TextureOptions,
     ) -> Result<Texture> {
-        crate::render::texture::check_rgba(name, width, height, rgba)?;
         let levels = if options.mipmaps { 32 - width.max(height).leading_zeros() } else { 1 };
         // SAFETY: the caller guarantees a current context.
         unsafe {

@@ -11,6 +11,7 @@ use glow::HasContext;
 
 use super::resources::{GarbageQueue, GlGarbage};
 use super::scene::set_blend;
+use crate::backend::vulkan::shader::{literal_string, spirv_words};
 use crate::backend::vulkan::{Blend, GraphicsPipelineDesc};
 use crate::error::{Error, Result};
 
@@ -61,26 +62,23 @@ fn attribute_format(format: vk::Format) -> Option<(i32, u32, bool, bool)> {
 
 /// The GL source `lucerna_build` embedded in a SPIR-V module, if any.
 pub fn embedded_gl(spirv: &[u8]) -> Option<String> {
-    const PREFIX: &[u8] = b"lucerna-gl:"; // lucerna_build::gl::EMBED_PREFIX
-    if spirv.len() < 20 || spirv.len() % 4 != 0 {
-        return None;
-    }
-    let words: Vec<u32> = spirv.chunks_exact(4).map(|c| u32::from_le_bytes([c[0], c[1], c[2], c[3]])).collect();
+    const PREFIX: &str = "lucerna-gl:"; // lucerna_build::gl::EMBED_PREFIX
+    let words = spirv_words("embedded GL source", spirv).ok()?;
     let mut i = 5;
     while i < words.len() {
         let (count, opcode) = ((words[i] >> 16) as usize, words[i] & 0xffff);
         if count == 0 || i + count > words.len() {
             return None;
         }
-        // OpSourceExtension, in the debug section before any type or function.
-        if opcode == 4 {
-            let bytes: Vec<u8> = words[i + 1..i + count].iter().flat_map(|w| w.to_le_bytes()).take_while(|&b| b != 0).collect();
-            if let Some(text) = bytes.strip_prefix(PREFIX) {
-                return String::from_utf8(text.to_vec()).ok();
+        match opcode {
+            // OpSourceExtension, in the debug section.
+            4 => {
+                if let Some(text) = literal_string(&words[i + 1..i + count]).strip_prefix(PREFIX) {
+                    return Some(text.to_string());
+                }
             }
-        }
-        if opcode == 54 {
-            return None; // OpFunction: past every debug instruction
+            54 => return None, // OpFunction: past every debug instruction
+            _ => {}
         }
         i += count;
     }

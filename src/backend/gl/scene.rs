@@ -10,7 +10,10 @@ use glow::HasContext;
 use super::program;
 use super::stream::Stream;
 use crate::error::{Error, Result};
+use glam::Vec4;
+
 use crate::render::binding::MaterialBinding;
+use crate::render::mesh::{ABSENT_COLOR, ABSENT_NORMAL, ABSENT_UV, ATTRIBUTE_SIZES};
 use crate::render::scene::{INSTANCE_SIZE, PipelineKey, PreparedDraw, SceneFrame};
 use crate::render::shaders::builtin_gl;
 use crate::render::texture::Texture;
@@ -33,7 +36,6 @@ pub(crate) struct GlScene {
     instances: Stream,
     pub white: Arc<Texture>,
     draws: Vec<PreparedDraw>,
-    scratch: Vec<u8>,
 }
 
 impl GlScene {
@@ -66,7 +68,6 @@ impl GlScene {
                 instances: Stream::new(gl, "scene.instances", glow::ARRAY_BUFFER)?,
                 white: Arc::new(white),
                 draws: Vec::new(),
-                scratch: Vec::new(),
             })
         }
     }
@@ -77,15 +78,12 @@ impl GlScene {
             return Ok(());
         }
         let total = frame.prepare(&mut self.draws);
-        self.scratch.clear();
-        self.scratch.resize(total * INSTANCE_SIZE as usize, 0);
-        frame.write_instances(&mut self.scratch);
         // SAFETY: the caller guarantees a current context; every name drawn with is alive
         // (deletion waits for the next frame's garbage collection).
         unsafe {
             self.frame_uniforms.upload(gl, bytemuck::bytes_of(&frame.uniforms()));
             self.lights.upload(gl, bytemuck::cast_slice(&frame.lights));
-            self.instances.upload(gl, &self.scratch);
+            self.instances.fill(gl, total * INSTANCE_SIZE as usize, |out| frame.write_instances(out))?;
             gl.bind_buffer_base(glow::UNIFORM_BUFFER, FRAME_UNIFORMS, Some(self.frame_uniforms.buffer));
             gl.bind_buffer_base(glow::SHADER_STORAGE_BUFFER, LIGHTS, Some(self.lights.buffer));
             gl.bind_vertex_array(Some(self.vao));
@@ -112,11 +110,11 @@ impl GlScene {
                     match item.offsets[a as usize] {
                         Some(offset) => {
                             gl.enable_vertex_attrib_array(a);
-                            gl.bind_vertex_buffer(a, vertices, offset as i32, STRIDES[a as usize]);
+                            gl.bind_vertex_buffer(a, vertices, offset as i32, ATTRIBUTE_SIZES[a as usize] as i32);
                         }
                         None => {
                             gl.disable_vertex_attrib_array(a);
-                            gl.vertex_attrib_4_f32(a, default[0], default[1], default[2], default[3]);
+                            gl.vertex_attrib_4_f32(a, default.x, default.y, default.z, default.w);
                         }
                     }
                 }
@@ -145,10 +143,13 @@ impl GlScene {
     }
 }
 
-/// Bytes per vertex of each attribute stream, and the value of an absent one: normal +Y,
-/// white, uv 0 (the same defaults as the Vulkan renderer's default binding).
-const STRIDES: [i32; 4] = [12, 12, 16, 8];
-const DEFAULTS: [[f32; 4]; 4] = [[0.0, 0.0, 0.0, 1.0], [0.0, 1.0, 0.0, 1.0], [1.0; 4], [0.0, 0.0, 0.0, 1.0]];
+/// The generic value of each absent attribute (positions are never absent).
+const DEFAULTS: [Vec4; 4] = [
+    Vec4::W,
+    Vec4::new(ABSENT_NORMAL.x, ABSENT_NORMAL.y, ABSENT_NORMAL.z, 1.0),
+    ABSENT_COLOR,
+    Vec4::new(ABSENT_UV.x, ABSENT_UV.y, 0.0, 1.0),
+];
 
 pub(crate) fn name_of(raw: u64) -> Option<glow::Buffer> {
     std::num::NonZeroU32::new(raw as u32).map(glow::NativeBuffer)

@@ -38,6 +38,25 @@ impl Stream {
         }
     }
 
+    /// Replaces the content with `len` bytes that `write` fills in place (mapped, so large
+    /// per-frame data such as instances is written once, straight into the buffer).
+    pub unsafe fn fill(&self, gl: &glow::Context, len: usize, write: impl FnOnce(&mut [u8])) -> Result<()> {
+        let size = i32::try_from(len.max(16)).map_err(|_| Error::InvalidArgument(format!("{len} bytes of per-frame data exceed 2 GiB")))?;
+        // SAFETY: the caller guarantees a current context; the mapping is `size` bytes, written
+        // only through the slice and unmapped before any draw reads the buffer.
+        unsafe {
+            gl.bind_buffer(self.target, Some(self.buffer));
+            gl.buffer_data_size(self.target, size, glow::STREAM_DRAW);
+            let ptr = gl.map_buffer_range(self.target, 0, size, glow::MAP_WRITE_BIT | glow::MAP_INVALIDATE_BUFFER_BIT);
+            if ptr.is_null() {
+                return Err(Error::Gl(format!("glMapBufferRange of {size} bytes failed")));
+            }
+            write(std::slice::from_raw_parts_mut(ptr, len));
+            gl.unmap_buffer(self.target);
+        }
+        Ok(())
+    }
+
     pub unsafe fn destroy(&self, gl: &glow::Context) {
         // SAFETY: the caller guarantees a current context.
         unsafe { gl.delete_buffer(self.buffer) };

@@ -25,7 +25,6 @@ pub(crate) struct GlText {
     pub builtin: Arc<Font>,
     pub last_draws: u32,
     draws: Vec<TextDraw>,
-    scratch: Vec<u8>,
 }
 
 impl GlText {
@@ -49,23 +48,21 @@ impl GlText {
                 builtin: Arc::new(builtin),
                 last_draws: 0,
                 draws: Vec::new(),
-                scratch: Vec::new(),
             })
         }
     }
 
     /// Draws the frame's text over the scene.
-    pub unsafe fn record(&mut self, gl: &glow::Context, width: u32, height: u32, frame: &TextFrame) {
+    pub unsafe fn record(&mut self, gl: &glow::Context, width: u32, height: u32, frame: &TextFrame) -> Result<()> {
         self.last_draws = 0;
         if frame.is_empty() {
-            return;
+            return Ok(());
         }
-        self.scratch.clear();
-        self.scratch.resize(frame.vertex_count() * TEXT_VERTEX_SIZE as usize, 0);
-        frame.pack(self.builtin.binding, &mut self.scratch, &mut self.draws);
+        let (builtin, draws) = (self.builtin.binding, &mut self.draws);
         // SAFETY: the caller guarantees a current context; the atlases are alive this frame.
         unsafe {
-            self.vertices.upload(gl, &self.scratch);
+            let len = frame.vertex_count() * TEXT_VERTEX_SIZE as usize;
+            self.vertices.fill(gl, len, |out| frame.pack(builtin, out, draws))?;
             self.push.upload(gl, bytemuck::cast_slice(&[width as f32, height as f32]));
             gl.bind_buffer_base(glow::UNIFORM_BUFFER, PUSH_CONSTANT_BINDING, Some(self.push.buffer));
             gl.use_program(Some(self.program));
@@ -83,6 +80,7 @@ impl GlText {
             gl.bind_vertex_array(None);
         }
         self.last_draws = self.draws.len() as u32;
+        Ok(())
     }
 
     pub unsafe fn destroy(&self, gl: &glow::Context) {

@@ -178,7 +178,8 @@ impl Layout<'_> {
     }
 }
 
-fn literal_string(words: &[u32]) -> String {
+/// A SPIR-V literal string (UTF-8, NUL-terminated, packed little-endian into words).
+pub(crate) fn literal_string(words: &[u32]) -> String {
     let bytes: Vec<u8> = words.iter().flat_map(|w| w.to_le_bytes()).take_while(|&b| b != 0).collect();
     String::from_utf8_lossy(&bytes).into_owned()
 }
