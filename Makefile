@@ -1,13 +1,14 @@
 # lucerna: the two commands of the README, and their parts.
 #   make demo   the showcase: a window if there is a display, else ./showcase.png (HEADLESS=1 forces it)
 #   make test   formatting, lints, every test (validation on) on Vulkan and again on OpenGL,
-#               sync validation, soak, dependent crate, no GL crates without the opengl feature
+#               sync validation, 20 back-to-back rounds of windowed examples, soak, dependent crate,
+#               no GL crates without the opengl feature
 # Each installs the Debian packages it needs first (scripts/install-deps.sh).
 
 CARGO ?= cargo
 SYNC_VALIDATION := VK_VALIDATION_FEATURE_ENABLE_SYNCHRONIZATION_VALIDATION_EXT
 
-.PHONY: demo test deps toolchain fmt clippy doc unit gl no-gl-deps sync soak dependent bench pictures
+.PHONY: demo test deps toolchain fmt clippy doc unit gl no-gl-deps sync windowed soak dependent bench pictures
 
 deps:
 	@bash scripts/install-deps.sh
@@ -23,7 +24,7 @@ demo: deps
 		$(CARGO) run --release --example showcase; \
 	fi
 
-test: deps toolchain fmt clippy doc unit gl no-gl-deps sync soak dependent
+test: deps toolchain fmt clippy doc unit gl no-gl-deps sync windowed soak dependent
 	@echo "make test: all passed"
 
 fmt:
@@ -43,7 +44,7 @@ unit:
 	LUCERNA_VALIDATION=1 LUCERNA_REQUIRE_DISPLAY=1 bash scripts/with-display.sh $(CARGO) test --workspace
 
 # Every test again on the OpenGL backend (GL debug output on: any error or warning fails), against
-# the same reference images; Vulkan-only tests say they are skipped.
+# the same reference images; Vulkan-only tests are reported as ignored (they ran in `unit`).
 # (The CLI tests run the example binaries: each pass builds them with its own features first.)
 gl:
 	$(CARGO) build --examples --features opengl
@@ -60,6 +61,13 @@ sync:
 	$(CARGO) build --examples
 	VK_LAYER_ENABLES=$(SYNC_VALIDATION) LUCERNA_VALIDATION=1 LUCERNA_REQUIRE_DISPLAY=1 \
 		bash scripts/with-display.sh $(CARGO) test --tests
+
+# Every example's windowed run, back to back, 20 rounds in a row under one Xvfb: the X server
+# must never refuse a client between two windows (scripts/with-display.sh: -noreset).
+windowed:
+	$(CARGO) build --examples
+	LUCERNA_WINDOWED_ROUNDS=20 LUCERNA_VALIDATION=1 LUCERNA_REQUIRE_DISPLAY=1 bash scripts/with-display.sh \
+		$(CARGO) test --test cli examples_run_windowed_and_close_after_their_frames -- --nocapture
 
 soak:
 	LUCERNA_VALIDATION=1 $(CARGO) test --release --test soak -- --ignored --nocapture

@@ -176,16 +176,6 @@ pub fn active_backend() -> BackendKind {
     select::requested(None).ok().flatten().unwrap_or(BackendKind::Vulkan)
 }
 
-/// For tests of Vulkan-only behaviour (SPIR-V reflection, raw Vulkan): true, after saying so,
-/// when this run uses another backend (`make test` runs every test on Vulkan too).
-pub fn skip_unless_vulkan(test: &str) -> bool {
-    let backend = active_backend();
-    if backend != BackendKind::Vulkan {
-        eprintln!("{test}: skipped on {backend} (Vulkan-only; the Vulkan pass runs it)");
-    }
-    backend != BackendKind::Vulkan
-}
-
 /// Renders a scene headless with validation forced on. `settings.frames` frames are rendered;
 /// the report holds the last.
 pub fn render_scene<A: App>(settings: &Settings, init: impl FnOnce(&mut Gfx) -> Result<A>) -> Result<HeadlessReport> {

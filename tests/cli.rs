@@ -119,7 +119,10 @@ fn validation_off_prints_no_summary_and_lucerna_headless_needs_no_flag() {
     let _ = std::fs::remove_dir_all(dir);
 }
 
-/// Windowed runs of the examples under X11 (Xvfb in `make test`), closed by `--frames`.
+/// Windowed runs of every example under X11 (Xvfb in `make test`), closed by `--frames`, back to
+/// back: each window is the X server's only client, so this is where a server that resets
+/// between clients refuses one (`scripts/with-display.sh` starts Xvfb with `-noreset`).
+/// `LUCERNA_WINDOWED_ROUNDS=N` repeats the whole set N times in a row (`make windowed` runs 20).
 #[test]
 fn examples_run_windowed_and_close_after_their_frames() {
     if std::env::var_os("DISPLAY").is_none() {
@@ -127,11 +130,16 @@ fn examples_run_windowed_and_close_after_their_frames() {
         eprintln!("skipped: no DISPLAY (make test runs this under Xvfb)");
         return;
     }
+    let rounds: u32 = match std::env::var("LUCERNA_WINDOWED_ROUNDS") {
+        Ok(v) => v.parse().unwrap_or_else(|_| panic!("LUCERNA_WINDOWED_ROUNDS={v:?}: not a whole number")),
+        Err(_) => 1,
+    };
     let data = |rel: &str| format!("{}/tests/data/obj/{rel}", env!("CARGO_MANIFEST_DIR"));
     let spot = data("spot/spot_triangulated.obj");
     let texture = data("spot/spot_texture.png");
-    let runs: [(&str, Vec<&str>); 7] = [
+    let runs: [(&str, Vec<&str>); 8] = [
         ("triangle", vec!["--frames", "5"]),
+        ("text", vec!["--frames", "5"]),
         ("terrain", vec!["--frames", "5"]),
         ("voxels", vec!["--frames", "5"]),
         ("caves", vec!["--frames", "5"]),
@@ -139,11 +147,16 @@ fn examples_run_windowed_and_close_after_their_frames() {
         ("meshes", vec!["--frames", "5"]),
         ("viewer", vec![&spot, "--texture", &texture, "--frames", "5"]),
     ];
-    for (name, args) in &runs {
-        let out = run(name, args, &[]);
-        let stderr = String::from_utf8_lossy(&out.stderr);
-        assert_eq!(out.status.code(), Some(0), "{name} windowed: {stderr}");
-        assert_eq!(last_stderr_line(&out), clean_summary(), "{name} windowed");
+    for round in 1..=rounds {
+        for (name, args) in &runs {
+            let out = run(name, args, &[]);
+            let stderr = String::from_utf8_lossy(&out.stderr);
+            assert_eq!(out.status.code(), Some(0), "{name} windowed, round {round} of {rounds}: {stderr}");
+            assert_eq!(last_stderr_line(&out), clean_summary(), "{name} windowed, round {round} of {rounds}");
+        }
+    }
+    if rounds > 1 {
+        println!("windowed: {} example runs in {rounds} rounds, all passed", rounds as usize * runs.len());
     }
 }
 

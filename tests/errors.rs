@@ -8,9 +8,10 @@ mod triangle;
 use lucerna::prelude::*;
 use lucerna::testing::render_scene;
 
-struct Probe<F: Fn(&mut Gfx) -> lucerna::Result<()>>(F);
+/// An app that draws nothing: the checks run in `init`, before it exists.
+struct Probe;
 
-impl<F: Fn(&mut Gfx) -> lucerna::Result<()>> App for Probe<F> {
+impl App for Probe {
     fn render(&mut self, _frame: &mut Frame<'_>) -> lucerna::Result<()> {
         Ok(())
     }
@@ -19,19 +20,15 @@ impl<F: Fn(&mut Gfx) -> lucerna::Result<()>> App for Probe<F> {
 /// Runs `check` with a live Gfx and returns its error message.
 fn error_of(check: impl Fn(&mut Gfx) -> lucerna::Result<()>) -> String {
     let settings = Settings { width: 16, height: 16, ..Default::default() };
-    match render_scene(&settings, |gfx| check(gfx).map(|()| Probe(|_: &mut Gfx| Ok(())))) {
+    match render_scene(&settings, |gfx| check(gfx).map(|()| Probe)) {
         Ok(_) => String::from("no error"),
         Err(e) => e.to_string(),
     }
 }
 
-/// The error of making `desc`: the SPIR-V checks are Vulkan's (reflection), so `None` (skipped,
-/// said on stderr) on another backend.
-fn vulkan_pipeline_error(test: &str, desc: GraphicsPipelineDesc<'_>) -> Option<String> {
-    if lucerna::testing::skip_unless_vulkan(test) {
-        return None;
-    }
-    Some(error_of(|gfx| gfx.create_pipeline(&desc).map(drop)))
+/// The error of making `desc` (the SPIR-V checks run before either backend sees it).
+fn pipeline_error(desc: GraphicsPipelineDesc<'_>) -> String {
+    error_of(|gfx| gfx.create_pipeline(&desc).map(drop))
 }
 
 fn colored(name: &str) -> &'static [u8] {
@@ -40,48 +37,34 @@ fn colored(name: &str) -> &'static [u8] {
 
 #[test]
 fn a_vertex_layout_missing_a_shader_input_is_an_error_naming_the_shader() {
-    let Some(msg) = vulkan_pipeline_error(
-        "a_vertex_layout_missing_a_shader_input_is_an_error_naming_the_shader",
-        GraphicsPipelineDesc {
-            name: "cube",
-            vertex_spirv: colored("colored.vert"),
-            fragment_spirv: colored("colored.frag"),
-            vertex_layout: VertexLayout::interleaved(&[vk::Format::R32G32B32_SFLOAT]),
-            push_constant_size: 64,
-            ..Default::default()
-        },
-    ) else {
-        return;
-    };
+    let msg = pipeline_error(GraphicsPipelineDesc {
+        name: "cube",
+        vertex_spirv: colored("colored.vert"),
+        fragment_spirv: colored("colored.frag"),
+        vertex_layout: VertexLayout::interleaved(&[vk::Format::R32G32B32_SFLOAT]),
+        push_constant_size: 64,
+        ..Default::default()
+    });
     assert!(msg.contains("cube.vert") && msg.contains("location 1"), "{msg}");
 }
 
 #[test]
 fn too_few_push_constant_bytes_is_an_error() {
-    let Some(msg) = vulkan_pipeline_error(
-        "too_few_push_constant_bytes_is_an_error",
-        GraphicsPipelineDesc {
-            name: "cube",
-            vertex_spirv: colored("colored.vert"),
-            fragment_spirv: colored("colored.frag"),
-            vertex_layout: VertexLayout::interleaved(&[vk::Format::R32G32B32_SFLOAT, vk::Format::R32G32B32_SFLOAT]),
-            push_constant_size: 16,
-            ..Default::default()
-        },
-    ) else {
-        return;
-    };
+    let msg = pipeline_error(GraphicsPipelineDesc {
+        name: "cube",
+        vertex_spirv: colored("colored.vert"),
+        fragment_spirv: colored("colored.frag"),
+        vertex_layout: VertexLayout::interleaved(&[vk::Format::R32G32B32_SFLOAT, vk::Format::R32G32B32_SFLOAT]),
+        push_constant_size: 16,
+        ..Default::default()
+    });
     assert!(msg.contains("64 bytes of push constants") && msg.contains("provides 16"), "{msg}");
 }
 
 #[test]
 fn garbage_spirv_is_an_error() {
-    let Some(msg) = vulkan_pipeline_error(
-        "garbage_spirv_is_an_error",
-        GraphicsPipelineDesc { name: "junk", vertex_spirv: b"not spirv!!!", fragment_spirv: b"nope", ..Default::default() },
-    ) else {
-        return;
-    };
+    let msg =
+        pipeline_error(GraphicsPipelineDesc { name: "junk", vertex_spirv: b"not spirv!!!", fragment_spirv: b"nope", ..Default::default() });
     assert!(msg.contains("junk.vert"), "{msg}");
 }
 

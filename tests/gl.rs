@@ -16,13 +16,13 @@ fn gl_settings() -> Settings {
     Settings { width: 96, height: 64, backend: Some(BackendKind::Gl), ..triangle::settings() }
 }
 
-fn on_gl() -> bool {
+/// These tests are about GL: a run forcing another backend cannot pass them (nor skip them as a pass).
+fn require_gl() {
     let forced = lucerna::backend::select::requested(None).ok().flatten();
-    if forced.is_some_and(|b| b != BackendKind::Gl) {
-        eprintln!("skipped: LUCERNA_BACKEND forces {forced:?}");
-        return false;
-    }
-    true
+    assert!(
+        forced.is_none_or(|b| b == BackendKind::Gl),
+        "tests/gl.rs tests the GL backend but LUCERNA_BACKEND forces {forced:?}: unset it or set it to gl"
+    );
 }
 
 struct Inspect<F: FnMut(&mut Frame<'_>) -> lucerna::Result<()>>(F);
@@ -35,9 +35,7 @@ impl<F: FnMut(&mut Frame<'_>) -> lucerna::Result<()>> App for Inspect<F> {
 
 #[test]
 fn the_setting_selects_gl_which_has_no_vulkan_escape_hatch() {
-    if !on_gl() {
-        return;
-    }
+    require_gl();
     let report = render_scene(&gl_settings(), |gfx| {
         assert_eq!(gfx.backend(), BackendKind::Gl);
         assert!(gfx.device().is_none(), "no Vulkan device on GL");
@@ -52,9 +50,7 @@ fn the_setting_selects_gl_which_has_no_vulkan_escape_hatch() {
 
 #[test]
 fn the_triangle_on_gl_matches_the_vulkan_reference_exactly() {
-    if !on_gl() {
-        return;
-    }
+    require_gl();
     let report =
         render_scene(&Settings { width: 160, height: 120, ..gl_settings() }, triangle::Triangle::new).unwrap_or_else(|e| panic!("{e}"));
     assert_reference("triangle", &report.image, Tolerance::EXACT);
@@ -62,9 +58,7 @@ fn the_triangle_on_gl_matches_the_vulkan_reference_exactly() {
 
 #[test]
 fn spirv_from_elsewhere_without_gl_source_is_an_error_naming_the_field() {
-    if !on_gl() {
-        return;
-    }
+    require_gl();
     // SPIR-V from lucerna_build carries its GL form (the triangle tests use that); a module
     // made elsewhere does not.
     let foreign: Vec<u8> = [0x0723_0203u32, 0x0001_0600, 0, 1, 0].iter().flat_map(|w| w.to_le_bytes()).collect();
@@ -83,9 +77,7 @@ fn spirv_from_elsewhere_without_gl_source_is_an_error_naming_the_field() {
 
 #[test]
 fn a_gl_compile_error_names_the_shader_file_and_line() {
-    if !on_gl() {
-        return;
-    }
+    require_gl();
     let broken = "#version 450\n// lucerna-gl-files: 0=examples/shaders/broken.frag\n#line 2 0\nlayout(location = 0) out vec4 c;\nvoid main() { c = undefined_thing; }\n";
     let result = render_scene(&gl_settings(), |gfx| {
         gfx.create_pipeline(&GraphicsPipelineDesc {

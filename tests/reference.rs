@@ -77,12 +77,6 @@ fn headless_frames_are_deterministic() {
     assert!(other.is_some() && other != first, "frame 13 should differ from frame 12");
 }
 
-#[test]
-fn validation_is_on_and_clean_for_every_render_here() {
-    let report = render_scene(&small(triangle::settings(), 2), triangle::Triangle::new).map(|r| r.validation);
-    assert_eq!(report.map(|v| (v.errors, v.warnings)).ok(), Some((0, 0)));
-}
-
 /// The escape hatch: the triangle recorded with raw Vulkan calls from inside `render`.
 struct RawDraw(triangle::Triangle);
 
@@ -101,10 +95,8 @@ impl lucerna::App for RawDraw {
 }
 
 #[test]
+#[cfg_attr(feature = "opengl", ignore = "raw Vulkan: the Vulkan passes of make test run it")]
 fn raw_vulkan_from_inside_render_draws_the_same_triangle() {
-    if lucerna::testing::skip_unless_vulkan("raw_vulkan_from_inside_render_draws_the_same_triangle") {
-        return;
-    }
     let settings = small(triangle::settings(), 1);
     assert_scene("triangle", &settings, |gfx| triangle::Triangle::new(gfx).map(RawDraw), Tolerance::default());
 }

@@ -13,15 +13,16 @@ use lucerna::testing::render_scene;
 const FRAMES: u32 = 10_000;
 const SAMPLES: [u64; 3] = [1_000, 5_500, 10_000];
 
-/// Resident set size in KiB, from /proc/self/status.
+/// Resident set size in KiB, from /proc/self/status. A memory figure that cannot be read fails
+/// the test: reading it as 0 would measure no growth and pass.
 fn rss_kib() -> u64 {
-    let status = std::fs::read_to_string("/proc/self/status").unwrap_or_default();
-    status
-        .lines()
-        .find_map(|l| l.strip_prefix("VmRSS:"))
-        .and_then(|v| v.split_whitespace().next())
-        .and_then(|v| v.parse().ok())
-        .unwrap_or(0)
+    let status = std::fs::read_to_string("/proc/self/status").unwrap_or_else(|e| panic!("cannot read /proc/self/status: {e}"));
+    let line = status.lines().find_map(|l| l.strip_prefix("VmRSS:"));
+    let kib = line.and_then(|v| v.split_whitespace().next()).and_then(|v| v.parse::<u64>().ok());
+    match kib {
+        Some(kib) if kib > 0 => kib,
+        _ => panic!("no resident-set size in /proc/self/status (VmRSS line: {line:?})"),
+    }
 }
 
 struct Sampler {

@@ -232,6 +232,11 @@ impl Gfx {
     /// `desc` are replaced by the target's. The GL backend compiles the GL form of the shaders
     /// that `lucerna_build` embeds in their SPIR-V (or `desc.vertex_gl` / `fragment_gl`).
     pub fn create_pipeline(&self, desc: &GraphicsPipelineDesc<'_>) -> Result<Pipeline> {
+        // The shaders are checked against the description before either backend sees them, so
+        // a mismatch is the same error on both (GL-only GLSL, given without SPIR-V, is not).
+        if !(desc.vertex_spirv.is_empty() && desc.vertex_gl.is_some() && desc.fragment_spirv.is_empty() && desc.fragment_gl.is_some()) {
+            crate::backend::vulkan::pipeline::check_shaders(desc)?;
+        }
         match &self.core {
             Core::Vulkan(v) => v.create_pipeline(desc),
             #[cfg(feature = "opengl")]

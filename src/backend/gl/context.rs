@@ -138,6 +138,8 @@ impl GlContext {
     }
 }
 
+/// # Safety
+/// `gl` is current on this thread.
 unsafe fn use_glow_string(gl: &glow::Context, name: u32) -> String {
     use glow::HasContext;
     // SAFETY: the caller guarantees a current context.

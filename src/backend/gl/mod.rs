@@ -357,6 +357,9 @@ struct TextureMaker {
 
 impl TextureMaker {
     /// A texture from RGBA8 pixels already checked (`render::texture::check_rgba`).
+    ///
+    /// # Safety
+    /// `gl` is current on this thread.
     unsafe fn texture(
         &self,
         gl: &glow::Context,

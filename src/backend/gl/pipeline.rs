@@ -166,6 +166,9 @@ pub unsafe fn create(gl: &glow::Context, desc: &GraphicsPipelineDesc<'_>, garbag
 
 impl GlPipeline {
     /// Sets this pipeline's program, vertex array and fixed-function state.
+    ///
+    /// # Safety
+    /// `gl` is current on this thread and is the context the pipeline was made in.
     pub(crate) unsafe fn bind(&self, gl: &glow::Context) {
         let s = self.state;
         // SAFETY: the caller guarantees a current context.

@@ -46,6 +46,8 @@ pub unsafe fn link(gl: &glow::Context, name: &str, vertex: (&str, &str), fragmen
     }
 }
 
+/// # Safety
+/// `gl` is current on this thread.
 unsafe fn compile(gl: &glow::Context, stage: u32, file: &str, source: &str) -> Result<glow::Shader> {
     // SAFETY: the caller guarantees the context.
     unsafe {

@@ -39,6 +39,8 @@ pub(crate) struct GlScene {
 }
 
 impl GlScene {
+    /// # Safety
+    /// `gl` is current on this thread.
     pub unsafe fn new(gl: &glow::Context, white: Texture) -> Result<Self> {
         // SAFETY: the caller guarantees a current context.
         unsafe {
@@ -73,6 +75,10 @@ impl GlScene {
     }
 
     /// Draws the frame's scene into the bound framebuffer.
+    ///
+    /// # Safety
+    /// `gl` is current on this thread; every name drawn with is alive until the frame's
+    /// garbage collection.
     pub unsafe fn record(&mut self, gl: &glow::Context, frame: &mut SceneFrame) -> Result<()> {
         if frame.is_empty() {
             return Ok(());
@@ -130,6 +136,9 @@ impl GlScene {
         Ok(())
     }
 
+    /// # Safety
+    /// `gl` is the context these names were made in, current on this thread; nothing uses
+    /// them afterwards (call once).
     pub unsafe fn destroy(&self, gl: &glow::Context) {
         // SAFETY: the caller guarantees a current context.
         unsafe {
@@ -166,6 +175,9 @@ pub(crate) fn mode(topology: u8) -> u32 {
 }
 
 /// The fixed-function state of a pipeline key (the Vulkan pipeline's, set as GL state).
+///
+/// # Safety
+/// `gl` is current on this thread.
 unsafe fn apply_state(gl: &glow::Context, key: PipelineKey) {
     let triangles = key.topology <= 1;
     // SAFETY: the caller guarantees a current context.
@@ -183,6 +195,9 @@ unsafe fn apply_state(gl: &glow::Context, key: PipelineKey) {
 }
 
 /// Alpha blending as the Vulkan pipelines do it: colour `src·α + dst·(1−α)`, alpha `src + dst·(1−α)`.
+///
+/// # Safety
+/// `gl` is current on this thread.
 pub(crate) unsafe fn set_blend(gl: &glow::Context, on: bool) {
     // SAFETY: the caller guarantees a current context.
     unsafe {
@@ -196,6 +211,9 @@ pub(crate) unsafe fn set_blend(gl: &glow::Context, on: bool) {
     }
 }
 
+/// # Safety
+/// `gl` is current on this thread; every name drawn with is alive until the frame's
+/// garbage collection.
 unsafe fn bind_material(gl: &glow::Context, material: MaterialBinding) {
     let MaterialBinding::Gl { uniforms, diffuse, specular } = material else { return };
     // SAFETY: the caller guarantees a current context; the names are alive this frame.
@@ -207,6 +225,10 @@ unsafe fn bind_material(gl: &glow::Context, material: MaterialBinding) {
 }
 
 /// Binds a (texture, sampler) pair of names to a texture unit.
+///
+/// # Safety
+/// `gl` is current on this thread; every name drawn with is alive until the frame's
+/// garbage collection.
 pub(crate) unsafe fn bind_texture(gl: &glow::Context, unit: u32, names: [u32; 2]) {
     // SAFETY: the caller guarantees a current context.
     unsafe {

@@ -12,6 +12,8 @@ pub(crate) struct Stream {
 }
 
 impl Stream {
+    /// # Safety
+    /// `gl` is current on this thread.
     pub unsafe fn new(gl: &glow::Context, name: &str, target: u32) -> Result<Self> {
         // SAFETY: the caller guarantees a current context.
         unsafe {
@@ -24,6 +26,9 @@ impl Stream {
     }
 
     /// Replaces the content with `bytes` (at least 16 bytes are kept, so the buffer is never empty).
+    ///
+    /// # Safety
+    /// `gl` is current on this thread.
     pub unsafe fn upload(&self, gl: &glow::Context, bytes: &[u8]) {
         // SAFETY: the caller guarantees a current context.
         unsafe {
@@ -40,6 +45,9 @@ impl Stream {
 
     /// Replaces the content with `len` bytes that `write` fills in place (mapped, so large
     /// per-frame data such as instances is written once, straight into the buffer).
+    ///
+    /// # Safety
+    /// `gl` is current on this thread.
     pub unsafe fn fill(&self, gl: &glow::Context, len: usize, write: impl FnOnce(&mut [u8])) -> Result<()> {
         let size = i32::try_from(len.max(16)).map_err(|_| Error::InvalidArgument(format!("{len} bytes of per-frame data exceed 2 GiB")))?;
         // SAFETY: the caller guarantees a current context; the mapping is `size` bytes, written
@@ -57,6 +65,9 @@ impl Stream {
         Ok(())
     }
 
+    /// # Safety
+    /// `gl` is the context these names were made in, current on this thread; nothing uses
+    /// them afterwards (call once).
     pub unsafe fn destroy(&self, gl: &glow::Context) {
         // SAFETY: the caller guarantees a current context.
         unsafe { gl.delete_buffer(self.buffer) };

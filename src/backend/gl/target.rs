@@ -21,6 +21,8 @@ pub(crate) struct Target {
     pub height: u32,
 }
 
+/// # Safety
+/// `gl` is current on this thread.
 unsafe fn fbo(gl: &glow::Context, name: &str, width: u32, height: u32, samples: u32, depth: bool) -> Result<Fbo> {
     // SAFETY: the caller guarantees a current context.
     unsafe {
@@ -55,6 +57,9 @@ unsafe fn fbo(gl: &glow::Context, name: &str, width: u32, height: u32, samples: 
 }
 
 impl Fbo {
+    /// # Safety
+    /// `gl` is the context these names were made in, current on this thread; nothing uses
+    /// them afterwards (call once).
     unsafe fn destroy(self, gl: &glow::Context) {
         // SAFETY: the caller guarantees a current context.
         unsafe {
@@ -69,6 +74,9 @@ impl Fbo {
 impl Target {
     /// A `width × height` target with `samples` per pixel; `resolve` forces the single-sample
     /// copy (windows present from it).
+    ///
+    /// # Safety
+    /// `gl` is current on this thread.
     pub unsafe fn new(gl: &glow::Context, width: u32, height: u32, samples: u32, resolve: bool) -> Result<Self> {
         // SAFETY: the caller guarantees a current context.
         unsafe {
@@ -90,6 +98,9 @@ impl Target {
 
     /// Binds the target for drawing and clears it (`clear`: linear RGBA, as the sRGB
     /// framebuffer encodes it).
+    ///
+    /// # Safety
+    /// `gl` is current on this thread and is the context the target was made in.
     pub unsafe fn begin(&self, gl: &glow::Context, clear: [f32; 4]) {
         // SAFETY: the caller guarantees a current context.
         unsafe {
@@ -106,6 +117,9 @@ impl Target {
 
     /// Resolves multisampling into the single-sample copy (when there is one) and returns the
     /// framebuffer holding the finished frame.
+    ///
+    /// # Safety
+    /// `gl` is current on this thread and is the context the target was made in.
     unsafe fn finished(&self, gl: &glow::Context) -> glow::Framebuffer {
         let Some(resolve) = &self.resolve else { return self.main.framebuffer };
         let (w, h) = (self.width as i32, self.height as i32);
@@ -120,6 +134,9 @@ impl Target {
 
     /// Ends the frame: resolves, then reads the pixels back (`capture`, RGBA8 rows top-first)
     /// and/or copies the frame into the window (`present`, flipped to its bottom-up rows).
+    ///
+    /// # Safety
+    /// `gl` is current on this thread and is the context the target was made in.
     pub unsafe fn end(&self, gl: &glow::Context, capture: bool, present: bool) -> Option<image::RgbaImage> {
         // SAFETY: the caller guarantees a current context.
         unsafe {
@@ -144,6 +161,9 @@ impl Target {
         }
     }
 
+    /// # Safety
+    /// `gl` is the context these names were made in, current on this thread; nothing uses
+    /// them afterwards (call once).
     pub unsafe fn destroy(self, gl: &glow::Context) {
         // SAFETY: the caller guarantees a current context.
         unsafe {

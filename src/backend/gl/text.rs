@@ -28,6 +28,8 @@ pub(crate) struct GlText {
 }
 
 impl GlText {
+    /// # Safety
+    /// `gl` is current on this thread.
     pub unsafe fn new(gl: &glow::Context, builtin: Font) -> Result<Self> {
         // SAFETY: the caller guarantees a current context.
         unsafe {
@@ -53,6 +55,10 @@ impl GlText {
     }
 
     /// Draws the frame's text over the scene.
+    ///
+    /// # Safety
+    /// `gl` is current on this thread; every name drawn with is alive until the frame's
+    /// garbage collection.
     pub unsafe fn record(&mut self, gl: &glow::Context, width: u32, height: u32, frame: &TextFrame) -> Result<()> {
         self.last_draws = 0;
         if frame.is_empty() {
@@ -83,6 +89,9 @@ impl GlText {
         Ok(())
     }
 
+    /// # Safety
+    /// `gl` is the context these names were made in, current on this thread; nothing uses
+    /// them afterwards (call once).
     pub unsafe fn destroy(&self, gl: &glow::Context) {
         // SAFETY: the caller guarantees a current context.
         unsafe {

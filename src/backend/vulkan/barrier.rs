@@ -111,6 +111,8 @@ pub unsafe fn transfer_to_all_reads(device: &ash::Device, cmd: vk::CommandBuffer
     unsafe { after_transfer_writes(device, cmd, stage, access) };
 }
 
+/// # Safety
+/// `cmd` is a command buffer of `device`, recording.
 unsafe fn after_transfer_writes(
     device: &ash::Device,
     cmd: vk::CommandBuffer,

@@ -46,6 +46,8 @@ impl OneShot {
         device.set_name(self.fence, "one-shot fence");
     }
 
+    /// # Safety
+    /// No submit of the one-shot command buffer may still execute; call once.
     pub(crate) unsafe fn destroy(&mut self, device: &ash::Device) {
         unsafe {
             device.destroy_fence(self.fence, None);

@@ -67,6 +67,9 @@ impl Device {
         }
     }
 
+    /// # Safety
+    /// `cmd` is recording; `image` was just created with `mip_levels` levels in the undefined
+    /// layout and `staging` holds its `width × height` RGBA8 pixels.
     unsafe fn record_upload_and_mips(&self, cmd: vk::CommandBuffer, image: &RawImage, staging: vk::Buffer, width: u32, height: u32) {
         let levels = image.mip_levels;
         let raw = &self.raw;
