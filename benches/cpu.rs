@@ -4,7 +4,7 @@
 
 use criterion::{Criterion, black_box, criterion_group, criterion_main};
 use image::{Rgba, RgbaImage};
-use lucerna::backend::vulkan::shader::reflect;
+use lucerna::backend::shader::reflect;
 use lucerna::render::shaders::SHADERS;
 use lucerna::testing::{Tolerance, compare};
 

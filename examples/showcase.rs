@@ -49,11 +49,11 @@ impl Showcase {
                 ColoredVertex { position: [0.0, 0.5, 0.0], color: [0.0, 0.0, 1.0] },
             ],
         )?;
-        let pipeline = gfx.create_pipeline(&GraphicsPipelineDesc {
+        let pipeline = gfx.create_pipeline(&PipelineDesc {
             name: "colored",
             vertex_spirv: builtin("colored.vert")?,
             fragment_spirv: builtin("colored.frag")?,
-            vertex_layout: VertexLayout::interleaved(&[vk::Format::R32G32B32_SFLOAT, vk::Format::R32G32B32_SFLOAT]),
+            vertex_layout: VertexLayout::interleaved(&[VertexFormat::Float32x3, VertexFormat::Float32x3]),
             push_constant_size: 64,
             ..Default::default()
         })?;

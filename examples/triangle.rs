@@ -40,11 +40,11 @@ impl Triangle {
     /// Uploads the triangle and builds its pipeline.
     pub fn new(gfx: &mut Gfx) -> lucerna::Result<Self> {
         let vertices = gfx.create_vertex_buffer("triangle.vertices", &VERTICES)?;
-        let pipeline = gfx.create_pipeline(&GraphicsPipelineDesc {
+        let pipeline = gfx.create_pipeline(&PipelineDesc {
             name: "triangle",
             vertex_spirv: shaders::get("triangle.vert").unwrap_or_default(),
             fragment_spirv: shaders::get("triangle.frag").unwrap_or_default(),
-            vertex_layout: VertexLayout::interleaved(&[vk::Format::R32G32_SFLOAT, vk::Format::R32G32B32_SFLOAT]),
+            vertex_layout: VertexLayout::interleaved(&[VertexFormat::Float32x2, VertexFormat::Float32x3]),
             depth_test: false,
             ..Default::default()
         })?;

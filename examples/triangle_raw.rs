@@ -11,9 +11,8 @@ use std::time::{Duration, Instant};
 use bytemuck::{Pod, Zeroable};
 use lucerna::backend::vulkan::barrier::ImageState;
 use lucerna::backend::vulkan::target::begin_rendering;
-use lucerna::backend::vulkan::{
-    Device, FrameRing, GraphicsPipelineDesc, Instance, InstanceDesc, OffscreenTarget, Readback, ValidationMode, VertexLayout, vk,
-};
+use lucerna::backend::vulkan::{Device, FrameRing, GraphicsPipelineDesc, Instance, InstanceDesc, OffscreenTarget, Readback, vk};
+use lucerna::backend::{ValidationMode, VertexFormat, VertexLayout};
 
 mod shaders {
     include!(concat!(env!("OUT_DIR"), "/example_shaders.rs"));
@@ -56,7 +55,7 @@ pub fn render(width: u32, height: u32, frames: u32, validation: ValidationMode) 
         name: "raw triangle",
         vertex_spirv: shaders::get("triangle.vert").unwrap_or_default(),
         fragment_spirv: shaders::get("triangle.frag").unwrap_or_default(),
-        vertex_layout: VertexLayout::interleaved(&[vk::Format::R32G32_SFLOAT, vk::Format::R32G32B32_SFLOAT]),
+        vertex_layout: VertexLayout::interleaved(&[VertexFormat::Float32x2, VertexFormat::Float32x3]),
         depth_test: false,
         ..Default::default()
     })?;

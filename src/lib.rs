@@ -21,34 +21,44 @@
 //! }
 //! ```
 //!
-//! Layers (each uses only the one below): [`app`] (loop, input, settings) → [`render`] (GPU
-//! resources, the graphics context, draw recording) → [`backend::vulkan`] (explicit Vulkan), or
-//! `backend::gl` (OpenGL 4.5, feature `opengl`) as [`backend::select`] decides.
-//! [`testing`] renders scenes headless and compares them with reference images.
+//! Layers, each using only the ones below: [`app`] (loop, settings, arguments) → [`input`] →
+//! [`scene`] (cameras, transforms, models, entities) → [`asset`] and [`procedural`] (CPU data)
+//! → [`render`] (the backend-neutral renderer: `Gfx`, handles, the frame plan) →
+//! [`backend`] (the boundary, the CPU batches, and the Vulkan and — feature `opengl` — GL
+//! implementations, chosen by [`backend::select`]). [`testing`] renders scenes headless and
+//! compares them with reference images.
 #![warn(missing_docs)]
 
 pub mod app;
 pub mod asset;
 pub mod backend;
+pub mod color;
 pub mod error;
+pub mod input;
 pub mod procedural;
 pub mod render;
 pub mod scene;
+pub mod shaders;
 pub mod testing;
 
-pub use app::{App, Context, Frame, Input, Key, MouseButton, Settings, run, run_headless, run_main};
-pub use backend::vulkan::{GraphicsPipelineDesc, PresentMode, ValidationMode, VertexLayout, vk};
+pub use app::{App, Context, Frame, Settings, run, run_headless, run_main};
+pub use backend::{
+    BackendKind, Blend, Cull, Msaa, PipelineDesc, PresentMode, Topology, ValidationMode, VertexAttribute, VertexFormat, VertexLayout,
+};
 pub use error::{Error, Result};
 /// The GL bindings the GL backend uses (for `Gfx::gl`, the raw GL escape hatch).
 #[cfg(feature = "opengl")]
 pub use glow;
-pub use render::{Buffer, Gfx, Msaa, Pipeline};
+pub use input::{Input, Key, MouseButton};
+pub use render::{Buffer, Gfx, Pipeline};
 pub use {ash, bytemuck, glam, image, log, winit};
 
 /// The names most programs need: `use lucerna::prelude::*;`.
 pub mod prelude {
-    pub use crate::app::{App, Context, Frame, Input, Key, MouseButton, Settings};
-    pub use crate::backend::vulkan::{GraphicsPipelineDesc, PresentMode, VertexLayout, vk};
-    pub use crate::render::{Buffer, Gfx, Msaa, Pipeline};
+    pub use crate::app::{App, Context, Frame, Settings};
+    pub use crate::backend::{Blend, Cull, Msaa, PipelineDesc, PresentMode, Topology, VertexFormat, VertexLayout};
+    pub use crate::input::{Input, Key, MouseButton};
+    pub use crate::render::{AlphaMode, Buffer, Gfx, Light, Material, MaterialDesc, Mesh, MeshData, Pipeline, Texture, TextureOptions};
+    pub use crate::scene::{Camera, Entity, FpsCamera, Model, OrbitCamera, Transform};
     pub use glam::{Mat4, Quat, Vec2, Vec3, Vec4};
 }

@@ -23,8 +23,8 @@ use std::path::{Path, PathBuf};
 use image::{Rgba, RgbaImage};
 
 use crate::app::{App, HeadlessReport, Settings, run_headless};
+use crate::backend::ValidationMode;
 use crate::backend::select::{self, BackendKind};
-use crate::backend::vulkan::ValidationMode;
 use crate::error::Result;
 use crate::render::{Gfx, save_png};
 

@@ -27,7 +27,7 @@ fn error_of(check: impl Fn(&mut Gfx) -> lucerna::Result<()>) -> String {
 }
 
 /// The error of making `desc` (the SPIR-V checks run before either backend sees it).
-fn pipeline_error(desc: GraphicsPipelineDesc<'_>) -> String {
+fn pipeline_error(desc: PipelineDesc<'_>) -> String {
     error_of(|gfx| gfx.create_pipeline(&desc).map(drop))
 }
 
@@ -37,11 +37,11 @@ fn colored(name: &str) -> &'static [u8] {
 
 #[test]
 fn a_vertex_layout_missing_a_shader_input_is_an_error_naming_the_shader() {
-    let msg = pipeline_error(GraphicsPipelineDesc {
+    let msg = pipeline_error(PipelineDesc {
         name: "cube",
         vertex_spirv: colored("colored.vert"),
         fragment_spirv: colored("colored.frag"),
-        vertex_layout: VertexLayout::interleaved(&[vk::Format::R32G32B32_SFLOAT]),
+        vertex_layout: VertexLayout::interleaved(&[VertexFormat::Float32x3]),
         push_constant_size: 64,
         ..Default::default()
     });
@@ -50,11 +50,11 @@ fn a_vertex_layout_missing_a_shader_input_is_an_error_naming_the_shader() {
 
 #[test]
 fn too_few_push_constant_bytes_is_an_error() {
-    let msg = pipeline_error(GraphicsPipelineDesc {
+    let msg = pipeline_error(PipelineDesc {
         name: "cube",
         vertex_spirv: colored("colored.vert"),
         fragment_spirv: colored("colored.frag"),
-        vertex_layout: VertexLayout::interleaved(&[vk::Format::R32G32B32_SFLOAT, vk::Format::R32G32B32_SFLOAT]),
+        vertex_layout: VertexLayout::interleaved(&[VertexFormat::Float32x3, VertexFormat::Float32x3]),
         push_constant_size: 16,
         ..Default::default()
     });
@@ -63,8 +63,7 @@ fn too_few_push_constant_bytes_is_an_error() {
 
 #[test]
 fn garbage_spirv_is_an_error() {
-    let msg =
-        pipeline_error(GraphicsPipelineDesc { name: "junk", vertex_spirv: b"not spirv!!!", fragment_spirv: b"nope", ..Default::default() });
+    let msg = pipeline_error(PipelineDesc { name: "junk", vertex_spirv: b"not spirv!!!", fragment_spirv: b"nope", ..Default::default() });
     assert!(msg.contains("junk.vert"), "{msg}");
 }
 

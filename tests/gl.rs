@@ -60,13 +60,15 @@ fn the_triangle_on_gl_matches_the_vulkan_reference_exactly() {
 fn spirv_from_elsewhere_without_gl_source_is_an_error_naming_the_field() {
     require_gl();
     // SPIR-V from lucerna_build carries its GL form (the triangle tests use that); a module
-    // made elsewhere does not.
-    let foreign: Vec<u8> = [0x0723_0203u32, 0x0001_0600, 0, 1, 0].iter().flat_map(|w| w.to_le_bytes()).collect();
+    // made elsewhere does not: the triangle's shaders with that string taken out.
+    let (vertex, fragment) = (without_gl_source(triangle_spirv("triangle.vert")), without_gl_source(triangle_spirv("triangle.frag")));
+    assert!(lucerna::backend::shader::embedded_gl(&vertex).is_none());
     let result = render_scene(&gl_settings(), |gfx| {
-        gfx.create_pipeline(&GraphicsPipelineDesc {
+        gfx.create_pipeline(&PipelineDesc {
             name: "spirv only",
-            vertex_spirv: &foreign,
-            fragment_spirv: &foreign,
+            vertex_spirv: &vertex,
+            fragment_spirv: &fragment,
+            vertex_layout: VertexLayout::interleaved(&[VertexFormat::Float32x2, VertexFormat::Float32x3]),
             ..Default::default()
         })
         .map(|_| Inspect(|_: &mut Frame<'_>| Ok(())))
@@ -80,7 +82,7 @@ fn a_gl_compile_error_names_the_shader_file_and_line() {
     require_gl();
     let broken = "#version 450\n// lucerna-gl-files: 0=examples/shaders/broken.frag\n#line 2 0\nlayout(location = 0) out vec4 c;\nvoid main() { c = undefined_thing; }\n";
     let result = render_scene(&gl_settings(), |gfx| {
-        gfx.create_pipeline(&GraphicsPipelineDesc {
+        gfx.create_pipeline(&PipelineDesc {
             name: "broken",
             vertex_gl: triangle_gl("triangle.vert"),
             fragment_gl: Some(broken),
@@ -92,9 +94,29 @@ fn a_gl_compile_error_names_the_shader_file_and_line() {
     assert!(e.contains("broken.frag") && e.contains("examples/shaders/broken.frag:3:") && e.contains("undefined_thing"), "{e}");
 }
 
+mod shaders {
+    include!(concat!(env!("OUT_DIR"), "/example_shaders.rs"));
+}
+
 fn triangle_gl(name: &str) -> Option<&'static str> {
-    mod shaders {
-        include!(concat!(env!("OUT_DIR"), "/example_shaders.rs"));
-    }
     shaders::gl(name)
+}
+
+fn triangle_spirv(name: &str) -> &'static [u8] {
+    shaders::get(name).unwrap_or_else(|| panic!("no example shader {name}"))
+}
+
+/// `spirv` without its `OpSourceExtension` instructions (where lucerna_build puts the GL form).
+fn without_gl_source(spirv: &[u8]) -> Vec<u8> {
+    let words: Vec<u32> = spirv.chunks_exact(4).map(|c| u32::from_le_bytes([c[0], c[1], c[2], c[3]])).collect();
+    let mut out = words[..5].to_vec();
+    let mut i = 5;
+    while i < words.len() {
+        let count = (words[i] >> 16) as usize;
+        if words[i] & 0xffff != 4 {
+            out.extend_from_slice(&words[i..i + count]);
+        }
+        i += count.max(1);
+    }
+    out.iter().flat_map(|w| w.to_le_bytes()).collect()
 }

@@ -158,7 +158,7 @@ fn vertex_colours_lines_points_and_negative_indices() {
     assert_eq!(lines.meshes[0].data.topology, Topology::Lines);
     assert_eq!(lines.meshes[0].data.indices.len(), 2 * 6, "two 4-vertex polylines = 6 segments");
     let points = load("tinyobjloader/points-prim.obj");
-    assert!(matches!(points.meshes[0].data.topology, Topology::Points { .. }));
+    assert_eq!((points.meshes[0].data.topology, points.meshes[0].data.point_size), (Topology::Points, 4.0));
     assert_eq!(points.meshes[0].data.indices.len(), 8);
     let neg = load("tobj/lines.obj");
     assert_eq!(neg.meshes[0].data.indices.len(), 6);

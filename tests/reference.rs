@@ -82,12 +82,16 @@ struct RawDraw(triangle::Triangle);
 
 impl lucerna::App for RawDraw {
     fn render(&mut self, frame: &mut lucerna::Frame<'_>) -> lucerna::Result<()> {
+        use lucerna::ash::vk;
         let raw = frame.raw().ok_or_else(|| lucerna::Error::InvalidArgument("raw Vulkan needs the Vulkan backend".into()))?;
         let (device, cmd) = (&raw.device.raw, raw.command_buffer);
+        let (pipeline, _layout) =
+            raw.pipeline(&self.0.pipeline).ok_or_else(|| lucerna::Error::InvalidArgument("not a Vulkan pipeline".into()))?;
+        let vertices = raw.buffer(&self.0.vertices);
         // SAFETY: rendering is active on `cmd`; the pipeline and buffer live past the frame.
         unsafe {
-            device.cmd_bind_pipeline(cmd, lucerna::vk::PipelineBindPoint::GRAPHICS, self.0.pipeline.handle());
-            device.cmd_bind_vertex_buffers(cmd, 0, &[self.0.vertices.handle()], &[0]);
+            device.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, pipeline);
+            device.cmd_bind_vertex_buffers(cmd, 0, &[vertices], &[0]);
             device.cmd_draw(cmd, 3, 1, 0, 0);
         }
         Ok(())

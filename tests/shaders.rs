@@ -1,7 +1,7 @@
 //! Every compiled shader module: SPIR-V header, entry point, and the interface the host code
 //! relies on (vertex inputs, fragment outputs, push-constant sizes).
 
-use lucerna::backend::vulkan::shader::{Stage, reflect, spirv_words};
+use lucerna::backend::shader::{Stage, reflect, spirv_words};
 use lucerna::render::shaders::SHADERS;
 
 mod example_shaders {

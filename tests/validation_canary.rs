@@ -7,7 +7,8 @@
 
 use std::process::{Command, ExitCode};
 
-use lucerna::backend::vulkan::{Device, Instance, InstanceDesc, ValidationMode, vk};
+use lucerna::backend::ValidationMode;
+use lucerna::backend::vulkan::{Device, Instance, InstanceDesc, vk};
 
 const CHILD: &str = "LUCERNA_CANARY_CHILD";
 

@@ -127,7 +127,7 @@ fn main() -> ExitCode {
         None => failures.push("no screenshot taken".into()),
     }
     let _ = std::fs::remove_file(&screenshot_path);
-    let counts = lucerna::backend::vulkan::validation::process_counts();
+    let counts = lucerna::backend::validation::process_counts();
     if counts.errors + counts.warnings > 0 {
         failures.push(format!("validation: {counts}"));
     }

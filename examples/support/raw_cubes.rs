@@ -6,12 +6,9 @@ use std::time::{Duration, Instant};
 
 use bytemuck::{Pod, Zeroable};
 use lucerna::backend::vulkan::barrier::ImageState;
-use lucerna::backend::vulkan::descriptor::create_set_layout;
 use lucerna::backend::vulkan::target::begin_rendering;
-use lucerna::backend::vulkan::{
-    Device, FrameRing, GraphicsPipelineDesc, Instance, InstanceDesc, OffscreenTarget, RawBuffer, ValidationMode, VertexAttribute,
-    VertexLayout, vk,
-};
+use lucerna::backend::vulkan::{Device, FrameRing, GraphicsPipelineDesc, Instance, InstanceDesc, OffscreenTarget, RawBuffer, vk};
+use lucerna::backend::{ValidationMode, VertexAttribute, VertexFormat, VertexLayout};
 use lucerna::glam::{Mat4, UVec4, Vec3, Vec4};
 use lucerna::render::shaders::builtin;
 use lucerna::render::{MeshData, Topology};
@@ -111,13 +108,11 @@ pub fn render(scene: &CubeScene, width: u32, height: u32, frames: u32, validatio
 
     let vf = vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::FRAGMENT;
     let f = vk::ShaderStageFlags::FRAGMENT;
-    let frame_layout = create_set_layout(
-        &device,
+    let frame_layout = device.create_set_layout(
         "raw.frame layout",
         &[(0, vk::DescriptorType::UNIFORM_BUFFER, vf), (1, vk::DescriptorType::STORAGE_BUFFER, f)],
     )?;
-    let material_layout = create_set_layout(
-        &device,
+    let material_layout = device.create_set_layout(
         "raw.material layout",
         &[
             (0, vk::DescriptorType::UNIFORM_BUFFER, f),
@@ -125,10 +120,8 @@ pub fn render(scene: &CubeScene, width: u32, height: u32, frames: u32, validatio
             (2, vk::DescriptorType::COMBINED_IMAGE_SAMPLER, f),
         ],
     )?;
-    let (frame_set, material_set) = {
-        let mut pool = device.descriptors.lock().unwrap_or_else(|e| e.into_inner());
-        (pool.allocate(&device, frame_layout, "raw.frame set")?, pool.allocate(&device, material_layout, "raw.material set")?)
-    };
+    let (frame_set, material_set) =
+        (device.allocate_set(frame_layout, "raw.frame set")?, device.allocate_set(material_layout, "raw.material set")?);
     let buf = |b: &RawBuffer| [vk::DescriptorBufferInfo { buffer: b.handle, offset: 0, range: vk::WHOLE_SIZE }];
     let (fb, lb, mb) = (buf(&frame_ubo), buf(&light_ssbo), buf(&material_ubo));
     let image = [vk::DescriptorImageInfo { sampler, image_view: texture.view, image_layout: vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL }];
@@ -162,15 +155,15 @@ pub fn render(scene: &CubeScene, width: u32, height: u32, frames: u32, validatio
     // SAFETY: new, unused sets.
     unsafe { device.raw.update_descriptor_sets(&writes, &[]) };
 
-    let attr = |location: u32, binding: u32, format: vk::Format, offset: u32| VertexAttribute { location, binding, format, offset };
+    let attr = |location: u32, binding: u32, format: VertexFormat, offset: u32| VertexAttribute { location, binding, format, offset };
     let mut attributes = vec![
-        attr(0, 0, vk::Format::R32G32B32_SFLOAT, 0),
-        attr(1, 1, vk::Format::R32G32B32_SFLOAT, 0),
-        attr(2, 2, vk::Format::R32G32B32A32_SFLOAT, 0),
-        attr(3, 3, vk::Format::R32G32_SFLOAT, 0),
+        attr(0, 0, VertexFormat::Float32x3, 0),
+        attr(1, 1, VertexFormat::Float32x3, 0),
+        attr(2, 2, VertexFormat::Float32x4, 0),
+        attr(3, 3, VertexFormat::Float32x2, 0),
     ];
     for c in 0..5 {
-        attributes.push(attr(4 + c, 4, vk::Format::R32G32B32A32_SFLOAT, c * 16));
+        attributes.push(attr(4 + c, 4, VertexFormat::Float32x4, c * 16));
     }
     let layouts = [frame_layout, material_layout];
     let pipeline = device.create_graphics_pipeline(&GraphicsPipelineDesc {

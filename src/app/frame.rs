@@ -5,7 +5,7 @@ use std::path::PathBuf;
 use std::sync::Arc;
 
 use super::clock::FpsMeter;
-use super::input::Input;
+use crate::input::Input;
 use crate::render::Pass;
 
 /// The app's view of the running engine, in `tick` and (through [`Frame`]) in `render`.

@@ -6,7 +6,7 @@ use super::clock::{FixedStep, thread_cpu_time};
 use super::frame::Context;
 use super::settings::Settings;
 use super::{App, step};
-use crate::backend::vulkan::ValidationCounts;
+use crate::backend::ValidationCounts;
 use crate::error::{Error, Result};
 use crate::render::Gfx;
 

@@ -9,17 +9,16 @@ pub mod args;
 pub mod clock;
 pub mod frame;
 pub mod headless;
-pub mod input;
 mod logger;
 pub mod settings;
 pub mod window;
 
 use std::process::ExitCode;
 
+pub use crate::input::{self, Input, Key, MouseButton};
 pub use args::Args;
 pub use frame::{Context, Frame};
 pub use headless::{HeadlessReport, run_headless};
-pub use input::{Input, Key, MouseButton};
 pub use settings::Settings;
 
 use clock::FixedStep;
@@ -99,11 +98,11 @@ pub(crate) fn step<A: App>(
 ) -> Result<Option<image::RgbaImage>> {
     clock.advance(time, |t, dt| app.tick(ctx, t, dt));
     ctx.time = time;
-    let Some(recording) = gfx.begin_frame()? else {
+    let Some(size) = gfx.begin_frame()? else {
         return Ok(None); // minimized: nothing to draw into
     };
     let rendered = {
-        let mut pass = Pass::new(gfx, recording.cmd, recording.target.clone_target());
+        let mut pass = Pass::new(gfx, size);
         pass.overlay_on = ctx.overlay || ctx.debug_mode;
         if ctx.debug_mode {
             pass.set_wireframe(true);
@@ -122,7 +121,7 @@ pub(crate) fn step<A: App>(
     };
     let screenshot = ctx.screenshot.take();
     // The frame is always submitted, even after a render error, so the frame ring stays valid.
-    let image = gfx.end_frame(recording, capture || screenshot.is_some())?;
+    let image = gfx.end_frame(capture || screenshot.is_some())?;
     rendered?;
     if let (Some(path), Some(image)) = (&screenshot, &image) {
         save_png(image, path)?;

@@ -1,11 +1,9 @@
 //! `Settings`: everything `lucerna::run` is configured with.
 
-use crate::backend::select::BackendKind;
 use std::path::PathBuf;
 
-use super::input::Key;
-use crate::backend::vulkan::{PresentMode, ValidationMode};
-use crate::render::{GfxDesc, Msaa};
+use crate::backend::{BackendKind, GfxDesc, Msaa, PresentMode, ValidationMode};
+use crate::input::Key;
 
 /// How to run an app. Start from `Settings { title: "…".into(), ..Default::default() }`.
 #[derive(Debug, Clone)]

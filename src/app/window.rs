@@ -12,10 +12,10 @@ use winit::window::{CursorGrabMode, Window, WindowId};
 
 use super::clock::FixedStep;
 use super::frame::Context;
-use super::input::Key;
 use super::settings::Settings;
 use super::{App, step};
 use crate::error::{Error, Result};
+use crate::input::Key;
 use crate::render::Gfx;
 
 /// Runs `init`'s app in a window until it quits, the window closes or the quit key is pressed.

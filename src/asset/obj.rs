@@ -297,13 +297,14 @@ fn convert_mesh(path: &Path, model: &tobj::Model, options: &ObjOptions, out: &mu
         }
         start = end;
     }
-    let base = MeshData { positions, normals, colors, uvs, indices: Vec::new(), topology: Topology::Triangles };
-    let parts = [(tris, Topology::Triangles), (lines, Topology::Lines), (points, Topology::Points { size: 4.0 })];
-    for (indices, topology) in parts {
+    let base = MeshData { positions, normals, colors, uvs, indices: Vec::new(), topology: Topology::Triangles, point_size: 1.0 };
+    // Points are drawn 4 pixels wide: visible without hiding the shape they sample.
+    let parts = [(tris, Topology::Triangles, 1.0), (lines, Topology::Lines, 1.0), (points, Topology::Points, 4.0)];
+    for (indices, topology, point_size) in parts {
         if indices.is_empty() {
             continue;
         }
-        let mut data = MeshData { indices, topology, ..base.clone() };
+        let mut data = MeshData { indices, topology, point_size, ..base.clone() };
         if topology == Topology::Triangles && data.normals.is_none() {
             if options.flat_normals { data.compute_flat_normals() } else { data.compute_smooth_normals() }
         }

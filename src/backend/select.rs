@@ -6,6 +6,10 @@
 use std::fmt;
 use std::str::FromStr;
 
+use raw_window_handle::{HasDisplayHandle, HasWindowHandle};
+
+use super::Backend;
+use super::desc::GfxDesc;
 use crate::error::{Error, Result};
 
 /// A rendering backend.
@@ -91,6 +95,37 @@ pub fn choose<T>(
         failures.push(format!("{}: {}", BackendKind::Gl, not_compiled()));
     }
     Err(Error::NoBackend(failures.join("; ")))
+}
+
+/// A backend rendering offscreen, chosen as [`choose`] does (`desc.backend`, `LUCERNA_BACKEND`).
+pub fn open_headless(desc: &GfxDesc) -> Result<Box<dyn Backend>> {
+    let forced = requested(desc.backend)?;
+    let (_, backend) = choose(forced, cfg!(feature = "opengl"), |kind| -> Result<Box<dyn Backend>> {
+        match kind {
+            BackendKind::Vulkan => Ok(Box::new(super::vulkan::VulkanGfx::headless(desc)?)),
+            #[cfg(feature = "opengl")]
+            BackendKind::Gl => Ok(Box::new(super::gl::GlGfx::headless(desc)?)),
+            #[cfg(not(feature = "opengl"))]
+            BackendKind::Gl => Err(not_compiled()),
+        }
+    })?;
+    Ok(backend)
+}
+
+/// A backend presenting to `window` (physical size `desc.width × desc.height`), chosen as
+/// [`open_headless`] chooses.
+pub fn open_windowed(desc: &GfxDesc, window: &(impl HasDisplayHandle + HasWindowHandle)) -> Result<Box<dyn Backend>> {
+    let forced = requested(desc.backend)?;
+    let (_, backend) = choose(forced, cfg!(feature = "opengl"), |kind| -> Result<Box<dyn Backend>> {
+        match kind {
+            BackendKind::Vulkan => Ok(Box::new(super::vulkan::VulkanGfx::windowed(desc, window)?)),
+            #[cfg(feature = "opengl")]
+            BackendKind::Gl => Ok(Box::new(super::gl::GlGfx::windowed(desc, window)?)),
+            #[cfg(not(feature = "opengl"))]
+            BackendKind::Gl => Err(not_compiled()),
+        }
+    })?;
+    Ok(backend)
 }
 
 #[cfg(test)]

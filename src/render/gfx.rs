@@ -1,186 +1,85 @@
-//! `Gfx`: the graphics context users create resources with. It holds one backend (Vulkan, or
-//! OpenGL with the `opengl` feature) chosen when it is made; everything above it is shared.
+//! `Gfx`: the graphics context users create resources with. It drives one backend (Vulkan, or
+//! OpenGL with the `opengl` feature) through the [`Backend`] boundary, chosen when it is made;
+//! everything here is the same on both.
 
-use std::path::Path;
-use std::sync::Arc;
+use std::cell::{Cell, RefCell};
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+use std::sync::{Arc, Weak};
 
-use ash::vk;
 use bytemuck::Pod;
 use raw_window_handle::{HasDisplayHandle, HasWindowHandle};
 
-use super::binding::MaterialBinding;
 use super::material::{Material, MaterialDesc, MaterialUniforms};
 use super::mesh::{Mesh, next_id, vertex_streams};
 use super::mesh_data::MeshData;
 use super::resources::{Buffer, Pipeline};
-use super::scene::SceneFrame;
-use super::text::{ATLAS_OPTIONS, Font, GridLayout, TextFrame};
-use super::texture::{Texture, TextureOptions};
-use super::vulkan_gfx::VulkanGfx;
-#[cfg(feature = "opengl")]
-use crate::backend::gl::GlGfx;
+use super::text::{ATLAS_OPTIONS, BUILTIN_LAYOUT, BUILTIN_REPLACEMENT, Font, GridLayout, builtin_atlas};
+use super::texture::{Texture, TextureAlpha, TextureOptions, check_rgba};
+use crate::backend::batch::{MaterialBinding, SceneBatch, TextBatch};
 use crate::backend::select::{self, BackendKind};
-use crate::backend::vulkan::{Device, FrameTarget, GraphicsPipelineDesc, PresentMode, ValidationCounter, ValidationCounts, ValidationMode};
+use crate::backend::{Backend, BufferUsage, GfxDesc, Msaa, PipelineDesc, ValidationCounter, ValidationCounts};
 use crate::error::{Error, Result};
 
-/// Samples per pixel.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub enum Msaa {
-    /// No multisampling.
-    #[default]
-    X1,
-    /// 4× multisampling, resolved at the end of the pass.
-    X4,
-}
-
-/// What [`Gfx`] is created with (the app layer fills it from `Settings`).
-#[derive(Debug, Clone)]
-pub struct GfxDesc {
-    /// Application name (instance, debug names).
-    pub name: String,
-    /// Target size in pixels (headless) or the window's initial physical size.
-    pub width: u32,
-    /// See `width`.
-    pub height: u32,
-    /// Multisampling.
-    pub msaa: Msaa,
-    /// Clear colour, sRGB (as colour pickers show it), alpha linear.
-    pub clear_color: [f32; 4],
-    /// Windowed presentation.
-    pub present_mode: PresentMode,
-    /// Validation policy (the GL backend's debug output follows it too).
-    pub validation: ValidationMode,
-    /// The backend to use; `None` picks one (see [`crate::backend::select`]). `LUCERNA_BACKEND` overrides it.
-    pub backend: Option<BackendKind>,
-}
-
-impl Default for GfxDesc {
-    fn default() -> Self {
-        GfxDesc {
-            name: "lucerna".into(),
-            width: 800,
-            height: 600,
-            msaa: Msaa::X1,
-            clear_color: [0.0, 0.0, 0.0, 1.0],
-            present_mode: PresentMode::Vsync,
-            validation: ValidationMode::Auto,
-            backend: None,
-        }
-    }
-}
-
-/// A frame being recorded: what `Gfx::begin_frame` hands to `Gfx::end_frame`. On GL the
-/// command buffer is null (GL draws as it goes) and the target carries only its size.
-pub(crate) struct Recording {
-    pub cmd: vk::CommandBuffer,
-    pub target: FrameTarget,
-    pub image_index: Option<u32>,
-}
-
-/// The backend a `Gfx` drives.
-pub(crate) enum Core {
-    Vulkan(Box<VulkanGfx>),
-    #[cfg(feature = "opengl")]
-    Gl(Box<GlGfx>),
-}
-
-type Cache = std::cell::RefCell<std::collections::HashMap<String, std::sync::Weak<dyn std::any::Any + Send + Sync>>>;
+type Cache = RefCell<HashMap<String, Weak<dyn std::any::Any + Send + Sync>>>;
 
 /// The graphics context: device, frames in flight, render target. Create resources with it.
 pub struct Gfx {
-    // Declared first so cached assets and batches drop before the backend.
+    // Declared first so cached assets, batches and the built-in resources drop before the backend.
     cache: Cache,
-    spare_scene_frame: std::cell::RefCell<SceneFrame>,
-    spare_text_frame: std::cell::RefCell<TextFrame>,
-    pub(crate) core: Core,
+    spare_scene: RefCell<SceneBatch>,
+    spare_text: RefCell<TextBatch>,
+    white: Arc<Texture>,
+    builtin_font: Arc<Font>,
+    text_draws: Cell<u32>,
+    msaa: Msaa,
+    pub(crate) backend: Box<dyn Backend>,
 }
 
 impl Gfx {
     /// A context rendering into an offscreen image of `desc.width × desc.height` pixels.
     pub fn headless(desc: &GfxDesc) -> Result<Self> {
-        let forced = select::requested(desc.backend)?;
-        let (_, core) = select::choose(forced, cfg!(feature = "opengl"), |kind| match kind {
-            BackendKind::Vulkan => VulkanGfx::headless(desc).map(|v| Core::Vulkan(Box::new(v))),
-            #[cfg(feature = "opengl")]
-            BackendKind::Gl => GlGfx::headless(desc).map(|g| Core::Gl(Box::new(g))),
-            #[cfg(not(feature = "opengl"))]
-            BackendKind::Gl => Err(select::not_compiled()),
-        })?;
-        Ok(Gfx::wrap(core))
+        Gfx::assemble(select::open_headless(desc)?, desc.msaa)
     }
 
     /// A context presenting to `window`, whose physical size is `desc.width × desc.height`.
     pub fn windowed(desc: &GfxDesc, window: &(impl HasDisplayHandle + HasWindowHandle)) -> Result<Self> {
-        let forced = select::requested(desc.backend)?;
-        let (_, core) = select::choose(forced, cfg!(feature = "opengl"), |kind| match kind {
-            BackendKind::Vulkan => VulkanGfx::windowed(desc, window).map(|v| Core::Vulkan(Box::new(v))),
-            #[cfg(feature = "opengl")]
-            BackendKind::Gl => GlGfx::windowed(desc, window).map(|g| Core::Gl(Box::new(g))),
-            #[cfg(not(feature = "opengl"))]
-            BackendKind::Gl => Err(select::not_compiled()),
-        })?;
-        Ok(Gfx::wrap(core))
+        Gfx::assemble(select::open_windowed(desc, window)?, desc.msaa)
     }
 
-    fn wrap(core: Core) -> Self {
-        Gfx { cache: Default::default(), spare_scene_frame: Default::default(), spare_text_frame: Default::default(), core }
+    /// Adds what every backend's renderer shares: the white texture materials without a map
+    /// sample, and the built-in font.
+    fn assemble(backend: Box<dyn Backend>, msaa: Msaa) -> Result<Self> {
+        let white = Arc::new(texture(&*backend, "white", 1, 1, &[255; 4], TextureOptions { mipmaps: false, ..Default::default() })?);
+        let atlas = builtin_atlas();
+        let atlas_texture = Arc::new(texture(&*backend, "builtin font", atlas.width(), atlas.height(), atlas.as_raw(), ATLAS_OPTIONS)?);
+        let binding = backend.create_atlas_binding("builtin font", &atlas_texture.handle())?;
+        let builtin_font = Arc::new(Font::new(atlas_texture, BUILTIN_LAYOUT, BUILTIN_REPLACEMENT, binding));
+        Ok(Gfx {
+            cache: Default::default(),
+            spare_scene: Default::default(),
+            spare_text: Default::default(),
+            white,
+            builtin_font,
+            text_draws: Cell::new(0),
+            msaa,
+            backend,
+        })
     }
 
     /// Which backend this context runs on.
     pub fn backend(&self) -> BackendKind {
-        match &self.core {
-            Core::Vulkan(_) => BackendKind::Vulkan,
-            #[cfg(feature = "opengl")]
-            Core::Gl(_) => BackendKind::Gl,
-        }
-    }
-
-    /// The Vulkan device (escape hatch to raw Vulkan); `None` on the GL backend.
-    pub fn device(&self) -> Option<&Arc<Device>> {
-        match &self.core {
-            Core::Vulkan(v) => Some(v.device()),
-            #[cfg(feature = "opengl")]
-            Core::Gl(_) => None,
-        }
-    }
-
-    /// The GL context (escape hatch to raw GL through `glow`, current on this thread while
-    /// the app runs); `None` on Vulkan. The engine sets again, before its own draws, the state
-    /// it uses (program, vertex array, buffers, textures, blend, depth, cull, polygon mode);
-    /// leave anything else (scissor, colour mask, framebuffer binding) as you found it.
-    #[cfg(feature = "opengl")]
-    pub fn gl(&self) -> Option<&glow::Context> {
-        match &self.core {
-            Core::Gl(g) => Some(g.context()),
-            Core::Vulkan(_) => None,
-        }
+        self.backend.kind()
     }
 
     /// Size of the target in pixels.
     pub fn size(&self) -> (u32, u32) {
-        match &self.core {
-            Core::Vulkan(v) => v.size(),
-            #[cfg(feature = "opengl")]
-            Core::Gl(g) => g.size(),
-        }
+        self.backend.size()
     }
 
-    /// The Vulkan colour format pipelines must be made for (GL targets are the same sRGB RGBA8).
-    pub fn color_format(&self) -> vk::Format {
-        match &self.core {
-            Core::Vulkan(v) => v.color_format(),
-            #[cfg(feature = "opengl")]
-            Core::Gl(_) => crate::backend::vulkan::COLOR_FORMAT,
-        }
-    }
-
-    /// Samples per pixel of the target.
-    pub fn samples(&self) -> vk::SampleCountFlags {
-        match &self.core {
-            Core::Vulkan(v) => v.samples(),
-            #[cfg(feature = "opengl")]
-            Core::Gl(g) => g.samples(),
-        }
+    /// Multisampling of the target.
+    pub fn msaa(&self) -> Msaa {
+        self.msaa
     }
 
     /// This context's validation counts (Vulkan layer or GL debug output; zero when off).
@@ -190,58 +89,39 @@ impl Gfx {
 
     /// The counter of this context's validation (or GL debug) messages.
     pub(crate) fn debug_counter(&self) -> Arc<ValidationCounter> {
-        match &self.core {
-            Core::Vulkan(v) => v.device().validation_counter(),
-            #[cfg(feature = "opengl")]
-            Core::Gl(g) => g.counter(),
-        }
+        self.backend.validation()
     }
 
     /// Frames submitted so far.
     pub fn frames_submitted(&self) -> u64 {
-        match &self.core {
-            Core::Vulkan(v) => v.frames_submitted(),
-            #[cfg(feature = "opengl")]
-            Core::Gl(g) => g.frames_submitted(),
-        }
+        self.backend.frames_submitted()
     }
 
     /// A GPU-only vertex buffer holding `vertices` (uploaded through a staging buffer).
     pub fn create_vertex_buffer<T: Pod>(&self, name: &str, vertices: &[T]) -> Result<Buffer> {
-        self.create_buffer(name, vk::BufferUsageFlags::VERTEX_BUFFER, bytemuck::cast_slice(vertices), vertices.len())
+        self.create_buffer(name, BufferUsage::Vertex, bytemuck::cast_slice(vertices), vertices.len())
     }
 
     /// A GPU-only `u32` index buffer.
     pub fn create_index_buffer(&self, name: &str, indices: &[u32]) -> Result<Buffer> {
-        self.create_buffer(name, vk::BufferUsageFlags::INDEX_BUFFER, bytemuck::cast_slice(indices), indices.len())
+        self.create_buffer(name, BufferUsage::Index, bytemuck::cast_slice(indices), indices.len())
     }
 
-    fn create_buffer(&self, name: &str, usage: vk::BufferUsageFlags, bytes: &[u8], len: usize) -> Result<Buffer> {
+    fn create_buffer(&self, name: &str, usage: BufferUsage, bytes: &[u8], len: usize) -> Result<Buffer> {
         if bytes.is_empty() {
             return Err(Error::InvalidArgument(format!("buffer {name}: no data (a buffer needs at least one element)")));
         }
         let len = u32::try_from(len).map_err(|_| Error::InvalidArgument(format!("buffer {name}: {len} elements exceed u32")))?;
-        match &self.core {
-            Core::Vulkan(v) => v.create_buffer(name, usage, bytes, len),
-            #[cfg(feature = "opengl")]
-            Core::Gl(g) => g.create_buffer(name, bytes, len),
-        }
+        Ok(Buffer { gpu: self.backend.create_buffer(name, usage, bytes)?, len })
     }
 
-    /// A graphics pipeline for this target. `color_format`, `depth_format` and `samples` of
-    /// `desc` are replaced by the target's. The GL backend compiles the GL form of the shaders
-    /// that `lucerna_build` embeds in their SPIR-V (or `desc.vertex_gl` / `fragment_gl`).
-    pub fn create_pipeline(&self, desc: &GraphicsPipelineDesc<'_>) -> Result<Pipeline> {
-        // The shaders are checked against the description before either backend sees them, so
-        // a mismatch is the same error on both (GL-only GLSL, given without SPIR-V, is not).
-        if !(desc.vertex_spirv.is_empty() && desc.vertex_gl.is_some() && desc.fragment_spirv.is_empty() && desc.fragment_gl.is_some()) {
-            crate::backend::vulkan::pipeline::check_shaders(desc)?;
-        }
-        match &self.core {
-            Core::Vulkan(v) => v.create_pipeline(desc),
-            #[cfg(feature = "opengl")]
-            Core::Gl(g) => g.create_pipeline(desc),
-        }
+    /// A graphics pipeline for this target (its formats and sample count). The shaders are
+    /// checked against `desc` first, the same way on both backends. The GL backend compiles
+    /// the GL form of the shaders that `lucerna_build` embeds in their SPIR-V (or
+    /// `desc.vertex_gl` / `fragment_gl`).
+    pub fn create_pipeline(&self, desc: &PipelineDesc<'_>) -> Result<Pipeline> {
+        crate::backend::shader::check_pipeline(desc)?;
+        Ok(Pipeline { gpu: self.backend.create_pipeline(desc)? })
     }
 
     /// Uploads a mesh (attributes present in `data` only). The data is validated first.
@@ -251,8 +131,7 @@ impl Gfx {
             return Err(Error::InvalidArgument(format!("mesh {name}: no indices")));
         }
         let (bytes, offsets) = vertex_streams(data);
-        let vertices =
-            self.create_buffer(&format!("{name}.vertices"), vk::BufferUsageFlags::VERTEX_BUFFER, &bytes, data.positions.len())?;
+        let vertices = self.create_buffer(&format!("{name}.vertices"), BufferUsage::Vertex, &bytes, data.positions.len())?;
         let indices = self.create_index_buffer(&format!("{name}.indices"), &data.indices)?;
         Ok(Mesh {
             vertices,
@@ -260,6 +139,7 @@ impl Gfx {
             offsets,
             index_count: data.indices.len() as u32,
             topology: data.topology,
+            point_size: data.point_size,
             bounds: data.bounds(),
             id: next_id(),
         })
@@ -267,12 +147,7 @@ impl Gfx {
 
     /// A texture from RGBA8 pixels in memory (rows top-first).
     pub fn create_texture_rgba(&self, name: &str, width: u32, height: u32, rgba: &[u8], options: TextureOptions) -> Result<Texture> {
-        super::texture::check_rgba(name, width, height, rgba)?;
-        match &self.core {
-            Core::Vulkan(v) => v.create_texture_rgba(name, width, height, rgba, options),
-            #[cfg(feature = "opengl")]
-            Core::Gl(g) => g.create_texture_rgba(name, width, height, rgba, options),
-        }
+        texture(&*self.backend, name, width, height, rgba, options)
     }
 
     /// A texture from a decoded image.
@@ -280,32 +155,34 @@ impl Gfx {
         self.create_texture_rgba(name, image.width(), image.height(), image.as_raw(), options)
     }
 
-    /// A material (its uniform block and, on Vulkan, its descriptor set).
+    /// Loads a PNG or JPEG colour map (sRGB, mipmapped, repeating), shared with every other
+    /// user of the same file while one holds it.
+    pub fn load_texture(&self, path: impl AsRef<Path>) -> Result<Arc<Texture>> {
+        self.load_texture_with(path, TextureOptions::default())
+    }
+
+    /// [`Gfx::load_texture`] with sampling options (`srgb: false` for data maps).
+    pub fn load_texture_with(&self, path: impl AsRef<Path>, options: TextureOptions) -> Result<Arc<Texture>> {
+        let path = path.as_ref();
+        let key = format!("texture:{}:{options:?}", canonical(path).display());
+        self.cached(&key, || {
+            let image = crate::asset::load_image(path)?;
+            self.create_texture(&path.display().to_string(), &image, options)
+        })
+    }
+
+    /// A material (its uniform block, its maps and the backend's binding of them).
     pub fn create_material(&self, name: &str, desc: &MaterialDesc) -> Result<Material> {
-        let white = match &self.core {
-            Core::Vulkan(v) => v.white()?,
-            #[cfg(feature = "opengl")]
-            Core::Gl(g) => g.white(),
-        };
         let uniforms = MaterialUniforms::from_desc(desc);
-        let ubo =
-            self.create_buffer(&format!("{name}.uniforms"), vk::BufferUsageFlags::UNIFORM_BUFFER, bytemuck::bytes_of(&uniforms), 1)?;
-        let diffuse = desc.diffuse_map.clone().unwrap_or_else(|| white.clone());
-        let specular = desc.specular_map.clone().unwrap_or(white);
-        let (binding, set) = match &self.core {
-            Core::Vulkan(v) => {
-                let set = v.material_set(name, &ubo, &diffuse, &specular)?;
-                (MaterialBinding::Vulkan(set.set), Some((set, v.device().clone())))
-            }
-            #[cfg(feature = "opengl")]
-            Core::Gl(_) => {
-                let uniforms = ubo.raw_handle() as u32;
-                (MaterialBinding::Gl { uniforms, diffuse: diffuse.gl_names(), specular: specular.gl_names() }, None)
-            }
-        };
+        let ubo = self.create_buffer(&format!("{name}.uniforms"), BufferUsage::Uniform, bytemuck::bytes_of(&uniforms), 1)?;
+        let diffuse = desc.diffuse_map.clone().unwrap_or_else(|| self.white.clone());
+        let specular = desc.specular_map.clone().unwrap_or_else(|| self.white.clone());
+        let mut binding = MaterialBinding { set: 0, uniforms: ubo.raw_handle(), diffuse: diffuse.handle(), specular: specular.handle() };
+        let bind_object = self.backend.create_material_binding(name, &binding)?;
+        binding.set = bind_object.handle;
         Ok(Material {
             binding,
-            set,
+            _bind_object: bind_object,
             _uniforms: ubo,
             _textures: vec![diffuse, specular],
             alpha: desc.alpha,
@@ -329,12 +206,8 @@ impl Gfx {
     }
 
     /// The built-in 8 × 8 bitmap font (ASCII and Latin-1).
-    pub fn builtin_font(&self) -> Result<Arc<Font>> {
-        match &self.core {
-            Core::Vulkan(v) => v.builtin_font(),
-            #[cfg(feature = "opengl")]
-            Core::Gl(g) => Ok(g.builtin_font()),
-        }
+    pub fn builtin_font(&self) -> Arc<Font> {
+        self.builtin_font.clone()
     }
 
     /// Loads a bitmap font from a PNG atlas and its grid; cells outside the image are an error.
@@ -347,97 +220,72 @@ impl Gfx {
     /// A bitmap font from an atlas image in memory (coverage in alpha) and its grid.
     pub fn font_from_image(&self, name: &str, image: &image::RgbaImage, layout: GridLayout) -> Result<Font> {
         layout.validate(name, image.width(), image.height())?;
-        let texture = self.create_texture(name, image, ATLAS_OPTIONS)?;
-        let set = match &self.core {
-            Core::Vulkan(v) => Some(v.atlas_set(&texture, name)?),
-            #[cfg(feature = "opengl")]
-            Core::Gl(_) => None,
-        };
+        let texture = Arc::new(self.create_texture(name, image, ATLAS_OPTIONS)?);
+        let binding = self.backend.create_atlas_binding(name, &texture.handle())?;
         // Code points outside the atlas draw its first glyph: a user atlas has no spare cell.
-        Ok(Font::new(Arc::new(texture), layout, 0, set))
+        Ok(Font::new(texture, layout, 0, binding))
     }
 
     /// Draw calls the text of the last frame took.
     pub fn text_draw_calls(&self) -> u32 {
-        match &self.core {
-            Core::Vulkan(v) => v.text_draw_calls(),
-            #[cfg(feature = "opengl")]
-            Core::Gl(g) => g.text_draw_calls(),
-        }
+        self.text_draws.get()
     }
 
-    /// Records the scene draws a pass collected (called when the pass finishes).
-    pub(crate) fn record_scene(&self, cmd: vk::CommandBuffer, frame: &mut SceneFrame) -> Result<()> {
-        match &self.core {
-            Core::Vulkan(v) => v.record_scene(cmd, frame),
-            #[cfg(feature = "opengl")]
-            Core::Gl(g) => g.record_scene(frame),
-        }
+    /// Draws a finished pass's batches: the scene, then the text over it.
+    pub(crate) fn draw_batches(&self, scene: &mut SceneBatch, text: &TextBatch) -> Result<()> {
+        let drawn = self.backend.draw_scene(scene);
+        let draws = self.backend.draw_text(text);
+        self.text_draws.set(*draws.as_ref().unwrap_or(&0));
+        drawn.and(draws.map(drop))
     }
 
-    pub(crate) fn record_text(&self, cmd: vk::CommandBuffer, extent: vk::Extent2D, frame: &TextFrame) -> Result<()> {
-        match &self.core {
-            Core::Vulkan(v) => v.record_text(cmd, extent, frame),
-            #[cfg(feature = "opengl")]
-            Core::Gl(g) => g.record_text(extent, frame),
-        }
+    /// The batches a pass fills (last frame's, emptied: their allocations are reused).
+    pub(crate) fn take_batches(&self) -> (SceneBatch, TextBatch) {
+        let scene = std::mem::take(&mut *self.spare_scene.borrow_mut());
+        let mut text = std::mem::take(&mut *self.spare_text.borrow_mut());
+        text.boxes_atlas = self.builtin_font.binding;
+        (scene, text)
     }
 
-    pub(crate) fn take_text_frame(&self) -> TextFrame {
-        std::mem::take(&mut *self.spare_text_frame.borrow_mut())
-    }
-
-    pub(crate) fn recycle_text_frame(&self, mut frame: TextFrame) {
-        frame.clear();
-        *self.spare_text_frame.borrow_mut() = frame;
-    }
-
-    /// The scene frame a pass fills (last frame's, emptied: its allocations are reused).
-    pub(crate) fn take_scene_frame(&self) -> SceneFrame {
-        std::mem::take(&mut *self.spare_scene_frame.borrow_mut())
-    }
-
-    pub(crate) fn recycle_scene_frame(&self, mut frame: SceneFrame) {
-        frame.clear();
-        *self.spare_scene_frame.borrow_mut() = frame;
+    /// Returns a pass's batches for the next frame, emptied.
+    pub(crate) fn recycle_batches(&self, mut scene: SceneBatch, mut text: TextBatch) {
+        scene.clear();
+        text.clear();
+        *self.spare_scene.borrow_mut() = scene;
+        *self.spare_text.borrow_mut() = text;
     }
 
     /// Tells the context the window's new physical size (the target follows on the next frame).
     pub fn resize(&mut self, width: u32, height: u32) {
-        match &mut self.core {
-            Core::Vulkan(v) => v.resize(width, height),
-            #[cfg(feature = "opengl")]
-            Core::Gl(g) => g.resize(width, height),
-        }
+        self.backend.resize(width, height);
     }
 
-    /// Waits for a frame slot, acquires the target and begins rendering (cleared).
-    /// `None`: nothing to draw into this frame (minimized window).
-    pub(crate) fn begin_frame(&mut self) -> Result<Option<Recording>> {
-        match &mut self.core {
-            Core::Vulkan(v) => v.begin_frame(),
-            #[cfg(feature = "opengl")]
-            Core::Gl(g) => g.begin_frame(),
-        }
+    /// Waits for a frame slot, acquires the target and begins rendering (cleared). Returns the
+    /// target size; `None`: nothing to draw into this frame (minimized window).
+    pub(crate) fn begin_frame(&mut self) -> Result<Option<(u32, u32)>> {
+        self.backend.begin_frame()
     }
 
     /// Ends rendering, submits (and presents). With `capture`, returns the frame's pixels.
-    pub(crate) fn end_frame(&mut self, recording: Recording, capture: bool) -> Result<Option<image::RgbaImage>> {
-        match &mut self.core {
-            Core::Vulkan(v) => v.end_frame(recording, capture),
-            #[cfg(feature = "opengl")]
-            Core::Gl(g) => g.end_frame(capture),
-        }
+    pub(crate) fn end_frame(&mut self, capture: bool) -> Result<Option<image::RgbaImage>> {
+        self.backend.end_frame(capture)
     }
 
     /// Waits until the GPU has finished every submitted frame.
     pub fn wait_idle(&self) -> Result<()> {
-        match &self.core {
-            Core::Vulkan(v) => v.wait_idle(),
-            #[cfg(feature = "opengl")]
-            Core::Gl(g) => g.wait_idle(),
-        }
+        self.backend.wait_idle()
     }
+}
+
+fn texture(backend: &dyn Backend, name: &str, width: u32, height: u32, rgba: &[u8], options: TextureOptions) -> Result<Texture> {
+    check_rgba(name, width, height, rgba)?;
+    let gpu = backend.create_texture(name, width, height, rgba, options)?;
+    Ok(Texture { alpha: TextureAlpha::of(rgba), gpu })
+}
+
+/// A path made absolute with links resolved, when it exists (cache keys).
+pub(crate) fn canonical(path: &Path) -> PathBuf {
+    std::fs::canonicalize(path).unwrap_or_else(|_| path.to_path_buf())
 }
 
 /// Writes an RGBA8 image as a PNG (sRGB, alpha forced to 255), naming the file on failure.
@@ -450,16 +298,4 @@ pub fn save_png(image: &image::RgbaImage, path: &Path) -> Result<()> {
         std::fs::create_dir_all(parent).map_err(|e| Error::io(parent, e))?;
     }
     opaque.save_with_format(path, image::ImageFormat::Png).map_err(|source| Error::Image { path: path.to_path_buf(), source })
-}
-
-pub(crate) fn extent_of(width: u32, height: u32) -> Result<vk::Extent2D> {
-    if width == 0 || height == 0 || width > 16384 || height > 16384 {
-        return Err(Error::InvalidArgument(format!("target size {width}x{height}: each side must be 1..=16384 pixels")));
-    }
-    Ok(vk::Extent2D { width, height })
-}
-
-/// The sRGB transfer function, inverse (IEC 61966-2-1).
-pub fn srgb_to_linear(c: f32) -> f32 {
-    if c <= 0.04045 { c / 12.92 } else { ((c + 0.055) / 1.055).powf(2.4) }
 }

@@ -1,9 +1,10 @@
-//! Lights as typed values, and their GPU layout (`shaders/include/phong.glsl`).
+//! Lights as typed values, and their GPU form (`backend::batch::GpuLight`, read by
+//! `shaders/include/phong.glsl`).
 
-use bytemuck::{Pod, Zeroable};
 use glam::{Vec3, Vec4};
 
-use super::gfx::srgb_to_linear;
+pub use crate::backend::batch::GpuLight;
+pub use crate::color::linear_rgb;
 
 /// Distance falloff of point and spot lights: `1 / (constant + linear·d + quadratic·d²)`.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -65,27 +66,63 @@ pub enum Light {
     },
 }
 
-/// One light as the fragment shader reads it (std430, 80 bytes).
-#[repr(C)]
-#[derive(Debug, Clone, Copy, Pod, Zeroable)]
-pub struct GpuLight {
-    /// xyz position.
-    pub position: Vec4,
-    /// xyz unit direction of travel.
-    pub direction: Vec4,
-    /// rgb linear colour × intensity.
-    pub color: Vec4,
-    /// constant, linear, quadratic, kind (0 directional, 1 point, 2 spot).
-    pub attenuation: Vec4,
-    /// cos(inner), cos(outer).
-    pub cone: Vec4,
-}
+impl Light {
+    /// A white directional light of intensity 1 travelling along `direction` (the sun).
+    pub fn directional(direction: Vec3) -> Light {
+        Light::Directional { direction, color: Vec3::ONE, intensity: 1.0 }
+    }
 
-const _: () = assert!(std::mem::size_of::<GpuLight>() == 80);
+    /// A white point light of intensity 1 at `position`, with the default falloff.
+    pub fn point(position: Vec3) -> Light {
+        Light::Point { position, color: Vec3::ONE, intensity: 1.0, attenuation: Attenuation::default() }
+    }
 
-/// sRGB colour to linear, per channel.
-pub fn linear_rgb(c: Vec3) -> Vec3 {
-    Vec3::new(srgb_to_linear(c.x), srgb_to_linear(c.y), srgb_to_linear(c.z))
+    /// A white spot light of intensity 1 at `position` shining along `direction`: full within
+    /// 20° of its axis, fading to nothing at 25° (change with [`Light::with_cone`]).
+    pub fn spot(position: Vec3, direction: Vec3) -> Light {
+        Light::Spot {
+            position,
+            direction,
+            inner: 20f32.to_radians(),
+            outer: 25f32.to_radians(),
+            color: Vec3::ONE,
+            intensity: 1.0,
+            attenuation: Attenuation::default(),
+        }
+    }
+
+    /// The same light in `color` (sRGB).
+    pub fn with_color(mut self, rgb: Vec3) -> Light {
+        match &mut self {
+            Light::Directional { color, .. } | Light::Point { color, .. } | Light::Spot { color, .. } => *color = rgb,
+        }
+        self
+    }
+
+    /// The same light at `intensity`.
+    pub fn with_intensity(mut self, value: f32) -> Light {
+        match &mut self {
+            Light::Directional { intensity, .. } | Light::Point { intensity, .. } | Light::Spot { intensity, .. } => *intensity = value,
+        }
+        self
+    }
+
+    /// The same light with `falloff` (point and spot lights; a directional light has none).
+    pub fn with_attenuation(mut self, falloff: Attenuation) -> Light {
+        if let Light::Point { attenuation, .. } | Light::Spot { attenuation, .. } = &mut self {
+            *attenuation = falloff;
+        }
+        self
+    }
+
+    /// The same spot light with its cone: full within `inner`, none outside `outer` (radians
+    /// from the axis). Other lights are unchanged.
+    pub fn with_cone(mut self, inner_angle: f32, outer_angle: f32) -> Light {
+        if let Light::Spot { inner, outer, .. } = &mut self {
+            (*inner, *outer) = (inner_angle, outer_angle);
+        }
+        self
+    }
 }
 
 impl Light {
@@ -116,5 +153,21 @@ impl Light {
                 cone: Vec4::new(inner.cos(), outer.max(inner).cos(), 0.0, 0.0),
             },
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn short_constructors_fill_the_same_lights_as_the_long_forms() {
+        let sun = Light::directional(Vec3::NEG_Y).with_color(Vec3::new(1.0, 0.9, 0.8)).with_intensity(2.0);
+        assert_eq!(sun, Light::Directional { direction: Vec3::NEG_Y, color: Vec3::new(1.0, 0.9, 0.8), intensity: 2.0 });
+        let lamp = Light::point(Vec3::Y).with_attenuation(Attenuation { constant: 1.0, linear: 0.0, quadratic: 1.0 });
+        assert!(matches!(lamp, Light::Point { position: Vec3::Y, intensity: 1.0, attenuation: Attenuation { quadratic: 1.0, .. }, .. }));
+        let spot = Light::spot(Vec3::ZERO, Vec3::X).with_cone(0.1, 0.2);
+        assert!(matches!(spot, Light::Spot { inner: 0.1, outer: 0.2, color: Vec3::ONE, .. }));
+        assert_eq!(sun.with_cone(0.1, 0.2).with_attenuation(Attenuation::default()), sun, "not a spot, no falloff: unchanged");
     }
 }

@@ -6,11 +6,11 @@ use std::sync::Arc;
 use bytemuck::{Pod, Zeroable};
 use glam::{Vec3, Vec4};
 
-use super::light::linear_rgb;
 use super::resources::Buffer;
 use super::texture::Texture;
-use crate::backend::vulkan::descriptor::PooledSet;
-use crate::backend::vulkan::{Device, Garbage};
+use crate::backend::batch::MaterialBinding;
+use crate::backend::object::GpuBinding;
+use crate::color::linear_rgb;
 
 /// How a material's alpha is used.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -90,11 +90,10 @@ impl MaterialUniforms {
     }
 }
 
-/// A material on the GPU (its uniform block and, on Vulkan, its descriptor set).
+/// A material on the GPU: its uniform block, its maps and the backend's binding of them.
 pub struct Material {
-    pub(crate) binding: super::binding::MaterialBinding,
-    /// The Vulkan descriptor set to free (None on GL: the binding is plain names).
-    pub(crate) set: Option<(PooledSet, Arc<Device>)>,
+    pub(crate) binding: MaterialBinding,
+    pub(crate) _bind_object: GpuBinding,
     pub(crate) _uniforms: Buffer,
     pub(crate) _textures: Vec<Arc<Texture>>,
     /// Alpha handling.
@@ -102,12 +101,4 @@ pub struct Material {
     /// Back faces drawn.
     pub double_sided: bool,
     pub(crate) id: u64,
-}
-
-impl Drop for Material {
-    fn drop(&mut self) {
-        if let Some((set, device)) = self.set.take() {
-            device.defer_destroy(Garbage::DescriptorSet(set));
-        }
-    }
 }

@@ -1,5 +1,5 @@
 //! `Mesh`: `MeshData` uploaded to the GPU. Only the attributes present are stored; the scene
-//! renderer's pipelines read absent ones from a default (stride 0) binding.
+//! pipelines read absent ones as defaults (`backend::batch::ABSENT_*`).
 
 use std::sync::atomic::{AtomicU64, Ordering};
 
@@ -27,17 +27,6 @@ pub enum Attribute {
     Uv = 3,
 }
 
-/// Bytes per vertex of each attribute stream, by [`Attribute`].
-pub(crate) const ATTRIBUTE_SIZES: [u32; 4] = [12, 12, 16, 8];
-
-/// What the lit shaders read for an attribute a mesh lacks (both backends): normal +Y, white,
-/// uv 0.
-pub(crate) const ABSENT_NORMAL: Vec3 = Vec3::Y;
-/// See [`ABSENT_NORMAL`].
-pub(crate) const ABSENT_COLOR: Vec4 = Vec4::ONE;
-/// See [`ABSENT_NORMAL`].
-pub(crate) const ABSENT_UV: Vec2 = Vec2::ZERO;
-
 /// A mesh on the GPU: one vertex buffer holding each present attribute as its own stream, and
 /// an index buffer.
 pub struct Mesh {
@@ -49,6 +38,8 @@ pub struct Mesh {
     pub index_count: u32,
     /// How indices form primitives.
     pub topology: Topology,
+    /// Diameter of points in pixels (point meshes).
+    pub point_size: f32,
     /// Bounds of the positions.
     pub bounds: Option<Bounds>,
     pub(crate) id: u64,

@@ -1,29 +1,13 @@
 //! `MeshData`: a mesh as plain CPU data (positions, optional normals, colours, texture
 //! coordinates, `u32` indices, topology), and the helpers that work on it without a device.
+//! `MeshData::cube` is lucerna's one cube; `procedural` builds the rest (planes, spheres,
+//! terrain).
 
 use glam::{Mat3, Mat4, Vec2, Vec3, Vec4};
 
 use crate::error::{Error, Result};
 
-/// The index that restarts a triangle strip.
-pub const RESTART_INDEX: u32 = u32::MAX;
-
-/// How indices form primitives.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub enum Topology {
-    /// Every three indices are a triangle (counter-clockwise front faces).
-    #[default]
-    Triangles,
-    /// A triangle strip; [`RESTART_INDEX`] starts a new strip.
-    TriangleStrip,
-    /// Every two indices are a line.
-    Lines,
-    /// Every index is a point of `size` pixels.
-    Points {
-        /// Point diameter in pixels.
-        size: f32,
-    },
-}
+pub use crate::backend::desc::{RESTART_INDEX, Topology};
 
 /// Axis-aligned bounds.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -52,7 +36,7 @@ impl Bounds {
 }
 
 /// A mesh on the CPU. Attribute vectors, when present, have one entry per position.
-#[derive(Debug, Clone, Default, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct MeshData {
     /// Vertex positions (required).
     pub positions: Vec<Vec3>,
@@ -66,6 +50,22 @@ pub struct MeshData {
     pub indices: Vec<u32>,
     /// How the indices form primitives.
     pub topology: Topology,
+    /// Diameter of points in pixels, for [`Topology::Points`] (default 1).
+    pub point_size: f32,
+}
+
+impl Default for MeshData {
+    fn default() -> Self {
+        MeshData {
+            positions: Vec::new(),
+            normals: None,
+            colors: None,
+            uvs: None,
+            indices: Vec::new(),
+            topology: Topology::Triangles,
+            point_size: 1.0,
+        }
+    }
 }
 
 impl MeshData {
@@ -110,7 +110,7 @@ impl MeshData {
         {
             return bad(format!("an attribute has {len} entries for {n} positions"));
         }
-        let restart_ok = self.topology == Topology::TriangleStrip;
+        let restart_ok = self.topology.is_strip();
         if let Some(i) = self.indices.iter().find(|&&i| i as usize >= n && !(restart_ok && i == RESTART_INDEX)) {
             return bad(format!("index {i} is out of range for {n} vertices"));
         }
@@ -145,7 +145,7 @@ impl MeshData {
                 }
                 out
             }
-            Topology::Lines | Topology::Points { .. } => Vec::new(),
+            Topology::Lines | Topology::LineStrip | Topology::Points => Vec::new(),
         }
     }
 
@@ -224,7 +224,7 @@ impl MeshData {
         merge_attribute(&mut self.colors, &other.colors, n_self, n_other, Vec4::ONE);
         merge_attribute(&mut self.uvs, &other.uvs, n_self, n_other, Vec2::ZERO);
         self.positions.extend_from_slice(&other.positions);
-        if self.topology == Topology::TriangleStrip && !self.indices.is_empty() && !other.indices.is_empty() {
+        if self.topology.is_strip() && !self.indices.is_empty() && !other.indices.is_empty() {
             self.indices.push(RESTART_INDEX);
         }
         let base = n_self as u32;

@@ -1,26 +1,33 @@
-//! The renderer: GPU resources users hold, the graphics context and per-frame draw recording.
+//! The renderer, backend-neutral: the graphics context ([`Gfx`]) and the handles users hold
+//! (buffers, meshes, textures, materials, pipelines, fonts), and the frame plan ([`Pass`]):
+//! user draws as they come, then the scene batch (opaque groups instanced, blended draws back
+//! to front), then text over it. It drives the backends only through `backend::Backend` and
+//! fills the batches of `backend::batch`; the raw escape hatches are the only modules here
+//! that name a backend ([`raw_vulkan`], and `raw_gl` with the `opengl` feature).
 
-pub(crate) mod binding;
 pub mod gfx;
 pub mod light;
 pub mod material;
 pub mod mesh;
 pub mod mesh_data;
 pub mod pass;
+#[cfg(feature = "opengl")]
+pub mod raw_gl;
+pub mod raw_vulkan;
 pub mod resources;
-pub(crate) mod scene;
-pub mod shaders;
 pub mod text;
 pub mod texture;
-pub mod vertex;
-pub(crate) mod vulkan_gfx;
 
-pub use gfx::{Gfx, GfxDesc, Msaa, save_png, srgb_to_linear};
+pub use crate::backend::{Blend, Cull, GfxDesc, Msaa, PipelineDesc, VertexAttribute, VertexFormat, VertexLayout};
+pub use crate::color::srgb_to_linear;
+pub use crate::shaders;
+pub use gfx::{Gfx, save_png};
 pub use light::{Attenuation, Light};
 pub use material::{AlphaMode, Material, MaterialDesc};
 pub use mesh::Mesh;
 pub use mesh_data::{Bounds, MeshData, RESTART_INDEX, Topology};
-pub use pass::{Pass, RawFrame};
+pub use pass::Pass;
+pub use raw_vulkan::RawFrame;
 pub use resources::{Buffer, Pipeline};
 pub use text::{Font, GridLayout, TextStyle};
 pub use texture::{Texture, TextureOptions, Wrap};

@@ -4,17 +4,12 @@
 
 use std::sync::Arc;
 
-use ash::vk;
-use bytemuck::{Pod, Zeroable};
 use glam::{Vec2, Vec4};
 
-use super::binding::TextureBinding;
-use super::light::linear_rgb;
 use super::texture::{Texture, TextureOptions, Wrap};
-use crate::backend::vulkan::descriptor::{PooledSet, create_set_layout};
-use crate::backend::vulkan::{
-    Blend, BufferDesc, Device, FRAMES_IN_FLIGHT, Garbage, GraphicsPipelineDesc, MemoryIntent, RawBuffer, RawPipeline, VertexLayout,
-};
+use crate::backend::batch::{TextVertex, TextureBinding};
+use crate::backend::object::GpuBinding;
+use crate::color::linear_rgb;
 use crate::error::{Error, Result};
 
 /// Where glyphs sit in an atlas image: cell `i` (code point `first + i`) has its top-left at
@@ -63,22 +58,14 @@ pub struct Font {
     /// Keeps the atlas alive as long as the font.
     _texture: Arc<Texture>,
     pub(crate) binding: TextureBinding,
-    /// The Vulkan descriptor set to free (None on GL).
-    set: Option<(PooledSet, Arc<Device>)>,
+    /// The backend's binding of the atlas.
+    _bind_object: GpuBinding,
     layout: GridLayout,
     atlas_size: Vec2,
     replacement: u32,
     /// Glyph cell size in pixels (advance and line height at scale 1).
     pub cell: (u32, u32),
     pub(crate) id: u64,
-}
-
-impl Drop for Font {
-    fn drop(&mut self) {
-        if let Some((set, device)) = self.set.take() {
-            device.defer_destroy(Garbage::DescriptorSet(set));
-        }
-    }
 }
 
 /// How text looks.
@@ -141,28 +128,15 @@ pub const BUILTIN_LAYOUT: GridLayout = GridLayout { cell: (8, 8), origin: (0, 0)
 pub(crate) const BUILTIN_REPLACEMENT: u32 = 0x7F;
 const SOLID_CELL: u32 = 0x80;
 
-/// One corner of a glyph or box quad.
-#[repr(C)]
-#[derive(Debug, Clone, Copy, Pod, Zeroable)]
-pub(crate) struct TextVertex {
-    position: Vec2,
-    uv: Vec2,
-    color: Vec4,
-}
-
 impl Font {
-    /// A font on `texture`; `set` is the Vulkan descriptor set holding it (None on GL).
-    pub(crate) fn new(texture: Arc<Texture>, layout: GridLayout, replacement: u32, set: Option<(PooledSet, Arc<Device>)>) -> Self {
+    /// A font on `texture`, bound for drawing by `bind_object` (the backend's atlas binding).
+    pub(crate) fn new(texture: Arc<Texture>, layout: GridLayout, replacement: u32, bind_object: GpuBinding) -> Self {
         let (w, h) = texture.size();
-        #[cfg(feature = "opengl")]
-        let gl_binding = TextureBinding::Gl(texture.gl_names());
-        #[cfg(not(feature = "opengl"))]
-        let gl_binding = TextureBinding::Vulkan(vk::DescriptorSet::null());
-        let binding = set.as_ref().map_or(gl_binding, |(s, _)| TextureBinding::Vulkan(s.set));
+        let binding = TextureBinding { set: bind_object.handle, texture: texture.handle() };
         Font {
             _texture: texture,
             binding,
-            set,
+            _bind_object: bind_object,
             layout,
             atlas_size: Vec2::new(w as f32, h as f32),
             replacement,
@@ -243,211 +217,8 @@ fn quad(out: &mut Vec<TextVertex>, min: Vec2, max: Vec2, uv: (Vec2, Vec2), color
     out.extend_from_slice(&[a, d, c, a, c, b]);
 }
 
-/// Everything text of one frame: box quads, then glyph quads per font.
-#[derive(Default)]
-pub(crate) struct TextFrame {
-    pub boxes: Vec<TextVertex>,
-    pub batches: Vec<(u64, TextureBinding, Vec<TextVertex>)>,
-}
-
-/// One text draw: the atlas, first vertex and vertex count.
-pub(crate) type TextDraw = (TextureBinding, u32, u32);
-
-/// Bytes of one text vertex.
-pub(crate) const TEXT_VERTEX_SIZE: u64 = std::mem::size_of::<TextVertex>() as u64;
-
-impl TextFrame {
-    pub fn batch(&mut self, font: &Font) -> &mut Vec<TextVertex> {
-        let i = match self.batches.iter().position(|(id, _, _)| *id == font.id) {
-            Some(i) => i,
-            None => {
-                self.batches.push((font.id, font.binding, Vec::new()));
-                self.batches.len() - 1
-            }
-        };
-        &mut self.batches[i].2
-    }
-
-    pub fn is_empty(&self) -> bool {
-        self.boxes.is_empty() && self.batches.iter().all(|(_, _, v)| v.is_empty())
-    }
-
-    pub fn clear(&mut self) {
-        self.boxes.clear();
-        self.batches.clear();
-    }
-
-    /// Vertices in all: boxes, then every font's glyphs.
-    pub fn vertex_count(&self) -> usize {
-        self.boxes.len() + self.batches.iter().map(|(_, _, v)| v.len()).sum::<usize>()
-    }
-
-    /// Writes every vertex into `out` (boxes first, drawn with `boxes_atlas`, the built-in font
-    /// whose solid cell they sample) and lists one draw per non-empty batch.
-    pub fn pack(&self, boxes_atlas: TextureBinding, out: &mut [u8], draws: &mut Vec<TextDraw>) {
-        draws.clear();
-        let mut offset = 0usize;
-        let mut push = |verts: &[TextVertex], binding: TextureBinding| {
-            if verts.is_empty() {
-                return;
-            }
-            let bytes: &[u8] = bytemuck::cast_slice(verts);
-            let start = offset * TEXT_VERTEX_SIZE as usize;
-            out[start..start + bytes.len()].copy_from_slice(bytes);
-            draws.push((binding, offset as u32, verts.len() as u32));
-            offset += verts.len();
-        };
-        push(&self.boxes, boxes_atlas);
-        for (_, binding, verts) in &self.batches {
-            push(verts, *binding);
-        }
-    }
-}
-
-/// The text pipeline and per-frame vertex buffers.
-pub(crate) struct TextRenderer {
-    device: Arc<Device>,
-    pub set_layout: vk::DescriptorSetLayout,
-    pipeline: RawPipeline,
-    buffers: Vec<(RawBuffer, u64)>,
-    pub builtin: Arc<Font>,
-    /// Draw calls recorded last frame (for the benchmark).
-    pub last_draws: u32,
-    draws: Vec<TextDraw>,
-}
-
-impl TextRenderer {
-    pub fn new(device: Arc<Device>, color_format: vk::Format, samples: vk::SampleCountFlags, builtin_texture: Texture) -> Result<Self> {
-        let set_layout =
-            create_set_layout(&device, "text.layout", &[(0, vk::DescriptorType::COMBINED_IMAGE_SAMPLER, vk::ShaderStageFlags::FRAGMENT)])?;
-        let layouts = [set_layout];
-        let pipeline = device.create_graphics_pipeline(&GraphicsPipelineDesc {
-            name: "text",
-            vertex_spirv: super::shaders::builtin("text.vert")?,
-            fragment_spirv: super::shaders::builtin("text.frag")?,
-            vertex_layout: VertexLayout::interleaved(&[
-                vk::Format::R32G32_SFLOAT,
-                vk::Format::R32G32_SFLOAT,
-                vk::Format::R32G32B32A32_SFLOAT,
-            ]),
-            cull_mode: vk::CullModeFlags::NONE,
-            depth_test: false,
-            depth_write: false,
-            blend: Blend::Alpha,
-            push_constant_size: 8,
-            set_layouts: &layouts,
-            color_format,
-            samples,
-            ..Default::default()
-        })?;
-        let mut buffers = Vec::new();
-        for i in 0..FRAMES_IN_FLIGHT {
-            buffers.push((create_vertex_buffer(&device, i, 4096)?, 4096));
-        }
-        let set = font_set(&device, set_layout, &builtin_texture, "text.builtin font")?;
-        let builtin = Arc::new(Font::new(Arc::new(builtin_texture), BUILTIN_LAYOUT, BUILTIN_REPLACEMENT, Some((set, device.clone()))));
-        Ok(TextRenderer { device, set_layout, pipeline, buffers, builtin, last_draws: 0, draws: Vec::new() })
-    }
-
-    /// Records the frame's text (inside rendering, after the scene).
-    pub fn record(&mut self, cmd: vk::CommandBuffer, slot: usize, extent: vk::Extent2D, frame: &TextFrame) -> Result<()> {
-        self.last_draws = 0;
-        if frame.is_empty() {
-            return Ok(());
-        }
-        let total = frame.vertex_count();
-        if total as u64 > self.buffers[slot].1 {
-            let capacity = (total as u64).next_power_of_two();
-            let fresh = create_vertex_buffer(&self.device, slot, capacity)?;
-            let (old, _) = std::mem::replace(&mut self.buffers[slot], (fresh, capacity));
-            self.device.defer_destroy(Garbage::Buffer(old));
-        }
-        let (buffer, _) = &mut self.buffers[slot];
-        let handle = buffer.handle;
-        if buffer.mapped().is_none() {
-            return Err(Error::InvalidArgument(format!("{}: not host-visible", buffer.name)));
-        }
-        let Some(mapped) = buffer.mapped_mut() else { return Ok(()) };
-        let mut draws = std::mem::take(&mut self.draws);
-        frame.pack(self.builtin.binding, mapped, &mut draws);
-        let raw = &self.device.raw;
-        let viewport = [extent.width as f32, extent.height as f32];
-        // SAFETY: cmd is recording inside rendering; buffers and sets outlive the frame.
-        unsafe {
-            raw.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, self.pipeline.handle);
-            raw.cmd_push_constants(
-                cmd,
-                self.pipeline.layout,
-                vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::FRAGMENT,
-                0,
-                bytemuck::cast_slice(&viewport),
-            );
-            raw.cmd_bind_vertex_buffers(cmd, 0, &[handle], &[0]);
-            for (binding, first, count) in &draws {
-                #[allow(irrefutable_let_patterns)] // one variant without the opengl feature
-                let TextureBinding::Vulkan(set) = binding else { continue };
-                raw.cmd_bind_descriptor_sets(cmd, vk::PipelineBindPoint::GRAPHICS, self.pipeline.layout, 0, &[*set], &[]);
-                raw.cmd_draw(cmd, *count, 1, *first, 0);
-            }
-        }
-        self.last_draws = draws.len() as u32;
-        self.draws = draws;
-        Ok(())
-    }
-
-    /// The descriptor set a user atlas is drawn with.
-    pub fn atlas_set(&self, texture: &Texture, name: &str) -> Result<(PooledSet, Arc<Device>)> {
-        Ok((font_set(&self.device, self.set_layout, texture, &format!("{name}.set"))?, self.device.clone()))
-    }
-}
-
 /// How font atlases are sampled: crisp (nearest), no mips, clamped.
 pub(crate) const ATLAS_OPTIONS: TextureOptions = TextureOptions { srgb: true, mipmaps: false, linear: false, wrap: Wrap::Clamp };
-
-fn create_vertex_buffer(device: &Device, slot: usize, vertices: u64) -> Result<RawBuffer> {
-    let size = vertices * std::mem::size_of::<TextVertex>() as u64;
-    device.create_buffer(&BufferDesc {
-        name: &format!("text.frame {slot}.vertices"),
-        size,
-        usage: vk::BufferUsageFlags::VERTEX_BUFFER,
-        intent: MemoryIntent::Upload,
-    })
-}
-
-fn font_set(device: &Device, layout: vk::DescriptorSetLayout, texture: &Texture, name: &str) -> Result<PooledSet> {
-    let set = device.descriptors.lock().unwrap_or_else(|e| e.into_inner()).allocate(device, layout, name)?;
-    let info = [texture.descriptor()];
-    let write = [vk::WriteDescriptorSet::default()
-        .dst_set(set.set)
-        .dst_binding(0)
-        .descriptor_type(vk::DescriptorType::COMBINED_IMAGE_SAMPLER)
-        .image_info(&info)];
-    // SAFETY: a new, unused set.
-    unsafe { device.raw.update_descriptor_sets(&write, &[]) };
-    Ok(set)
-}
-
-impl Drop for TextRenderer {
-    fn drop(&mut self) {
-        // Gfx idles the device first.
-        let device = self.device.clone();
-        unsafe {
-            device.destroy_pipeline(std::mem::replace(
-                &mut self.pipeline,
-                RawPipeline {
-                    handle: vk::Pipeline::null(),
-                    layout: vk::PipelineLayout::null(),
-                    push_constant_size: 0,
-                    name: String::new(),
-                },
-            ));
-            for (b, _) in self.buffers.drain(..) {
-                device.destroy_buffer(b);
-            }
-            device.raw.destroy_descriptor_set_layout(self.set_layout, None);
-        }
-    }
-}
 
 #[cfg(test)]
 mod tests {

@@ -3,7 +3,7 @@
 
 use glam::{Mat4, Vec3};
 
-use crate::app::{Input, Key, MouseButton};
+use crate::input::{Input, Key, MouseButton};
 use crate::render::{Bounds, Pass};
 
 /// A perspective camera: where it is, where it looks, and its lens.

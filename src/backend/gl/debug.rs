@@ -6,8 +6,7 @@ use std::sync::Arc;
 
 use glow::HasContext;
 
-use crate::backend::vulkan::ValidationCounter;
-use crate::backend::vulkan::validation::Severity;
+use crate::backend::validation::{Severity, ValidationCounter};
 
 /// How a debug message counts. Shader-compiler messages are only logged: a failed compile or
 /// link is returned as `Error::Shader` with the whole log, so it is not counted twice.
@@ -35,7 +34,7 @@ pub unsafe fn install(gl: &mut glow::Context, counter: Arc<ValidationCounter>) {
         gl.enable(glow::DEBUG_OUTPUT_SYNCHRONOUS);
         gl.debug_message_control(glow::DONT_CARE, glow::DONT_CARE, glow::DONT_CARE, &[], true);
         gl.debug_message_callback(move |source, kind, id, severity, message| {
-            counter.record_gl(classify(source, kind, severity), &format!("[{id}] {message}"));
+            counter.count(classify(source, kind, severity), &format!("[{id}] {message}"));
         });
     }
 }

@@ -1,17 +1,19 @@
 //! The OpenGL 4.5 core backend (feature `opengl`), for hardware without Vulkan.
 //!
-//! It implements the same renderer boundary as Vulkan: buffers, textures, materials, the scene
-//! and text batches, user pipelines, read-back. Shaders are the same GLSL files in the GL form
-//! `lucerna_build` writes (`lucerna_build::gl`). Conventions match the Vulkan backend:
-//! `glClipControl(UPPER_LEFT, ZERO_TO_ONE)` gives depth 0..1 and row 0 at the top (so the
-//! shaders' +Y-up clip space, made for Vulkan's flipped viewport, lands the same way and
-//! read-backs are top-first); colour targets are sRGB framebuffers; front faces are
+//! It implements the same renderer boundary ([`Backend`]) as Vulkan: buffers, textures,
+//! bindings, the scene and text batches, user pipelines, read-back. Shaders are the same GLSL
+//! files in the GL form `lucerna_build` writes (`lucerna_build::gl`). Conventions match the
+//! Vulkan backend: `glClipControl(UPPER_LEFT, ZERO_TO_ONE)` gives depth 0..1 and row 0 at the
+//! top (so the shaders' +Y-up clip space, made for Vulkan's flipped viewport, lands the same
+//! way and read-backs are top-first); colour targets are sRGB framebuffers; front faces are
 //! counter-clockwise. Contexts come from EGL: surfaceless on the device platform when
 //! headless, a window surface otherwise; frames render into a framebuffer object and are
 //! copied (flipped) into the window.
 //!
-//! GL names are deleted on the GL thread: handles queue them (`resources::GarbageQueue`).
-//! Debug output (`KHR_debug`) is on whenever Vulkan validation would be ([`debug`]).
+//! GL draws as it goes: user draws, the scene and the text are issued when the renderer hands
+//! them over. GL names are deleted on the GL thread: handles queue them
+//! (`resources::GarbageQueue`). Debug output (`KHR_debug`) is on whenever Vulkan validation
+//! would be ([`debug`]).
 
 mod context;
 pub mod debug;
@@ -19,32 +21,33 @@ mod pipeline;
 pub mod program;
 pub(crate) mod resources;
 mod scene;
+mod state;
 mod stream;
 mod target;
 mod text;
+mod texture;
 
+use std::any::Any;
 use std::cell::RefCell;
 use std::collections::VecDeque;
-use std::ops::Range;
 use std::sync::Arc;
 
-use ash::vk;
 use glow::HasContext;
 use raw_window_handle::{HasDisplayHandle, HasWindowHandle};
 
 pub use pipeline::GlPipeline;
 pub use resources::{GlBuffer, GlTexture};
 
-use crate::backend::vulkan::{FrameTarget, GraphicsPipelineDesc, PresentMode, ValidationCounter};
+use crate::backend::batch::{MaterialBinding, SceneBatch, TextBatch, TextureHandle};
+use crate::backend::desc::{BufferUsage, GfxDesc, PipelineDesc, PresentMode, TextureOptions, check_size};
+use crate::backend::object::{GpuBinding, GpuBuffer, GpuPipeline, GpuTexture};
+use crate::backend::validation::ValidationCounter;
+use crate::backend::{Backend, BackendKind, CustomDraw};
 use crate::error::{Error, Result};
-use crate::render::gfx::{GfxDesc, Msaa, Recording, extent_of, srgb_to_linear};
-use crate::render::resources::{Buffer, BufferGpu, Pipeline, PipelineGpu};
-use crate::render::scene::SceneFrame;
-use crate::render::text::{ATLAS_OPTIONS, BUILTIN_LAYOUT, BUILTIN_REPLACEMENT, Font, TextFrame};
-use crate::render::texture::{Texture, TextureAlpha, TextureGpu, TextureOptions, Wrap};
 use context::GlContext;
 use resources::GarbageQueue;
 use target::Target;
+use texture::TextureMaker;
 
 /// The uniform-block binding GL push constants are fed through (`lucerna_build::gl`).
 pub const PUSH_CONSTANT_BINDING: u32 = 30;
@@ -53,7 +56,7 @@ pub const PUSH_CONSTANT_BINDING: u32 = 30;
 const FRAMES_IN_FLIGHT: usize = 2;
 
 /// The GL graphics context: an EGL context, its render target and the renderers.
-pub(crate) struct GlGfx {
+pub struct GlGfx {
     scene: RefCell<scene::GlScene>,
     text: RefCell<text::GlText>,
     push_constants: stream::Stream,
@@ -73,10 +76,10 @@ pub(crate) struct GlGfx {
 impl GlGfx {
     /// A GL context rendering offscreen.
     pub fn headless(desc: &GfxDesc) -> Result<Self> {
+        check_size(desc.width, desc.height)?;
         let debug = desc.validation.wanted().is_some();
         let ctx = GlContext::headless(debug)?;
-        let size = extent_of(desc.width, desc.height)?;
-        GlGfx::assemble(ctx, desc, (size.width, size.height), debug)
+        GlGfx::assemble(ctx, desc, (desc.width, desc.height), debug)
     }
 
     /// A GL context presenting to `window`.
@@ -91,10 +94,7 @@ impl GlGfx {
 
     fn assemble(mut ctx: GlContext, desc: &GfxDesc, size: (u32, u32), debug: bool) -> Result<Self> {
         let counter = Arc::new(if debug { ValidationCounter::for_gl_context() } else { ValidationCounter::detached() });
-        let samples = match desc.msaa {
-            Msaa::X1 => 1,
-            Msaa::X4 => 4,
-        };
+        let samples = desc.msaa.samples();
         let garbage = Arc::new(GarbageQueue::default());
         // SAFETY: the context is current on this thread from here on.
         unsafe {
@@ -111,14 +111,9 @@ impl GlGfx {
                 .contains("GL_EXT_texture_filter_anisotropic")
                 .then(|| gl.get_parameter_f32(glow::MAX_TEXTURE_MAX_ANISOTROPY_EXT));
             log::info!("OpenGL: {} ({})", gl.get_parameter_string(glow::VERSION), ctx.renderer);
-            let c = desc.clear_color;
             let textures = TextureMaker { garbage: garbage.clone(), max_anisotropy };
-            let white = textures.texture(gl, "white", 1, 1, &[255; 4], TextureOptions { mipmaps: false, ..Default::default() })?;
-            let scene = scene::GlScene::new(gl, white)?;
-            let atlas = crate::render::text::builtin_atlas();
-            let font_texture = textures.texture(gl, "builtin font", atlas.width(), atlas.height(), atlas.as_raw(), ATLAS_OPTIONS)?;
-            let builtin = Font::new(Arc::new(font_texture), BUILTIN_LAYOUT, BUILTIN_REPLACEMENT, None);
-            let text = text::GlText::new(gl, builtin)?;
+            let scene = scene::GlScene::new(gl)?;
+            let text = text::GlText::new(gl)?;
             let push_constants = stream::Stream::new(gl, "push constants", glow::UNIFORM_BUFFER)?;
             let target = Target::new(gl, size.0.max(1), size.1.max(1), samples, ctx.is_windowed())?;
             Ok(GlGfx {
@@ -128,7 +123,7 @@ impl GlGfx {
                 target: Some(target),
                 window_size: size,
                 samples,
-                clear: [srgb_to_linear(c[0]), srgb_to_linear(c[1]), srgb_to_linear(c[2]), c[3]],
+                clear: crate::color::linear_clear(desc.clear_color),
                 frames_submitted: 0,
                 fences: VecDeque::new(),
                 garbage,
@@ -143,33 +138,34 @@ impl GlGfx {
         &self.ctx.gl
     }
 
-    /// The glow context (the GL escape hatch).
+    /// The glow context (the raw-GL escape hatch).
     pub fn context(&self) -> &glow::Context {
         &self.ctx.gl
     }
 
-    /// Size of the target in pixels.
-    pub fn size(&self) -> (u32, u32) {
+    fn target_size(&self) -> (u32, u32) {
         self.target.as_ref().map_or((0, 0), |t| (t.width, t.height))
     }
+}
 
-    /// Samples per pixel.
-    pub fn samples(&self) -> vk::SampleCountFlags {
-        if self.samples == 4 { vk::SampleCountFlags::TYPE_4 } else { vk::SampleCountFlags::TYPE_1 }
+impl Backend for GlGfx {
+    fn kind(&self) -> BackendKind {
+        BackendKind::Gl
     }
 
-    /// The debug-output counter.
-    pub fn counter(&self) -> Arc<ValidationCounter> {
+    fn size(&self) -> (u32, u32) {
+        self.target_size()
+    }
+
+    fn validation(&self) -> Arc<ValidationCounter> {
         self.counter.clone()
     }
 
-    /// Frames submitted so far.
-    pub fn frames_submitted(&self) -> u64 {
+    fn frames_submitted(&self) -> u64 {
         self.frames_submitted
     }
 
-    /// A buffer holding `bytes`.
-    pub fn create_buffer(&self, name: &str, bytes: &[u8], len: u32) -> Result<Buffer> {
+    fn create_buffer(&self, name: &str, _usage: BufferUsage, bytes: &[u8]) -> Result<GpuBuffer> {
         let gl = self.gl();
         // SAFETY: the context is current on this thread.
         unsafe {
@@ -179,95 +175,36 @@ impl GlGfx {
             gl.buffer_storage(glow::COPY_WRITE_BUFFER, bytes.len() as i32, Some(bytes), 0);
             gl.bind_buffer(glow::COPY_WRITE_BUFFER, None);
             gl.object_label(glow::BUFFER, buffer.0.get(), Some(name));
-            let gpu = BufferGpu::Gl(GlBuffer { name: buffer, size: bytes.len() as u64, garbage: self.garbage.clone() });
-            Ok(Buffer { gpu, len })
+            let object = GlBuffer { name: buffer, garbage: self.garbage.clone() };
+            Ok(GpuBuffer { handle: u64::from(buffer.0.get()), size: bytes.len() as u64, object: Box::new(object) })
         }
     }
 
-    /// A texture from RGBA8 pixels.
-    pub fn create_texture_rgba(&self, name: &str, width: u32, height: u32, rgba: &[u8], options: TextureOptions) -> Result<Texture> {
+    fn create_texture(&self, name: &str, width: u32, height: u32, rgba: &[u8], options: TextureOptions) -> Result<GpuTexture> {
         // SAFETY: the context is current on this thread.
         unsafe { self.textures.texture(self.gl(), name, width, height, rgba, options) }
     }
 
-    /// The 1×1 white texture of materials without maps.
-    pub fn white(&self) -> Arc<Texture> {
-        self.scene.borrow().white.clone()
-    }
-
-    /// The built-in font.
-    pub fn builtin_font(&self) -> Arc<Font> {
-        self.text.borrow().builtin.clone()
-    }
-
-    /// Draw calls the text of the last frame took.
-    pub fn text_draw_calls(&self) -> u32 {
-        self.text.borrow().last_draws
-    }
-
-    /// A user pipeline.
-    pub fn create_pipeline(&self, desc: &GraphicsPipelineDesc<'_>) -> Result<Pipeline> {
+    fn create_pipeline(&self, desc: &PipelineDesc<'_>) -> Result<GpuPipeline> {
         // SAFETY: the context is current on this thread.
         let p = unsafe { pipeline::create(self.gl(), desc, &self.garbage)? };
-        Ok(Pipeline { gpu: PipelineGpu::Gl(p) })
+        Ok(GpuPipeline { name: desc.name.to_string(), push_constant_size: desc.push_constant_size, object: Box::new(p) })
     }
 
-    /// Draws the scene batch.
-    pub fn record_scene(&self, frame: &mut SceneFrame) -> Result<()> {
-        // SAFETY: the context is current; the target is bound (begin_frame).
-        unsafe { self.scene.borrow_mut().record(self.gl(), frame) }
+    fn create_material_binding(&self, _name: &str, _material: &MaterialBinding) -> Result<GpuBinding> {
+        // GL binds the uniform block and the maps one by one (`scene::bind_material`).
+        Ok(GpuBinding::default())
     }
 
-    /// Draws the text batch.
-    pub fn record_text(&self, extent: vk::Extent2D, frame: &TextFrame) -> Result<()> {
-        // SAFETY: as record_scene.
-        unsafe { self.text.borrow_mut().record(self.gl(), extent.width, extent.height, frame) }
+    fn create_atlas_binding(&self, _name: &str, _atlas: &TextureHandle) -> Result<GpuBinding> {
+        Ok(GpuBinding::default())
     }
 
-    /// A user pipeline's draw, now (GL draws as it goes).
-    pub fn draw_custom(
-        &self,
-        pipeline: &Pipeline,
-        vertex_buffers: &[&Buffer],
-        index_buffer: Option<&Buffer>,
-        range: Range<u32>,
-        constants: &[u8],
-    ) {
-        let PipelineGpu::Gl(p) = &pipeline.gpu else {
-            log::error!("pipeline {} was made by another backend", pipeline.name());
-            return;
-        };
-        let gl = self.gl();
-        // SAFETY: the context is current; the target is bound.
-        unsafe {
-            p.bind(gl);
-            if !constants.is_empty() {
-                self.push_constants.upload(gl, constants);
-                gl.bind_buffer_base(glow::UNIFORM_BUFFER, PUSH_CONSTANT_BINDING, Some(self.push_constants.buffer));
-            }
-            for (binding, buffer) in vertex_buffers.iter().enumerate() {
-                let stride = p.strides.get(binding).copied().unwrap_or(0) as i32;
-                gl.bind_vertex_buffer(binding as u32, scene::name_of(buffer.raw_handle()), 0, stride);
-            }
-            let count = range.len() as i32;
-            match index_buffer {
-                Some(indices) => {
-                    gl.bind_buffer(glow::ELEMENT_ARRAY_BUFFER, scene::name_of(indices.raw_handle()));
-                    gl.draw_elements(p.mode, count, glow::UNSIGNED_INT, range.start as i32 * 4);
-                }
-                None => gl.draw_arrays(p.mode, range.start as i32, count),
-            }
-            gl.bind_vertex_array(None);
-        }
-    }
-
-    /// The window's new size (the target follows at the next frame).
-    pub fn resize(&mut self, width: u32, height: u32) {
+    fn resize(&mut self, width: u32, height: u32) {
         self.window_size = (width, height);
     }
 
-    /// Starts a frame: waits for the frame two back, collects garbage, binds and clears the target.
-    pub fn begin_frame(&mut self) -> Result<Option<Recording>> {
+    fn begin_frame(&mut self) -> Result<Option<(u32, u32)>> {
         // SAFETY: the context is current on this thread.
         unsafe {
             if self.fences.len() >= FRAMES_IN_FLIGHT
@@ -281,7 +218,7 @@ impl GlGfx {
             if w == 0 || h == 0 {
                 return Ok(None);
             }
-            if self.ctx.is_windowed() && self.size() != (w, h) {
+            if self.ctx.is_windowed() && self.target_size() != (w, h) {
                 self.ctx.resize(w, h);
                 if let Some(old) = self.target.take() {
                     old.destroy(self.gl());
@@ -290,15 +227,51 @@ impl GlGfx {
             }
             let Some(target) = &self.target else { return Ok(None) };
             target.begin(self.gl(), self.clear);
-            let extent = vk::Extent2D { width: target.width, height: target.height };
-            let target =
-                FrameTarget { image: vk::Image::null(), view: vk::ImageView::null(), format: crate::backend::vulkan::COLOR_FORMAT, extent };
-            Ok(Some(Recording { cmd: vk::CommandBuffer::null(), target, image_index: None }))
+            Ok(Some((target.width, target.height)))
         }
     }
 
-    /// Ends a frame: read-back when `capture`, presentation when windowed.
-    pub fn end_frame(&mut self, capture: bool) -> Result<Option<image::RgbaImage>> {
+    fn draw(&self, draw: &CustomDraw<'_>) -> Result<()> {
+        let Some(p) = draw.pipeline.object.downcast_ref::<GlPipeline>() else {
+            return Err(Error::InvalidArgument(format!("pipeline {} was made by another backend", draw.pipeline.name)));
+        };
+        let gl = self.gl();
+        // SAFETY: the context is current; the target is bound; the names are alive this frame.
+        unsafe {
+            p.bind(gl);
+            if !draw.constants.is_empty() {
+                self.push_constants.upload(gl, draw.constants);
+                gl.bind_buffer_base(glow::UNIFORM_BUFFER, PUSH_CONSTANT_BINDING, Some(self.push_constants.buffer));
+            }
+            for (binding, &buffer) in draw.vertex_buffers.iter().enumerate() {
+                let stride = p.strides.get(binding).copied().unwrap_or(0) as i32;
+                gl.bind_vertex_buffer(binding as u32, state::buffer(buffer), 0, stride);
+            }
+            let count = draw.range.len() as i32;
+            match draw.index_buffer {
+                Some(indices) => {
+                    gl.bind_buffer(glow::ELEMENT_ARRAY_BUFFER, state::buffer(indices));
+                    gl.draw_elements(p.mode, count, glow::UNSIGNED_INT, draw.range.start as i32 * 4);
+                }
+                None => gl.draw_arrays(p.mode, draw.range.start as i32, count),
+            }
+            gl.bind_vertex_array(None);
+        }
+        Ok(())
+    }
+
+    fn draw_scene(&self, batch: &mut SceneBatch) -> Result<()> {
+        // SAFETY: the context is current; the target is bound (begin_frame).
+        unsafe { self.scene.borrow_mut().record(self.gl(), batch) }
+    }
+
+    fn draw_text(&self, batch: &TextBatch) -> Result<u32> {
+        let (w, h) = self.target_size();
+        // SAFETY: as draw_scene.
+        unsafe { self.text.borrow_mut().record(self.gl(), w, h, batch) }
+    }
+
+    fn end_frame(&mut self, capture: bool) -> Result<Option<image::RgbaImage>> {
         let gl = &self.ctx.gl;
         let Some(target) = &self.target else { return Ok(None) };
         // SAFETY: the context is current on this thread.
@@ -321,11 +294,14 @@ impl GlGfx {
         }
     }
 
-    /// Waits for every queued command.
-    pub fn wait_idle(&self) -> Result<()> {
+    fn wait_idle(&self) -> Result<()> {
         // SAFETY: the context is current on this thread.
         unsafe { self.gl().finish() };
         Ok(())
+    }
+
+    fn as_any(&self) -> &dyn Any {
+        self
     }
 }
 
@@ -349,82 +325,6 @@ impl Drop for GlGfx {
     }
 }
 
-/// Makes textures; usable while `GlGfx` is being assembled (the white texture, the font).
-struct TextureMaker {
-    garbage: Arc<GarbageQueue>,
-    max_anisotropy: Option<f32>,
-}
-
-impl TextureMaker {
-    /// A texture from RGBA8 pixels already checked (`render::texture::check_rgba`).
-    ///
-    /// # Safety
-    /// `gl` is current on this thread.
-    unsafe fn texture(
-        &self,
-        gl: &glow::Context,
-        name: &str,
-        width: u32,
-        height: u32,
-        rgba: &[u8],
-        options: TextureOptions,
-    ) -> Result<Texture> {
-        let levels = if options.mipmaps { 32 - width.max(height).leading_zeros() } else { 1 };
-        // SAFETY: the caller guarantees a current context.
-        unsafe {
-            let texture = gl.create_texture().map_err(|e| Error::Gl(format!("glCreateTexture {name}: {e}")))?;
-            gl.active_texture(glow::TEXTURE0);
-            gl.bind_texture(glow::TEXTURE_2D, Some(texture));
-            let format = if options.srgb { glow::SRGB8_ALPHA8 } else { glow::RGBA8 };
-            gl.tex_storage_2d(glow::TEXTURE_2D, levels as i32, format, width as i32, height as i32);
-            gl.pixel_store_i32(glow::UNPACK_ALIGNMENT, 1);
-            gl.tex_sub_image_2d(
-                glow::TEXTURE_2D,
-                0,
-                0,
-                0,
-                width as i32,
-                height as i32,
-                glow::RGBA,
-                glow::UNSIGNED_BYTE,
-                glow::PixelUnpackData::Slice(Some(rgba)),
-            );
-            if levels > 1 {
-                gl.generate_mipmap(glow::TEXTURE_2D);
-            }
-            gl.bind_texture(glow::TEXTURE_2D, None);
-            gl.object_label(glow::TEXTURE, texture.0.get(), Some(name));
-            let sampler = match gl.create_sampler() {
-                Ok(s) => s,
-                Err(e) => {
-                    gl.delete_texture(texture);
-                    return Err(Error::Gl(format!("glCreateSampler {name}: {e}")));
-                }
-            };
-            let (min, mag) = match (options.linear, options.mipmaps) {
-                (true, true) => (glow::LINEAR_MIPMAP_LINEAR, glow::LINEAR),
-                (true, false) => (glow::LINEAR, glow::LINEAR),
-                (false, true) => (glow::NEAREST_MIPMAP_NEAREST, glow::NEAREST),
-                (false, false) => (glow::NEAREST, glow::NEAREST),
-            };
-            gl.sampler_parameter_i32(sampler, glow::TEXTURE_MIN_FILTER, min as i32);
-            gl.sampler_parameter_i32(sampler, glow::TEXTURE_MAG_FILTER, mag as i32);
-            let wrap = match options.wrap {
-                Wrap::Repeat => glow::REPEAT,
-                Wrap::Mirror => glow::MIRRORED_REPEAT,
-                Wrap::Clamp => glow::CLAMP_TO_EDGE,
-            } as i32;
-            gl.sampler_parameter_i32(sampler, glow::TEXTURE_WRAP_S, wrap);
-            gl.sampler_parameter_i32(sampler, glow::TEXTURE_WRAP_T, wrap);
-            if let (true, Some(max)) = (options.linear, self.max_anisotropy) {
-                gl.sampler_parameter_f32(sampler, glow::TEXTURE_MAX_ANISOTROPY_EXT, max.min(16.0));
-            }
-            let gpu = TextureGpu::Gl(GlTexture { texture, sampler, width, height, mip_levels: levels, garbage: self.garbage.clone() });
-            Ok(Texture { alpha: TextureAlpha::of(rgba), gpu })
-        }
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -442,7 +342,7 @@ mod tests {
             ctx.gl.enable(0xDEAD); // GL_INVALID_ENUM
         }
         assert_eq!(counter.counts().errors, 1, "the invalid enum must be reported as one error");
-        assert_eq!(crate::backend::vulkan::validation::gl_process_counts().errors, 0, "a detached counter stays out of the exit line");
+        assert_eq!(crate::backend::validation::gl_process_counts().errors, 0, "a detached counter stays out of the exit line");
     }
 
     #[test]

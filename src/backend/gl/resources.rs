@@ -1,4 +1,5 @@
-//! GL objects users hold (buffers, textures) and the queue that deletes them on the GL thread.
+//! The GL objects behind user handles (buffers, textures) and the queue that deletes names on
+//! the GL thread.
 //!
 //! GL keeps an object alive while queued commands use it, so deletion needs no frame fences;
 //! it only needs the context current, which only the thread owning `GlGfx` has. Handles
@@ -53,8 +54,6 @@ impl GarbageQueue {
 pub struct GlBuffer {
     /// The buffer name.
     pub name: glow::Buffer,
-    /// Size in bytes.
-    pub size: u64,
     pub(crate) garbage: Arc<GarbageQueue>,
 }
 
@@ -71,12 +70,6 @@ pub struct GlTexture {
     pub texture: glow::Texture,
     /// The sampler name.
     pub sampler: glow::Sampler,
-    /// Size in pixels.
-    pub width: u32,
-    /// See `width`.
-    pub height: u32,
-    /// Mip levels.
-    pub mip_levels: u32,
     pub(crate) garbage: Arc<GarbageQueue>,
 }
 

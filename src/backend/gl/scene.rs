@@ -1,22 +1,19 @@
-//! The scene renderer on GL: the same shaders (`lit.vert`, `lit.frag`, `lit_mask.frag` in
-//! their GL form), the same frame batches as Vulkan (`SceneFrame`), the same instanced draws.
-//! Absent vertex attributes read a constant generic value (what Vulkan's stride-0 default
-//! binding gives); pipeline state is set per draw from the same `PipelineKey`.
+//! The scene batch on GL: the same shaders (`lit.vert`, `lit.frag`, `lit_mask.frag` in their
+//! GL form), the same batch as Vulkan ([`SceneBatch`]), the same instanced draws. Absent vertex
+//! attributes read a constant generic value (what Vulkan's stride-0 default binding gives);
+//! render state is set per draw from the same `PipelineKey::state`.
 
-use std::sync::Arc;
-
+use glam::Vec4;
 use glow::HasContext;
 
 use super::program;
+use super::state::{self, bind_texture};
 use super::stream::Stream;
+use crate::backend::batch::{
+    ABSENT_COLOR, ABSENT_NORMAL, ABSENT_UV, ATTRIBUTE_SIZES, INSTANCE_SIZE, MaterialBinding, PipelineKey, PreparedDraw, SceneBatch,
+};
 use crate::error::{Error, Result};
-use glam::Vec4;
-
-use crate::render::binding::MaterialBinding;
-use crate::render::mesh::{ABSENT_COLOR, ABSENT_NORMAL, ABSENT_UV, ATTRIBUTE_SIZES};
-use crate::render::scene::{INSTANCE_SIZE, PipelineKey, PreparedDraw, SceneFrame};
-use crate::render::shaders::builtin_gl;
-use crate::render::texture::Texture;
+use crate::shaders::builtin_gl;
 
 /// GL bindings of the lit shaders' resources (`set × 8 + binding`, see `lucerna_build::gl`).
 const FRAME_UNIFORMS: u32 = 0;
@@ -34,14 +31,13 @@ pub(crate) struct GlScene {
     frame_uniforms: Stream,
     lights: Stream,
     instances: Stream,
-    pub white: Arc<Texture>,
     draws: Vec<PreparedDraw>,
 }
 
 impl GlScene {
     /// # Safety
     /// `gl` is current on this thread.
-    pub unsafe fn new(gl: &glow::Context, white: Texture) -> Result<Self> {
+    pub unsafe fn new(gl: &glow::Context) -> Result<Self> {
         // SAFETY: the caller guarantees a current context.
         unsafe {
             let vert = ("lit.vert", builtin_gl("lit.vert")?);
@@ -68,7 +64,6 @@ impl GlScene {
                 frame_uniforms: Stream::new(gl, "scene.frame uniforms", glow::UNIFORM_BUFFER)?,
                 lights: Stream::new(gl, "scene.lights", glow::SHADER_STORAGE_BUFFER)?,
                 instances: Stream::new(gl, "scene.instances", glow::ARRAY_BUFFER)?,
-                white: Arc::new(white),
                 draws: Vec::new(),
             })
         }
@@ -79,7 +74,7 @@ impl GlScene {
     /// # Safety
     /// `gl` is current on this thread; every name drawn with is alive until the frame's
     /// garbage collection.
-    pub unsafe fn record(&mut self, gl: &glow::Context, frame: &mut SceneFrame) -> Result<()> {
+    pub unsafe fn record(&mut self, gl: &glow::Context, frame: &mut SceneBatch) -> Result<()> {
         if frame.is_empty() {
             return Ok(());
         }
@@ -93,8 +88,6 @@ impl GlScene {
             gl.bind_buffer_base(glow::UNIFORM_BUFFER, FRAME_UNIFORMS, Some(self.frame_uniforms.buffer));
             gl.bind_buffer_base(glow::SHADER_STORAGE_BUFFER, LIGHTS, Some(self.lights.buffer));
             gl.bind_vertex_array(Some(self.vao));
-            gl.enable(glow::DEPTH_TEST);
-            gl.depth_func(glow::LESS);
             let mut bound: Option<(glow::Program, PipelineKey)> = None;
             let mut bound_material = None;
             for &(item, first_instance, count) in &self.draws {
@@ -103,14 +96,14 @@ impl GlScene {
                     gl.use_program(Some(program));
                 }
                 if bound.map(|b| b.1) != Some(item.key) {
-                    apply_state(gl, item.key);
+                    state::apply(gl, &item.key.state());
                 }
                 bound = Some((program, item.key));
                 if bound_material != Some(item.material) {
                     bind_material(gl, item.material);
                     bound_material = Some(item.material);
                 }
-                let vertices = name_of(item.vertex_buffer);
+                let vertices = state::buffer(item.vertex_buffer);
                 for (a, default) in DEFAULTS.iter().enumerate() {
                     let a = a as u32;
                     match item.offsets[a as usize] {
@@ -127,8 +120,8 @@ impl GlScene {
                 let instance_offset = i32::try_from(u64::from(first_instance) * INSTANCE_SIZE)
                     .map_err(|_| Error::InvalidArgument("more than 2 GiB of instances in one frame".into()))?;
                 gl.bind_vertex_buffer(INSTANCE_BINDING, Some(self.instances.buffer), instance_offset, INSTANCE_SIZE as i32);
-                gl.bind_buffer(glow::ELEMENT_ARRAY_BUFFER, name_of(item.index_buffer));
-                gl.draw_elements_instanced(mode(item.key.topology), item.index_count as i32, glow::UNSIGNED_INT, 0, count as i32);
+                gl.bind_buffer(glow::ELEMENT_ARRAY_BUFFER, state::buffer(item.index_buffer));
+                gl.draw_elements_instanced(state::mode(item.key.topology), item.index_count as i32, glow::UNSIGNED_INT, 0, count as i32);
             }
             gl.bind_vertex_array(None);
             gl.polygon_mode(glow::FRONT_AND_BACK, glow::FILL);
@@ -160,80 +153,14 @@ const DEFAULTS: [Vec4; 4] = [
     Vec4::new(ABSENT_UV.x, ABSENT_UV.y, 0.0, 1.0),
 ];
 
-pub(crate) fn name_of(raw: u64) -> Option<glow::Buffer> {
-    std::num::NonZeroU32::new(raw as u32).map(glow::NativeBuffer)
-}
-
-/// The GL primitive mode of a topology code (`scene::topology_code`).
-pub(crate) fn mode(topology: u8) -> u32 {
-    match topology {
-        1 => glow::TRIANGLE_STRIP,
-        2 => glow::LINES,
-        3 => glow::POINTS,
-        _ => glow::TRIANGLES,
-    }
-}
-
-/// The fixed-function state of a pipeline key (the Vulkan pipeline's, set as GL state).
-///
-/// # Safety
-/// `gl` is current on this thread.
-unsafe fn apply_state(gl: &glow::Context, key: PipelineKey) {
-    let triangles = key.topology <= 1;
-    // SAFETY: the caller guarantees a current context.
-    unsafe {
-        if key.double_sided || !triangles || key.wireframe {
-            gl.disable(glow::CULL_FACE);
-        } else {
-            gl.enable(glow::CULL_FACE);
-            gl.cull_face(glow::BACK);
-        }
-        gl.polygon_mode(glow::FRONT_AND_BACK, if key.wireframe && triangles { glow::LINE } else { glow::FILL });
-        gl.depth_mask(!key.blend);
-        set_blend(gl, key.blend);
-    }
-}
-
-/// Alpha blending as the Vulkan pipelines do it: colour `src·α + dst·(1−α)`, alpha `src + dst·(1−α)`.
-///
-/// # Safety
-/// `gl` is current on this thread.
-pub(crate) unsafe fn set_blend(gl: &glow::Context, on: bool) {
-    // SAFETY: the caller guarantees a current context.
-    unsafe {
-        if on {
-            gl.enable(glow::BLEND);
-            gl.blend_equation(glow::FUNC_ADD);
-            gl.blend_func_separate(glow::SRC_ALPHA, glow::ONE_MINUS_SRC_ALPHA, glow::ONE, glow::ONE_MINUS_SRC_ALPHA);
-        } else {
-            gl.disable(glow::BLEND);
-        }
-    }
-}
-
 /// # Safety
 /// `gl` is current on this thread; every name drawn with is alive until the frame's
 /// garbage collection.
 unsafe fn bind_material(gl: &glow::Context, material: MaterialBinding) {
-    let MaterialBinding::Gl { uniforms, diffuse, specular } = material else { return };
     // SAFETY: the caller guarantees a current context; the names are alive this frame.
     unsafe {
-        gl.bind_buffer_base(glow::UNIFORM_BUFFER, MATERIAL_UNIFORMS, name_of(u64::from(uniforms)));
-        bind_texture(gl, DIFFUSE_UNIT, diffuse);
-        bind_texture(gl, SPECULAR_UNIT, specular);
-    }
-}
-
-/// Binds a (texture, sampler) pair of names to a texture unit.
-///
-/// # Safety
-/// `gl` is current on this thread; every name drawn with is alive until the frame's
-/// garbage collection.
-pub(crate) unsafe fn bind_texture(gl: &glow::Context, unit: u32, names: [u32; 2]) {
-    // SAFETY: the caller guarantees a current context.
-    unsafe {
-        gl.active_texture(glow::TEXTURE0 + unit);
-        gl.bind_texture(glow::TEXTURE_2D, std::num::NonZeroU32::new(names[0]).map(glow::NativeTexture));
-        gl.bind_sampler(unit, std::num::NonZeroU32::new(names[1]).map(glow::NativeSampler));
+        gl.bind_buffer_base(glow::UNIFORM_BUFFER, MATERIAL_UNIFORMS, state::buffer(material.uniforms));
+        bind_texture(gl, DIFFUSE_UNIT, material.diffuse);
+        bind_texture(gl, SPECULAR_UNIT, material.specular);
     }
 }

@@ -2,7 +2,6 @@
 
 use ash::vk;
 
-use super::device::Device;
 use crate::error::{Result, VkResultExt};
 
 /// A command pool, buffer and fence reserved for immediate submits.
@@ -40,10 +39,9 @@ impl OneShot {
         }
     }
 
-    pub(crate) fn set_names(&self, device: &Device) {
-        device.set_name(self.pool, "one-shot pool");
-        device.set_name(self.cmd, "one-shot commands");
-        device.set_name(self.fence, "one-shot fence");
+    /// Its pool, command buffer and fence (to name them).
+    pub(crate) fn handles(&self) -> (vk::CommandPool, vk::CommandBuffer, vk::Fence) {
+        (self.pool, self.cmd, self.fence)
     }
 
     /// # Safety
@@ -54,26 +52,30 @@ impl OneShot {
             device.destroy_command_pool(self.pool, None);
         }
     }
-}
 
-impl Device {
-    /// Records commands with `record`, submits them and waits until they have executed.
-    /// `what` names the work in error messages ("cube.vertices.staging").
-    pub fn one_shot<R>(&self, what: &str, record: impl FnOnce(vk::CommandBuffer) -> R) -> Result<R> {
-        let one_shot = self.one_shot.lock().unwrap_or_else(|e| e.into_inner());
-        let cmd = one_shot.cmd;
-        // SAFETY: the command buffer is only used under this lock, and waited for before return.
+    /// Records commands with `record`, submits them on `queue` and waits until they have
+    /// executed. `what` names the work in error messages. The caller holds the `OneShot`
+    /// exclusively (the device keeps it behind a lock).
+    pub(crate) fn submit<R>(
+        &self,
+        raw: &ash::Device,
+        queue: vk::Queue,
+        what: &str,
+        record: impl FnOnce(vk::CommandBuffer) -> R,
+    ) -> Result<R> {
+        let cmd = self.cmd;
+        // SAFETY: the command buffer is used by this submit only, and waited for before return.
         unsafe {
-            self.raw.reset_command_buffer(cmd, vk::CommandBufferResetFlags::empty()).vk("vkResetCommandBuffer", what)?;
+            raw.reset_command_buffer(cmd, vk::CommandBufferResetFlags::empty()).vk("vkResetCommandBuffer", what)?;
             let begin = vk::CommandBufferBeginInfo::default().flags(vk::CommandBufferUsageFlags::ONE_TIME_SUBMIT);
-            self.raw.begin_command_buffer(cmd, &begin).vk("vkBeginCommandBuffer", what)?;
+            raw.begin_command_buffer(cmd, &begin).vk("vkBeginCommandBuffer", what)?;
             let out = record(cmd);
-            self.raw.end_command_buffer(cmd).vk("vkEndCommandBuffer", what)?;
+            raw.end_command_buffer(cmd).vk("vkEndCommandBuffer", what)?;
             let cmd_info = [vk::CommandBufferSubmitInfo::default().command_buffer(cmd)];
             let submit = [vk::SubmitInfo2::default().command_buffer_infos(&cmd_info)];
-            self.raw.queue_submit2(self.queue, &submit, one_shot.fence).vk("vkQueueSubmit2", what)?;
-            self.raw.wait_for_fences(&[one_shot.fence], true, u64::MAX).vk("vkWaitForFences", what)?;
-            self.raw.reset_fences(&[one_shot.fence]).vk("vkResetFences", what)?;
+            raw.queue_submit2(queue, &submit, self.fence).vk("vkQueueSubmit2", what)?;
+            raw.wait_for_fences(&[self.fence], true, u64::MAX).vk("vkWaitForFences", what)?;
+            raw.reset_fences(&[self.fence]).vk("vkResetFences", what)?;
             Ok(out)
         }
     }

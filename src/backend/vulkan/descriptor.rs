@@ -1,8 +1,8 @@
-//! Descriptor sets from growable pools, freed one by one when their owner goes away.
+//! Descriptor sets from growable pools, freed one by one when their owner goes away (through
+//! the garbage queue). The device holds the allocator and names what it hands out.
 
 use ash::vk;
 
-use super::device::Device;
 use crate::error::{Result, VkResultExt};
 
 /// Sets per pool, and descriptors of each kind per pool.
@@ -24,12 +24,17 @@ pub struct PooledSet {
 }
 
 impl DescriptorAllocator {
-    /// Allocates a set of `layout`, named `name`.
-    pub fn allocate(&mut self, device: &Device, layout: vk::DescriptorSetLayout, name: &str) -> Result<PooledSet> {
+    /// Allocates a set of `layout` (`name` names it in errors). Also returns the pool it
+    /// added, with its index, when the current ones were full.
+    pub fn allocate(
+        &mut self,
+        device: &ash::Device,
+        layout: vk::DescriptorSetLayout,
+        name: &str,
+    ) -> Result<(PooledSet, Option<(vk::DescriptorPool, usize)>)> {
         if let Some(&pool) = self.pools.last() {
             if let Ok(set) = allocate_from(device, pool, layout) {
-                device.set_name(set, name);
-                return Ok(PooledSet { set, pool });
+                return Ok((PooledSet { set, pool }, None));
             }
         }
         let sizes = [
@@ -42,12 +47,10 @@ impl DescriptorAllocator {
             .max_sets(SETS_PER_POOL)
             .pool_sizes(&sizes);
         // SAFETY: valid create info.
-        let pool = unsafe { device.raw.create_descriptor_pool(&info, None) }.vk("vkCreateDescriptorPool", name)?;
-        device.set_name(pool, &format!("descriptor pool {}", self.pools.len()));
+        let pool = unsafe { device.create_descriptor_pool(&info, None) }.vk("vkCreateDescriptorPool", name)?;
         self.pools.push(pool);
         let set = allocate_from(device, pool, layout).vk("vkAllocateDescriptorSets", name)?;
-        device.set_name(set, name);
-        Ok(PooledSet { set, pool })
+        Ok((PooledSet { set, pool }, Some((pool, self.pools.len() - 1))))
     }
 
     /// Destroys every pool (and so every set).
@@ -62,19 +65,19 @@ impl DescriptorAllocator {
 }
 
 fn allocate_from(
-    device: &Device,
+    device: &ash::Device,
     pool: vk::DescriptorPool,
     layout: vk::DescriptorSetLayout,
 ) -> std::result::Result<vk::DescriptorSet, vk::Result> {
     let layouts = [layout];
     let info = vk::DescriptorSetAllocateInfo::default().descriptor_pool(pool).set_layouts(&layouts);
     // SAFETY: valid pool and layout.
-    unsafe { device.raw.allocate_descriptor_sets(&info) }.map(|sets| sets[0])
+    unsafe { device.allocate_descriptor_sets(&info) }.map(|sets| sets[0])
 }
 
-/// Creates a set layout from `(binding, type, stages)` triples.
+/// Creates a set layout from `(binding, type, stages)` triples (`name` names it in errors).
 pub fn create_set_layout(
-    device: &Device,
+    device: &ash::Device,
     name: &str,
     bindings: &[(u32, vk::DescriptorType, vk::ShaderStageFlags)],
 ) -> Result<vk::DescriptorSetLayout> {
@@ -86,7 +89,5 @@ pub fn create_set_layout(
         .collect();
     let info = vk::DescriptorSetLayoutCreateInfo::default().bindings(&list);
     // SAFETY: valid create info.
-    let layout = unsafe { device.raw.create_descriptor_set_layout(&info, None) }.vk("vkCreateDescriptorSetLayout", name)?;
-    device.set_name(layout, name);
-    Ok(layout)
+    unsafe { device.create_descriptor_set_layout(&info, None) }.vk("vkCreateDescriptorSetLayout", name)
 }

@@ -1,19 +1,20 @@
-//! Physical device selection, the logical device, its queue, allocator and deferred destruction.
+//! Physical device selection and the logical device: the raw device and its queue, the memory
+//! allocator, object names. It holds, without knowing their insides, the garbage queue
+//! ([`super::garbage`]), the one-shot submitter ([`super::command`]) and the descriptor pools
+//! ([`super::descriptor`]), and tears them down in order when the last resource lets it go.
 
 use std::ffi::CString;
 use std::mem::ManuallyDrop;
 use std::sync::Mutex;
-use std::sync::atomic::{AtomicU64, Ordering};
 
 use ash::{ext::debug_utils, khr, vk};
 use gpu_allocator::vulkan::{Allocator, AllocatorCreateDesc};
 
-use super::buffer::RawBuffer;
 use super::command::OneShot;
-use super::image::RawImage;
+use super::descriptor::{DescriptorAllocator, PooledSet};
+use super::garbage::{Garbage, GarbageQueue};
 use super::instance::Instance;
-use super::pipeline::RawPipeline;
-use super::validation::ValidationCounts;
+use crate::backend::validation::ValidationCounts;
 use crate::error::{Error, Result, VkResultExt};
 
 /// Optional features lucerna turns on when the device has them.
@@ -74,20 +75,6 @@ pub fn pick_device(candidates: &[Candidate], wanted: Option<&str>) -> Result<usi
     })
 }
 
-/// Something whose destruction waits until the GPU has finished the frames that used it.
-pub enum Garbage {
-    /// A buffer and its memory.
-    Buffer(RawBuffer),
-    /// An image, its view and its memory.
-    Image(RawImage),
-    /// A pipeline and its layout.
-    Pipeline(RawPipeline),
-    /// A sampler.
-    Sampler(vk::Sampler),
-    /// A descriptor set, returned to its pool.
-    DescriptorSet(super::descriptor::PooledSet),
-}
-
 /// The logical device and everything shared by the resources made from it.
 ///
 /// Owns the [`Instance`], so an `Arc<Device>` held by a resource keeps the whole chain alive.
@@ -108,12 +95,9 @@ pub struct Device {
     pub swapchain_fn: Option<khr::swapchain::Device>,
     allocator: ManuallyDrop<Mutex<Allocator>>,
     debug_utils: Option<debug_utils::Device>,
-    pub(crate) one_shot: Mutex<OneShot>,
-    /// Descriptor sets for materials and frames.
-    pub descriptors: Mutex<super::descriptor::DescriptorAllocator>,
-    garbage: Mutex<Vec<(u64, Garbage)>>,
-    /// Serial of the last frame begun; garbage is tagged with it.
-    frame_serial: AtomicU64,
+    one_shot: Mutex<OneShot>,
+    descriptors: Mutex<DescriptorAllocator>,
+    garbage: GarbageQueue,
     /// The instance; dropped last.
     pub instance: ManuallyDrop<Instance>,
 }
@@ -152,7 +136,7 @@ impl Device {
     }
 
     /// The validation counter of this device's instance; it outlives the device.
-    pub fn validation_counter(&self) -> std::sync::Arc<super::validation::ValidationCounter> {
+    pub fn validation_counter(&self) -> std::sync::Arc<crate::backend::validation::ValidationCounter> {
         self.instance.validation_counter()
     }
 
@@ -168,24 +152,17 @@ impl Device {
 
     /// Starts a new frame serial (called by the frame ring when it begins a frame).
     pub fn begin_frame_serial(&self) -> u64 {
-        self.frame_serial.fetch_add(1, Ordering::AcqRel) + 1
+        self.garbage.begin_frame()
     }
 
     /// Destroys `garbage` once every frame begun so far has finished on the GPU.
-    pub fn defer_destroy(&self, garbage: Garbage) {
-        let serial = self.frame_serial.load(Ordering::Acquire);
-        self.garbage.lock().unwrap_or_else(|e| e.into_inner()).push((serial, garbage));
+    pub fn defer_destroy(&self, garbage: impl Into<Garbage>) {
+        self.garbage.push(garbage.into());
     }
 
     /// Frees deferred garbage of frames up to and including `completed_serial`.
     pub fn collect_garbage(&self, completed_serial: u64) {
-        let ready: Vec<Garbage> = {
-            let mut list = self.garbage.lock().unwrap_or_else(|e| e.into_inner());
-            let (ready, keep): (Vec<_>, Vec<_>) = list.drain(..).partition(|(s, _)| *s <= completed_serial);
-            *list = keep;
-            ready.into_iter().map(|(_, g)| g).collect()
-        };
-        for garbage in ready {
+        for garbage in self.garbage.take_ready(completed_serial) {
             // SAFETY: the frames that could use it are complete.
             unsafe { self.destroy_now(garbage) };
         }
@@ -205,6 +182,34 @@ impl Device {
                 let _ = self.raw.free_descriptor_sets(s.pool, &[s.set]);
             },
         }
+    }
+
+    /// Records commands with `record`, submits them and waits until they have executed.
+    /// `what` names the work in error messages ("cube.vertices.staging").
+    pub fn one_shot<R>(&self, what: &str, record: impl FnOnce(vk::CommandBuffer) -> R) -> Result<R> {
+        let one_shot = self.one_shot.lock().unwrap_or_else(|e| e.into_inner());
+        one_shot.submit(&self.raw, self.queue, what, record)
+    }
+
+    /// A descriptor set of `layout`, named `name`, from the device's pools.
+    pub fn allocate_set(&self, layout: vk::DescriptorSetLayout, name: &str) -> Result<PooledSet> {
+        let (set, new_pool) = self.descriptors.lock().unwrap_or_else(|e| e.into_inner()).allocate(&self.raw, layout, name)?;
+        if let Some((pool, index)) = new_pool {
+            self.set_name(pool, &format!("descriptor pool {index}"));
+        }
+        self.set_name(set.set, name);
+        Ok(set)
+    }
+
+    /// A descriptor set layout from `(binding, type, stages)` triples, one descriptor each.
+    pub fn create_set_layout(
+        &self,
+        name: &str,
+        bindings: &[(u32, vk::DescriptorType, vk::ShaderStageFlags)],
+    ) -> Result<vk::DescriptorSetLayout> {
+        let layout = super::descriptor::create_set_layout(&self.raw, name, bindings)?;
+        self.set_name(layout, name);
+        Ok(layout)
     }
 
     /// Waits until the device is idle.
@@ -321,14 +326,15 @@ impl Parts {
             debug_utils: self.debug_utils,
             one_shot: Mutex::new(self.one_shot),
             descriptors: Mutex::new(Default::default()),
-            garbage: Mutex::new(Vec::new()),
-            frame_serial: AtomicU64::new(0),
+            garbage: GarbageQueue::default(),
             instance: ManuallyDrop::new(instance),
         };
         device.set_name(device.queue, "graphics queue");
         {
-            let one_shot = device.one_shot.lock().unwrap_or_else(|e| e.into_inner());
-            one_shot.set_names(&device);
+            let (pool, cmd, fence) = device.one_shot.lock().unwrap_or_else(|e| e.into_inner()).handles();
+            device.set_name(pool, "one-shot pool");
+            device.set_name(cmd, "one-shot commands");
+            device.set_name(fence, "one-shot fence");
         }
         device
     }

@@ -5,37 +5,11 @@ use std::sync::Arc;
 
 use ash::{ext::debug_utils, vk};
 
-use super::validation::{self, ValidationCounter, ValidationCounts};
+use super::validation;
+use crate::backend::validation::{ValidationCounter, ValidationCounts, ValidationMode};
 use crate::error::{Error, Result, VkResultExt};
 
 const VALIDATION_LAYER: &CStr = c"VK_LAYER_KHRONOS_validation";
-
-/// Whether the Khronos validation layer is wanted.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub enum ValidationMode {
-    /// `LUCERNA_VALIDATION=1|0` decides; unset: on in debug builds (`debug_assertions`).
-    #[default]
-    Auto,
-    /// Always on; a missing layer is an error. The test harness uses this.
-    On,
-    /// Always off.
-    Off,
-}
-
-impl ValidationMode {
-    /// Resolves `Auto` against the environment: `Some(forced)` when validation is wanted.
-    pub fn wanted(self) -> Option<bool> {
-        match self {
-            ValidationMode::On => Some(true),
-            ValidationMode::Off => None,
-            ValidationMode::Auto => match std::env::var("LUCERNA_VALIDATION").as_deref() {
-                Ok("1") | Ok("true") | Ok("on") => Some(true),
-                Ok("0") | Ok("false") | Ok("off") => None,
-                _ => cfg!(debug_assertions).then_some(false),
-            },
-        }
-    }
-}
 
 /// What the instance is created with.
 #[derive(Debug, Clone, Default)]
@@ -138,7 +112,7 @@ impl Instance {
 
     /// The process-wide counts (all instances).
     pub fn process_validation_counts() -> ValidationCounts {
-        validation::process_counts()
+        crate::backend::validation::process_counts()
     }
 }
 

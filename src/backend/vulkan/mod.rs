@@ -7,9 +7,11 @@
 //! [`barrier::transition`] with states from [`barrier::ImageState`].
 //!
 //! # Lifetimes
-//! Inside the backend every object is destroyed explicitly (`Device::destroy_*`). Resources the
-//! user holds are RAII wrappers in `render`; their `Drop` hands the raw object to
-//! [`Device::defer_destroy`], which frees it once every frame begun before has finished.
+//! Raw objects (`RawBuffer`, `RawImage`, `RawPipeline`…) are destroyed explicitly
+//! (`Device::destroy_*`). An [`Owned`] object owns its destruction: dropping it hands the raw
+//! object to [`Device::defer_destroy`], which frees it once every frame begun before has
+//! finished. The renderer ([`renderer`]) keeps everything it makes `Owned`, and the handles
+//! users hold wrap `Owned` objects, so nothing above this module destroys anything by hand.
 //!
 //! # Conventions
 //! Colour targets are `R8G8B8A8_SRGB` (swapchains: an sRGB format), depth `D32_SFLOAT`; the
@@ -22,9 +24,12 @@ pub mod command;
 pub mod descriptor;
 pub mod device;
 pub mod frame;
+pub mod garbage;
 pub mod image;
 pub mod instance;
+pub mod owned;
 pub mod pipeline;
+pub mod renderer;
 pub mod shader;
 pub mod suppressions;
 pub mod swapchain;
@@ -34,11 +39,13 @@ pub mod validation;
 
 pub use ash::vk;
 pub use buffer::{BufferDesc, MemoryIntent, RawBuffer};
-pub use device::{Device, Garbage};
+pub use device::Device;
 pub use frame::{FRAMES_IN_FLIGHT, FrameRing};
+pub use garbage::Garbage;
 pub use image::{COLOR_FORMAT, DEPTH_FORMAT, ImageDesc, RawImage};
-pub use instance::{Instance, InstanceDesc, ValidationMode};
-pub use pipeline::{Blend, GraphicsPipelineDesc, RawPipeline, VertexAttribute, VertexLayout};
-pub use swapchain::{Acquire, PresentMode, Surface, Swapchain};
+pub use instance::{Instance, InstanceDesc};
+pub use owned::Owned;
+pub use pipeline::{GraphicsPipelineDesc, RawPipeline};
+pub use renderer::VulkanGfx;
+pub use swapchain::{Acquire, Surface, Swapchain};
 pub use target::{Attachments, FrameTarget, OffscreenTarget, Readback};
-pub use validation::{ValidationCounter, ValidationCounts};

@@ -3,44 +3,25 @@
 use ash::vk;
 
 use super::device::Device;
-use super::shader::{Stage, reflect};
+use crate::backend::desc::{Blend, VertexFormat, VertexLayout};
 use crate::error::{Error, Result, VkResultExt};
 
-/// One vertex attribute: shader `location`, source binding, format and byte offset.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct VertexAttribute {
-    /// `layout(location = N)` in the vertex shader.
-    pub location: u32,
-    /// Which vertex buffer binding it reads.
-    pub binding: u32,
-    /// Its format (e.g. `R32G32B32_SFLOAT` for a `vec3`).
-    pub format: vk::Format,
-    /// Byte offset within one vertex.
-    pub offset: u32,
+/// The Vulkan format of a vertex attribute.
+pub fn vertex_format(format: VertexFormat) -> vk::Format {
+    match format {
+        VertexFormat::Float32 => vk::Format::R32_SFLOAT,
+        VertexFormat::Float32x2 => vk::Format::R32G32_SFLOAT,
+        VertexFormat::Float32x3 => vk::Format::R32G32B32_SFLOAT,
+        VertexFormat::Float32x4 => vk::Format::R32G32B32A32_SFLOAT,
+        VertexFormat::Unorm8x4 => vk::Format::R8G8B8A8_UNORM,
+        VertexFormat::Uint32 => vk::Format::R32_UINT,
+        VertexFormat::Uint32x2 => vk::Format::R32G32_UINT,
+        VertexFormat::Uint32x4 => vk::Format::R32G32B32A32_UINT,
+    }
 }
 
-/// Vertex buffer bindings (stride per binding) and attributes.
-#[derive(Debug, Clone, Default)]
-pub struct VertexLayout {
-    /// Stride in bytes of each binding, by binding index (0: every vertex reads the same element).
-    pub strides: Vec<u32>,
-    /// Bindings advanced per instance instead of per vertex.
-    pub instance_bindings: Vec<u32>,
-    /// The attributes.
-    pub attributes: Vec<VertexAttribute>,
-}
-
-/// Blending of the colour attachment.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub enum Blend {
-    /// Write the colour as is.
-    #[default]
-    Opaque,
-    /// `src·α + dst·(1−α)`.
-    Alpha,
-}
-
-/// How to make a graphics pipeline.
+/// How to make a graphics pipeline in Vulkan terms (the renderer maps lucerna's neutral
+/// `PipelineDesc` to this; raw-Vulkan users fill it themselves).
 #[derive(Debug, Clone)]
 pub struct GraphicsPipelineDesc<'a> {
     /// Debug name ("triangle").
@@ -119,42 +100,16 @@ pub struct RawPipeline {
     pub name: String,
 }
 
-/// Checks the shaders against the description: entry points, vertex inputs, push constants.
-pub fn check_shaders(desc: &GraphicsPipelineDesc<'_>) -> Result<()> {
-    let vs_name = format!("{}.vert", desc.name);
-    let fs_name = format!("{}.frag", desc.name);
-    let vs = reflect(&vs_name, desc.vertex_spirv)?;
-    let fs = reflect(&fs_name, desc.fragment_spirv)?;
-    let fail = |name: &str, reason: String| Err(Error::Shader { name: name.into(), reason });
-    if !vs.entry_points.iter().any(|(s, n)| *s == Stage::Vertex && n == "main") {
-        return fail(&vs_name, "no vertex entry point `main`".into());
-    }
-    if !fs.entry_points.iter().any(|(s, n)| *s == Stage::Fragment && n == "main") {
-        return fail(&fs_name, "no fragment entry point `main`".into());
-    }
-    for location in &vs.inputs {
-        if !desc.vertex_layout.attributes.iter().any(|a| a.location == *location) {
-            return fail(&vs_name, format!("reads vertex input location {location}, which the vertex layout does not provide"));
-        }
-    }
-    for (shader, info) in [(&vs_name, &vs), (&fs_name, &fs)] {
-        if info.push_constant_size > desc.push_constant_size {
-            return fail(
-                shader,
-                format!(
-                    "declares {} bytes of push constants but the pipeline provides {}",
-                    info.push_constant_size, desc.push_constant_size
-                ),
-            );
-        }
-    }
-    Ok(())
-}
-
 impl Device {
     /// Creates a graphics pipeline for dynamic rendering, with dynamic viewport and scissor.
     pub fn create_graphics_pipeline(&self, desc: &GraphicsPipelineDesc<'_>) -> Result<RawPipeline> {
-        check_shaders(desc)?;
+        crate::backend::shader::check_shaders(
+            desc.name,
+            desc.vertex_spirv,
+            desc.fragment_spirv,
+            &desc.vertex_layout,
+            desc.push_constant_size,
+        )?;
         let max_push = self.properties.limits.max_push_constants_size;
         if desc.push_constant_size > max_push {
             return Err(Error::InvalidArgument(format!(
@@ -215,7 +170,12 @@ impl Device {
             .vertex_layout
             .attributes
             .iter()
-            .map(|a| vk::VertexInputAttributeDescription { location: a.location, binding: a.binding, format: a.format, offset: a.offset })
+            .map(|a| vk::VertexInputAttributeDescription {
+                location: a.location,
+                binding: a.binding,
+                format: vertex_format(a.format),
+                offset: a.offset,
+            })
             .collect();
         let vertex_input = vk::PipelineVertexInputStateCreateInfo::default()
             .vertex_binding_descriptions(&bindings)

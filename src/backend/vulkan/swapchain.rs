@@ -15,19 +15,8 @@
 use ash::{khr, vk};
 
 use super::device::Device;
+use crate::backend::desc::PresentMode;
 use crate::error::{Error, Result, VkResultExt};
-
-/// How frames are presented.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub enum PresentMode {
-    /// Wait for vertical blank (FIFO): no tearing, capped at the display rate.
-    #[default]
-    Vsync,
-    /// Latest frame wins (MAILBOX), falling back to FIFO.
-    Mailbox,
-    /// No waiting (IMMEDIATE), falling back to MAILBOX then FIFO. May tear.
-    Immediate,
-}
 
 /// What the next frame should do, decided from the window and the swapchain's state alone.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

@@ -1,22 +1,34 @@
-//! The Vulkan side of `Gfx`: the device, the frames in flight and the target a frame draws into.
+//! The Vulkan implementation of the renderer boundary ([`Backend`]): the device, the frames in
+//! flight, the target a frame draws into (offscreen image or swapchain), and the scene and
+//! text batches recorded with the built-in shaders.
 
+mod map;
+mod scene;
+mod text;
+
+use std::any::Any;
+use std::cell::{Cell, RefCell};
 use std::sync::Arc;
 
 use ash::vk;
+use ash::vk::Handle;
 use raw_window_handle::{HasDisplayHandle, HasWindowHandle};
 
-use super::gfx::{GfxDesc, Msaa, Recording, extent_of, srgb_to_linear};
-use super::material::MaterialUniforms;
-use super::resources::{Buffer, BufferGpu, Pipeline, PipelineGpu};
-use super::scene::SceneRenderer;
-use super::texture::{Texture, TextureGpu, TextureOptions};
-use crate::backend::vulkan::barrier::{ImageState, image_barrier, transition};
-use crate::backend::vulkan::descriptor::PooledSet;
-use crate::backend::vulkan::target::begin_rendering;
-use crate::backend::vulkan::{
-    Acquire, Attachments, Device, FrameRing, FrameTarget, GraphicsPipelineDesc, Instance, InstanceDesc, OffscreenTarget, Readback, Surface,
-    Swapchain,
+pub use map::{PipelineParts, TargetFormat, pipeline_desc};
+use scene::SceneRenderer;
+use text::TextRenderer;
+
+use super::barrier::{ImageState, image_barrier, transition};
+use super::target::begin_rendering;
+use super::{
+    Acquire, Attachments, COLOR_FORMAT, Device, FrameRing, FrameTarget, Instance, InstanceDesc, OffscreenTarget, Owned, RawImage,
+    RawPipeline, Readback, Surface, Swapchain,
 };
+use crate::backend::batch::{MaterialBinding, SceneBatch, TextBatch, TextureHandle};
+use crate::backend::desc::{BufferUsage, GfxDesc, PipelineDesc, TextureOptions, check_size};
+use crate::backend::object::{GpuBinding, GpuBuffer, GpuPipeline, GpuTexture};
+use crate::backend::validation::ValidationCounter;
+use crate::backend::{Backend, BackendKind, CustomDraw, MAX_VERTEX_BUFFERS};
 use crate::error::{Error, Result, VkResultExt};
 
 enum Target {
@@ -31,27 +43,38 @@ struct WindowTarget {
     window_extent: vk::Extent2D,
 }
 
-/// The Vulkan graphics context: device, frames in flight, render target.
-pub(crate) struct VulkanGfx {
-    // Declared first so they drop before the device: Drop waits and destroys explicitly.
-    scene: Option<std::cell::RefCell<SceneRenderer>>,
-    text: Option<std::cell::RefCell<super::text::TextRenderer>>,
+/// The frame being recorded, between `begin_frame` and `end_frame`.
+struct Recording {
+    cmd: vk::CommandBuffer,
+    target: FrameTarget,
+    image_index: Option<u32>,
+}
+
+/// The Vulkan graphics context: device, frames in flight, render target, renderers.
+pub struct VulkanGfx {
+    // Declared first: their objects are `Owned` (deferred) and go before the device.
+    scene: RefCell<SceneRenderer>,
+    text: RefCell<TextRenderer>,
     frames: FrameRing,
     target: Option<Target>,
     readback: Option<Readback>,
     samples: vk::SampleCountFlags,
     clear: [f32; 4],
     frames_submitted: u64,
+    recording: Option<Recording>,
+    /// The user pipeline bound last in this frame (user draws skip rebinding it).
+    bound: Cell<vk::Pipeline>,
     device: Arc<Device>,
 }
 
 impl VulkanGfx {
     /// A context rendering into an offscreen image of `desc.width × desc.height` pixels.
     pub fn headless(desc: &GfxDesc) -> Result<Self> {
+        check_size(desc.width, desc.height)?;
         let instance = Instance::new(&InstanceDesc { app_name: &desc.name, validation: desc.validation, surface_extensions: &[] })?;
         let device = Arc::new(Device::new(instance, None)?);
-        let samples = sample_count(&device, desc.msaa)?;
-        let extent = extent_of(desc.width, desc.height)?;
+        let samples = map::samples(&device, desc.msaa)?;
+        let extent = vk::Extent2D { width: desc.width, height: desc.height };
         let offscreen = OffscreenTarget::new(&device, "offscreen", extent, samples)?;
         VulkanGfx::assemble(device, Target::Offscreen(offscreen), samples, desc)
     }
@@ -70,7 +93,7 @@ impl VulkanGfx {
         let surface = Surface { loader, handle: surface };
         let window_extent = vk::Extent2D { width: desc.width, height: desc.height };
         let built = (|| {
-            let samples = sample_count(&device, desc.msaa)?;
+            let samples = map::samples(&device, desc.msaa)?;
             let swapchain = Swapchain::new(&device, &surface, window_extent, desc.present_mode)?;
             let attachments_extent = vk::Extent2D { width: swapchain.extent.width.max(1), height: swapchain.extent.height.max(1) };
             let attachments = Attachments::new(&device, "window", attachments_extent, swapchain.format, samples)?;
@@ -92,40 +115,52 @@ impl VulkanGfx {
     }
 
     fn assemble(device: Arc<Device>, target: Target, samples: vk::SampleCountFlags, desc: &GfxDesc) -> Result<Self> {
+        let color = match &target {
+            Target::Window(w) => w.swapchain.format,
+            Target::Offscreen(_) => COLOR_FORMAT,
+        };
+        let format = TargetFormat { color, samples };
+        let scene = SceneRenderer::new(device.clone(), format)?;
+        let text = TextRenderer::new(device.clone(), format)?;
         let frames = FrameRing::new(&device)?;
-        let c = desc.clear_color;
-        let clear = [srgb_to_linear(c[0]), srgb_to_linear(c[1]), srgb_to_linear(c[2]), c[3]];
-        let mut gfx = VulkanGfx {
-            scene: None,
-            text: None,
+        Ok(VulkanGfx {
+            scene: RefCell::new(scene),
+            text: RefCell::new(text),
             frames,
             target: Some(target),
             readback: None,
             samples,
-            clear,
+            clear: crate::color::linear_clear(desc.clear_color),
             frames_submitted: 0,
+            recording: None,
+            bound: Cell::new(vk::Pipeline::null()),
             device,
-        };
-        let white = gfx.create_texture_rgba("white", 1, 1, &[255; 4], TextureOptions { mipmaps: false, ..Default::default() })?;
-        let scene = SceneRenderer::new(gfx.device.clone(), gfx.color_format(), samples, white)?;
-        gfx.scene = Some(std::cell::RefCell::new(scene));
-        let atlas = super::text::builtin_atlas();
-        let font_texture =
-            gfx.create_texture_rgba("builtin font", atlas.width(), atlas.height(), atlas.as_raw(), super::text::ATLAS_OPTIONS)?;
-        let text = super::text::TextRenderer::new(gfx.device.clone(), gfx.color_format(), samples, font_texture)?;
-        gfx.text = Some(std::cell::RefCell::new(text));
-        Ok(gfx)
+        })
     }
 
-    /// The backend device (escape hatch to raw Vulkan).
+    /// The device (the raw-Vulkan escape hatch).
     pub fn device(&self) -> &Arc<Device> {
         &self.device
     }
 
-    /// Size of the target in pixels.
-    pub fn size(&self) -> (u32, u32) {
-        let e = self.extent();
-        (e.width, e.height)
+    /// Samples per pixel of the target's attachments.
+    pub fn samples(&self) -> vk::SampleCountFlags {
+        self.samples
+    }
+
+    /// The colour format of the target (pipelines are made for it).
+    pub fn color_format(&self) -> vk::Format {
+        match &self.target {
+            Some(Target::Window(w)) => w.swapchain.format,
+            _ => COLOR_FORMAT,
+        }
+    }
+
+    /// The frame being recorded: its command buffer (inside dynamic rendering) and target.
+    /// The caller may record anything; user draws rebind their pipeline afterwards.
+    pub fn recording(&self) -> Option<(vk::CommandBuffer, &FrameTarget)> {
+        self.bound.set(vk::Pipeline::null());
+        self.recording.as_ref().map(|r| (r.cmd, &r.target))
     }
 
     fn extent(&self) -> vk::Extent2D {
@@ -136,137 +171,81 @@ impl VulkanGfx {
         }
     }
 
-    /// The colour format pipelines must be made for.
-    pub fn color_format(&self) -> vk::Format {
-        match &self.target {
-            Some(Target::Window(w)) => w.swapchain.format,
-            _ => crate::backend::vulkan::COLOR_FORMAT,
-        }
+    fn cmd(&self, what: &str) -> Result<vk::CommandBuffer> {
+        self.recording.as_ref().map(|r| r.cmd).ok_or_else(|| Error::InvalidArgument(format!("{what} outside a frame")))
+    }
+}
+
+impl Backend for VulkanGfx {
+    fn kind(&self) -> BackendKind {
+        BackendKind::Vulkan
     }
 
-    /// Samples per pixel of the target.
-    pub fn samples(&self) -> vk::SampleCountFlags {
-        self.samples
+    fn size(&self) -> (u32, u32) {
+        let e = self.extent();
+        (e.width, e.height)
     }
 
-    /// Frames submitted so far.
-    pub fn frames_submitted(&self) -> u64 {
+    fn validation(&self) -> Arc<ValidationCounter> {
+        self.device.validation_counter()
+    }
+
+    fn frames_submitted(&self) -> u64 {
         self.frames_submitted
     }
 
-    /// A GPU-only buffer holding `bytes` (`len` elements; checked by `Gfx`).
-    pub fn create_buffer(&self, name: &str, usage: vk::BufferUsageFlags, bytes: &[u8], len: u32) -> Result<Buffer> {
-        let raw = self.device.create_buffer_with_data(name, usage, bytes)?;
-        Ok(Buffer { gpu: BufferGpu::Vulkan { raw: Some(raw), device: self.device.clone() }, len })
+    fn create_buffer(&self, name: &str, usage: BufferUsage, bytes: &[u8]) -> Result<GpuBuffer> {
+        let raw = self.device.create_buffer_with_data(name, map::usage(usage), bytes)?;
+        let (handle, size) = (raw.handle.as_raw(), raw.size);
+        Ok(GpuBuffer { handle, size, object: Box::new(Owned::new(&self.device, raw)) })
     }
 
-    /// A graphics pipeline for this target. `color_format`, `depth_format` and `samples` of
-    /// `desc` are replaced by the target's.
-    pub fn create_pipeline(&self, desc: &GraphicsPipelineDesc<'_>) -> Result<Pipeline> {
-        let desc = GraphicsPipelineDesc {
-            color_format: self.color_format(),
-            depth_format: crate::backend::vulkan::DEPTH_FORMAT,
-            samples: self.samples,
-            ..desc.clone()
+    fn create_texture(&self, name: &str, width: u32, height: u32, rgba: &[u8], options: TextureOptions) -> Result<GpuTexture> {
+        let image: Owned<RawImage> =
+            Owned::new(&self.device, self.device.create_texture(name, width, height, rgba, options.srgb, options.mipmaps)?);
+        let sampler =
+            Owned::new(&self.device, self.device.create_sampler(&format!("{name}.sampler"), options.linear, map::wrap(options.wrap))?);
+        let handle = TextureHandle { image: image.view.as_raw(), sampler: sampler.as_raw() };
+        let mip_levels = image.mip_levels;
+        Ok(GpuTexture { handle, width, height, mip_levels, object: Box::new((image, sampler)) })
+    }
+
+    fn create_pipeline(&self, desc: &PipelineDesc<'_>) -> Result<GpuPipeline> {
+        let parts = PipelineParts {
+            name: desc.name,
+            vertex_spirv: desc.vertex_spirv,
+            fragment_spirv: desc.fragment_spirv,
+            vertex_layout: desc.vertex_layout.clone(),
+            push_constant_size: desc.push_constant_size,
+            set_layouts: &[],
         };
-        let raw = self.device.create_graphics_pipeline(&desc)?;
-        Ok(Pipeline { gpu: PipelineGpu::Vulkan { raw: Some(raw), device: self.device.clone() } })
+        let target = TargetFormat { color: self.color_format(), samples: self.samples };
+        let raw = self.device.create_graphics_pipeline(&pipeline_desc(&self.device, parts, desc.state(), target))?;
+        Ok(GpuPipeline {
+            name: desc.name.to_string(),
+            push_constant_size: desc.push_constant_size,
+            object: Box::new(Owned::new(&self.device, raw)),
+        })
     }
 
-    /// A texture from RGBA8 pixels in memory (rows top-first).
-    pub fn create_texture_rgba(&self, name: &str, width: u32, height: u32, rgba: &[u8], options: TextureOptions) -> Result<Texture> {
-        let image = self.device.create_texture(name, width, height, rgba, options.srgb, options.mipmaps)?;
-        let sampler = match self.device.create_sampler(&format!("{name}.sampler"), options.linear, options.wrap.vk()) {
-            Ok(s) => s,
-            Err(e) => {
-                self.device.defer_destroy(crate::backend::vulkan::Garbage::Image(image));
-                return Err(e);
-            }
-        };
-        let gpu = TextureGpu::Vulkan { image: Some(image), sampler, device: self.device.clone() };
-        Ok(Texture { alpha: super::texture::TextureAlpha::of(rgba), gpu })
+    fn create_material_binding(&self, name: &str, material: &MaterialBinding) -> Result<GpuBinding> {
+        let set = self.scene.borrow().material_set(name, material)?;
+        Ok(GpuBinding { handle: set.set.as_raw(), object: Some(Box::new(set)) })
     }
 
-    /// The 1×1 white texture materials without a map sample.
-    pub fn white(&self) -> Result<Arc<Texture>> {
-        Ok(self.scene()?.white.clone())
+    fn create_atlas_binding(&self, name: &str, atlas: &TextureHandle) -> Result<GpuBinding> {
+        let set = self.text.borrow().atlas_set(&format!("{name}.set"), atlas)?;
+        Ok(GpuBinding { handle: set.set.as_raw(), object: Some(Box::new(set)) })
     }
 
-    /// The descriptor set of a material: its uniform block and two maps.
-    pub fn material_set(&self, name: &str, uniforms: &Buffer, diffuse: &Texture, specular: &Texture) -> Result<PooledSet> {
-        let scene = self.scene()?;
-        let set = self.device.descriptors.lock().unwrap_or_else(|e| e.into_inner()).allocate(
-            &self.device,
-            scene.material_layout,
-            &format!("{name}.set"),
-        )?;
-        let buffer_info =
-            [vk::DescriptorBufferInfo { buffer: uniforms.handle(), offset: 0, range: std::mem::size_of::<MaterialUniforms>() as u64 }];
-        let (d, s) = ([diffuse.descriptor()], [specular.descriptor()]);
-        let writes = [
-            vk::WriteDescriptorSet::default()
-                .dst_set(set.set)
-                .dst_binding(0)
-                .descriptor_type(vk::DescriptorType::UNIFORM_BUFFER)
-                .buffer_info(&buffer_info),
-            vk::WriteDescriptorSet::default()
-                .dst_set(set.set)
-                .dst_binding(1)
-                .descriptor_type(vk::DescriptorType::COMBINED_IMAGE_SAMPLER)
-                .image_info(&d),
-            vk::WriteDescriptorSet::default()
-                .dst_set(set.set)
-                .dst_binding(2)
-                .descriptor_type(vk::DescriptorType::COMBINED_IMAGE_SAMPLER)
-                .image_info(&s),
-        ];
-        // SAFETY: the set is new and unused.
-        unsafe { self.device.raw.update_descriptor_sets(&writes, &[]) };
-        Ok(set)
-    }
-
-    fn scene(&self) -> Result<std::cell::Ref<'_, SceneRenderer>> {
-        self.scene.as_ref().map(|s| s.borrow()).ok_or_else(|| Error::InvalidArgument("the scene renderer is gone".into()))
-    }
-
-    /// Records the scene draws a pass collected (called when the pass finishes).
-    pub(crate) fn record_scene(&self, cmd: vk::CommandBuffer, frame: &mut super::scene::SceneFrame) -> Result<()> {
-        let Some(scene) = &self.scene else { return Ok(()) };
-        scene.borrow_mut().record(cmd, self.frames.index(), frame)
-    }
-
-    /// The built-in 8 × 8 bitmap font (ASCII and Latin-1).
-    pub fn builtin_font(&self) -> Result<Arc<super::text::Font>> {
-        self.text.as_ref().map(|t| t.borrow().builtin.clone()).ok_or_else(|| Error::InvalidArgument("the text renderer is gone".into()))
-    }
-
-    /// The descriptor set a user font atlas is drawn with.
-    pub fn atlas_set(&self, texture: &Texture, name: &str) -> Result<(PooledSet, Arc<Device>)> {
-        let text = self.text.as_ref().ok_or_else(|| Error::InvalidArgument("the text renderer is gone".into()))?;
-        text.borrow().atlas_set(texture, name)
-    }
-
-    /// Draw calls the text of the last frame took.
-    pub fn text_draw_calls(&self) -> u32 {
-        self.text.as_ref().map_or(0, |t| t.borrow().last_draws)
-    }
-
-    pub(crate) fn record_text(&self, cmd: vk::CommandBuffer, extent: vk::Extent2D, frame: &super::text::TextFrame) -> Result<()> {
-        let Some(text) = &self.text else { return Ok(()) };
-        text.borrow_mut().record(cmd, self.frames.index(), extent, frame)
-    }
-
-    /// Tells the context the window's new physical size (the swapchain follows on the next frame).
-    pub fn resize(&mut self, width: u32, height: u32) {
+    fn resize(&mut self, width: u32, height: u32) {
         if let Some(Target::Window(w)) = &mut self.target {
             w.window_extent = vk::Extent2D { width, height };
             w.swapchain.mark_stale();
         }
     }
 
-    /// Waits for a frame slot, acquires the target and begins rendering (cleared).
-    /// `None`: nothing to draw into this frame (minimized window).
-    pub(crate) fn begin_frame(&mut self) -> Result<Option<Recording>> {
+    fn begin_frame(&mut self) -> Result<Option<(u32, u32)>> {
         let device = self.device.clone();
         let acquire_semaphore = self.frames.wait_current(&device)?.acquire;
         let Some(target) = self.target.as_mut() else { return Ok(None) };
@@ -286,6 +265,7 @@ impl VulkanGfx {
                             let extent = w.swapchain.extent;
                             let fresh = Attachments::new(&device, "window", extent, w.swapchain.format, self.samples)?;
                             let old = std::mem::replace(&mut w.attachments, fresh);
+                            // SAFETY: the device is idle (see above).
                             unsafe { old.destroy(&device) };
                         }
                     }
@@ -307,12 +287,66 @@ impl VulkanGfx {
         };
         // SAFETY: cmd is recording; `from` is the state the image was left in.
         unsafe { begin_rendering(&device, cmd, &frame_target, attachments, from, self.clear) };
-        Ok(Some(Recording { cmd, target: frame_target, image_index }))
+        self.bound.set(vk::Pipeline::null());
+        let size = (frame_target.extent.width, frame_target.extent.height);
+        self.recording = Some(Recording { cmd, target: frame_target, image_index });
+        Ok(Some(size))
     }
 
-    /// Ends rendering, submits (and presents). With `capture`, copies the frame to the CPU and
-    /// returns it once the GPU has finished it.
-    pub(crate) fn end_frame(&mut self, recording: Recording, capture: bool) -> Result<Option<image::RgbaImage>> {
+    fn draw(&self, draw: &CustomDraw<'_>) -> Result<()> {
+        let cmd = self.cmd("a draw")?;
+        let Some(pipeline) = draw.pipeline.object.downcast_ref::<Owned<RawPipeline>>() else {
+            return Err(Error::InvalidArgument(format!("pipeline {} was made by another backend", draw.pipeline.name)));
+        };
+        let raw = &self.device.raw;
+        // SAFETY: cmd is recording inside rendering; the pipeline and buffers outlive the frame
+        // (deferred destruction).
+        unsafe {
+            if self.bound.get() != pipeline.handle {
+                raw.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, pipeline.handle);
+                self.bound.set(pipeline.handle);
+            }
+            let n = draw.vertex_buffers.len().min(MAX_VERTEX_BUFFERS);
+            if n > 0 {
+                let mut handles = [vk::Buffer::null(); MAX_VERTEX_BUFFERS];
+                for (slot, &buffer) in handles.iter_mut().zip(draw.vertex_buffers) {
+                    *slot = vk::Buffer::from_raw(buffer);
+                }
+                raw.cmd_bind_vertex_buffers(cmd, 0, &handles[..n], &[0; MAX_VERTEX_BUFFERS][..n]);
+            }
+            if !draw.constants.is_empty() {
+                let stages = vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::FRAGMENT;
+                raw.cmd_push_constants(cmd, pipeline.layout, stages, 0, draw.constants);
+            }
+            let count = draw.range.len() as u32;
+            match draw.index_buffer {
+                Some(indices) => {
+                    raw.cmd_bind_index_buffer(cmd, vk::Buffer::from_raw(indices), 0, vk::IndexType::UINT32);
+                    raw.cmd_draw_indexed(cmd, count, 1, draw.range.start, 0, 0);
+                }
+                None => raw.cmd_draw(cmd, count, 1, draw.range.start, 0),
+            }
+        }
+        Ok(())
+    }
+
+    fn draw_scene(&self, batch: &mut SceneBatch) -> Result<()> {
+        let cmd = self.cmd("the scene")?;
+        self.bound.set(vk::Pipeline::null());
+        self.scene.borrow_mut().record(cmd, self.frames.index(), batch)
+    }
+
+    fn draw_text(&self, batch: &TextBatch) -> Result<u32> {
+        let cmd = self.cmd("text")?;
+        let extent = self.recording.as_ref().map(|r| r.target.extent).unwrap_or_default();
+        self.bound.set(vk::Pipeline::null());
+        self.text.borrow_mut().record(cmd, self.frames.index(), extent, batch)
+    }
+
+    fn end_frame(&mut self, capture: bool) -> Result<Option<image::RgbaImage>> {
+        let Some(recording) = self.recording.take() else {
+            return Err(Error::InvalidArgument("end_frame without begin_frame".into()));
+        };
         let device = self.device.clone();
         let cmd = recording.cmd;
         // SAFETY: cmd is recording inside the rendering begun by begin_frame.
@@ -332,12 +366,13 @@ impl VulkanGfx {
             let reuse = self.readback.as_ref().is_some_and(|r| r.extent == extent && r.format == format);
             if !reuse {
                 if let Some(old) = self.readback.take() {
-                    // Read-backs are waited for right after their frame, so it is idle.
+                    // SAFETY: read-backs are waited for right after their frame, so it is idle.
                     unsafe { old.destroy(&device) };
                 }
                 self.readback = Some(Readback::new(&device, "frame readback", extent, format)?);
             }
             if let Some(readback) = &self.readback {
+                // SAFETY: cmd is recording outside rendering; the read-back matches the image.
                 unsafe { readback.record_copy(&device, cmd, recording.target.image, state) };
             }
             state = ImageState::TransferSrc;
@@ -345,6 +380,7 @@ impl VulkanGfx {
         let fence = self.frames.current().fence;
         match (&mut self.target, recording.image_index) {
             (Some(Target::Window(w)), Some(index)) => {
+                // SAFETY: cmd is recording; the image is in `state`.
                 unsafe {
                     transition(
                         &device.raw,
@@ -368,6 +404,7 @@ impl VulkanGfx {
             return Ok(None);
         }
         // The first frame is waited for too, so "first frame finished" is a measured time.
+        // SAFETY: the fence belongs to this device.
         unsafe { device.raw.wait_for_fences(&[fence], true, u64::MAX) }.vk("vkWaitForFences", "captured frame")?;
         match (&self.readback, capture) {
             (Some(readback), true) => readback.to_rgba().map(Some),
@@ -375,10 +412,13 @@ impl VulkanGfx {
         }
     }
 
-    /// Waits until the GPU has finished every submitted frame.
-    pub fn wait_idle(&self) -> Result<()> {
+    fn wait_idle(&self) -> Result<()> {
         self.frames.wait_all(&self.device)?;
         self.device.wait_idle()
+    }
+
+    fn as_any(&self) -> &dyn Any {
+        self
     }
 }
 
@@ -386,8 +426,6 @@ impl Drop for VulkanGfx {
     fn drop(&mut self) {
         let device = self.device.clone();
         let _ = device.wait_idle();
-        drop(self.scene.take());
-        drop(self.text.take());
         // SAFETY: the device is idle.
         unsafe {
             self.frames.destroy(&device);
@@ -404,13 +442,5 @@ impl Drop for VulkanGfx {
                 None => {}
             }
         }
-    }
-}
-
-fn sample_count(device: &Device, msaa: Msaa) -> Result<vk::SampleCountFlags> {
-    match msaa {
-        Msaa::X1 => Ok(vk::SampleCountFlags::TYPE_1),
-        Msaa::X4 if device.features.msaa_4x => Ok(vk::SampleCountFlags::TYPE_4),
-        Msaa::X4 => Err(Error::InvalidArgument(format!("{} does not support 4x MSAA for colour and depth", device.name()))),
     }
 }

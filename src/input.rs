@@ -1,4 +1,5 @@
-//! Keyboard and mouse state, readable in `tick` and `render`.
+//! Keyboard and mouse state, readable in `tick` and `render`. Its own layer, below `scene`:
+//! cameras read it, the app loop fills it (from window events, or nothing when headless).
 //!
 //! "Just pressed" and "just released" hold from the event until the end of the next displayed
 //! frame, so both `tick` (possibly several times) and `render` see them.

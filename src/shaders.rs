@@ -1,4 +1,6 @@
-//! The engine's built-in shaders, compiled from `shaders/` by `build.rs`.
+//! The engine's built-in shaders, compiled from `shaders/` by `build.rs` (SPIR-V, and the GL
+//! form `lucerna_build::gl` writes). Both backends draw with them; users read them through
+//! `lucerna::render::shaders`.
 
 include!(concat!(env!("OUT_DIR"), "/shaders.rs"));
 

@@ -1,0 +1,49 @@
+//! The CPU batches of one frame, below the boundary: `render` fills them while the app draws,
+//! each backend consumes them when the frame's pass finishes. Grouping, back-to-front sorting,
+//! and instance and text-vertex packing are written here once.
+//!
+//! Batches hold plain copies of backend handles (numbers), never borrows: the resources they
+//! name outlive the frame through the backends' deferred destruction.
+
+pub mod scene;
+pub mod text;
+
+pub use scene::{
+    ABSENT_COLOR, ABSENT_NORMAL, ABSENT_UV, ATTRIBUTE_SIZES, DrawHeader, FRAME_UNIFORMS_SIZE, FrameUniforms, GpuLight, INSTANCE_SIZE,
+    Instance, LIGHT_SIZE, PipelineKey, PreparedDraw, SceneBatch,
+};
+pub use text::{TEXT_VERTEX_SIZE, TextBatch, TextDraw, TextVertex};
+
+/// A sampled texture as raw handles: Vulkan's image view and sampler, or GL's texture and
+/// sampler names.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub struct TextureHandle {
+    /// `VkImageView`, or the GL texture name.
+    pub image: u64,
+    /// `VkSampler`, or the GL sampler name.
+    pub sampler: u64,
+}
+
+/// What a material binds: its uniform block and two maps, and the backend's object that binds
+/// them together (Vulkan's descriptor set; 0 on GL, which binds each one).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub struct MaterialBinding {
+    /// The descriptor set (Vulkan), or 0.
+    pub set: u64,
+    /// The uniform buffer.
+    pub uniforms: u64,
+    /// The diffuse map.
+    pub diffuse: TextureHandle,
+    /// The specular map.
+    pub specular: TextureHandle,
+}
+
+/// What a font atlas binds: the texture, and the backend's object binding it (Vulkan's
+/// descriptor set; 0 on GL).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub struct TextureBinding {
+    /// The descriptor set (Vulkan), or 0.
+    pub set: u64,
+    /// The texture.
+    pub texture: TextureHandle,
+}

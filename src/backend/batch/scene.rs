@@ -1,0 +1,313 @@
+//! The scene batch: meshes drawn with materials under a camera and lights.
+//!
+//! Opaque and cut-out draws are grouped as they arrive by pipeline, material and mesh, each
+//! group one instanced draw (model matrices in a per-frame instance stream, read by the vertex
+//! stage only); blended draws come after them, back to front. The per-frame uniforms and the
+//! lights (no fixed cap) are laid out here for `shaders/include/frame.glsl` and `phong.glsl`.
+
+use std::collections::HashMap;
+
+use bytemuck::{Pod, Zeroable};
+use glam::{Mat4, UVec4, Vec2, Vec3, Vec4};
+
+use super::MaterialBinding;
+use crate::backend::desc::{Blend, Cull, RenderState, Topology};
+
+/// Bytes per vertex of each attribute stream of a mesh: position, normal, colour, uv.
+pub const ATTRIBUTE_SIZES: [u32; 4] = [12, 12, 16, 8];
+
+/// What the lit shaders read for an attribute a mesh lacks (both backends): normal +Y, white,
+/// uv 0.
+pub const ABSENT_NORMAL: Vec3 = Vec3::Y;
+/// See [`ABSENT_NORMAL`].
+pub const ABSENT_COLOR: Vec4 = Vec4::ONE;
+/// See [`ABSENT_NORMAL`].
+pub const ABSENT_UV: Vec2 = Vec2::ZERO;
+
+/// Per-frame uniforms (`shaders/include/frame.glsl`).
+#[repr(C)]
+#[derive(Debug, Clone, Copy, Pod, Zeroable)]
+pub struct FrameUniforms {
+    view_projection: Mat4,
+    camera_position: Vec4,
+    ambient: Vec4,
+    counts: UVec4,
+}
+
+/// Size of [`FrameUniforms`] in bytes.
+pub const FRAME_UNIFORMS_SIZE: u64 = std::mem::size_of::<FrameUniforms>() as u64;
+
+/// One light as the fragment shader reads it (std430, 80 bytes).
+#[repr(C)]
+#[derive(Debug, Clone, Copy, Pod, Zeroable)]
+pub struct GpuLight {
+    /// xyz position.
+    pub position: Vec4,
+    /// xyz unit direction of travel.
+    pub direction: Vec4,
+    /// rgb linear colour × intensity.
+    pub color: Vec4,
+    /// constant, linear, quadratic, kind (0 directional, 1 point, 2 spot).
+    pub attenuation: Vec4,
+    /// cos(inner), cos(outer).
+    pub cone: Vec4,
+}
+
+const _: () = assert!(std::mem::size_of::<GpuLight>() == 80);
+
+/// Bytes of one [`GpuLight`].
+pub const LIGHT_SIZE: u64 = std::mem::size_of::<GpuLight>() as u64;
+
+/// Per-instance data (`shaders/lit.vert`, locations 4–8): 80 bytes.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, Pod, Zeroable)]
+pub struct Instance {
+    model: Mat4,
+    params: Vec4,
+}
+
+/// Bytes of one [`Instance`].
+pub const INSTANCE_SIZE: u64 = std::mem::size_of::<Instance>() as u64;
+
+/// What selects a scene pipeline.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub struct PipelineKey {
+    /// Bit `a` set for each attribute stream the mesh has (position, normal, colour, uv).
+    pub mask: u8,
+    /// The mesh's topology.
+    pub topology: Topology,
+    /// Alpha blended (sorted, no depth write).
+    pub blend: bool,
+    /// Alpha cut-out (the shader variant that discards).
+    pub cutout: bool,
+    /// Back faces drawn.
+    pub double_sided: bool,
+    /// Debug wireframe.
+    pub wireframe: bool,
+}
+
+impl PipelineKey {
+    /// The fixed-function state this key draws with: culling only for single-sided, filled
+    /// triangles; depth written unless blended.
+    pub fn state(&self) -> RenderState {
+        let triangles = self.topology.is_triangles();
+        RenderState {
+            topology: self.topology,
+            cull: if self.double_sided || !triangles || self.wireframe { Cull::None } else { Cull::Back },
+            wireframe: self.wireframe && triangles,
+            depth_test: true,
+            depth_write: !self.blend,
+            blend: if self.blend { Blend::Alpha } else { Blend::Opaque },
+        }
+    }
+
+    /// The built-in fragment shader this key uses.
+    pub fn fragment_shader(&self) -> &'static str {
+        if self.cutout { "lit_mask.frag" } else { "lit.frag" }
+    }
+
+    /// A debug name for the pipeline.
+    pub fn name(&self) -> String {
+        format!(
+            "scene.lit mask{:04b} {:?} blend{} ds{} wire{}",
+            self.mask, self.topology, self.blend as u8, self.double_sided as u8, self.wireframe as u8
+        )
+    }
+}
+
+/// What one draw of a mesh with a material needs, as copies of handles.
+#[derive(Debug, Clone, Copy)]
+pub struct DrawHeader {
+    /// Pipeline selection.
+    pub key: PipelineKey,
+    /// The mesh's vertex buffer (every present attribute stream in it).
+    pub vertex_buffer: u64,
+    /// Byte offset of each attribute stream in it (position, normal, colour, uv), `None` when absent.
+    pub offsets: [Option<u64>; 4],
+    /// The mesh's `u32` index buffer.
+    pub index_buffer: u64,
+    /// Indices to draw.
+    pub index_count: u32,
+    /// The material.
+    pub material: MaterialBinding,
+}
+
+/// One instanced draw of a frame: its header, first instance and instance count.
+pub type PreparedDraw = (DrawHeader, u32, u32);
+
+/// Draws of one mesh with one material under one pipeline: one instanced draw.
+#[derive(Debug, Clone)]
+struct Group {
+    header: DrawHeader,
+    instances: Vec<Instance>,
+}
+
+/// (pipeline key, material id, mesh id): what makes draws mergeable.
+type GroupId = (PipelineKey, u64, u64);
+
+/// The scene state of one frame, filled by the pass. Opaque and cut-out draws are grouped as
+/// they arrive (no sort, one copy of each matrix); blended ones are kept apart for sorting.
+/// Its allocations are reused frame after frame.
+#[derive(Debug, Clone)]
+pub struct SceneBatch {
+    groups: Vec<Group>,
+    group_index: HashMap<GroupId, usize>,
+    last: Option<(GroupId, usize)>,
+    blended: Vec<(DrawHeader, Instance, f32)>,
+    /// This frame's lights.
+    pub lights: Vec<GpuLight>,
+    /// The camera's view-projection matrix.
+    pub view_projection: Mat4,
+    /// The camera's world position.
+    pub camera_position: Vec3,
+    /// Ambient light, sRGB.
+    pub ambient: Vec3,
+    /// Debug wireframe for this frame's draws.
+    pub wireframe: bool,
+}
+
+impl Default for SceneBatch {
+    fn default() -> Self {
+        SceneBatch {
+            groups: Vec::new(),
+            group_index: HashMap::new(),
+            last: None,
+            blended: Vec::new(),
+            lights: Vec::new(),
+            view_projection: Mat4::IDENTITY,
+            camera_position: Vec3::ZERO,
+            ambient: Vec3::splat(0.1),
+            wireframe: false,
+        }
+    }
+}
+
+impl SceneBatch {
+    /// Queues one draw. `ids` are the material's and mesh's ids (what groups draws); `center`
+    /// is the mesh's world-space centre (for sorting blended draws).
+    pub fn push(&mut self, header: DrawHeader, ids: (u64, u64), transform: Mat4, point_size: f32, center: Vec3) {
+        let instance = Instance { model: transform, params: Vec4::new(point_size, 0.0, 0.0, 0.0) };
+        if header.key.blend {
+            let distance = center.distance_squared(self.camera_position);
+            self.blended.push((header, instance, distance));
+            return;
+        }
+        let id = (header.key, ids.0, ids.1);
+        let index = match self.last {
+            Some((last, i)) if last == id => i,
+            _ => {
+                let next = self.groups.len();
+                let i = *self.group_index.entry(id).or_insert(next);
+                if i == next {
+                    self.groups.push(Group { header, instances: Vec::new() });
+                }
+                self.last = Some((id, i));
+                i
+            }
+        };
+        self.groups[index].instances.push(instance);
+    }
+
+    /// Empties the batch for reuse, keeping its allocations.
+    pub fn clear(&mut self) {
+        self.groups.clear();
+        self.group_index.clear();
+        self.last = None;
+        self.blended.clear();
+        self.lights.clear();
+        let defaults = SceneBatch::default();
+        (self.view_projection, self.camera_position, self.ambient, self.wireframe) =
+            (defaults.view_projection, defaults.camera_position, defaults.ambient, defaults.wireframe);
+    }
+
+    /// No draws queued.
+    pub fn is_empty(&self) -> bool {
+        self.groups.is_empty() && self.blended.is_empty()
+    }
+
+    /// Sorts blended draws back to front and lists the frame's draws: opaque groups in arrival
+    /// order, then blended ones, with their ranges in the instance stream ([`Self::write_instances`]).
+    /// Returns the number of instances.
+    pub fn prepare(&mut self, draws: &mut Vec<PreparedDraw>) -> usize {
+        self.blended.sort_by(|a, b| b.2.total_cmp(&a.2));
+        draws.clear();
+        let mut first = 0u32;
+        for g in &self.groups {
+            draws.push((g.header, first, g.instances.len() as u32));
+            first += g.instances.len() as u32;
+        }
+        for (header, _, _) in &self.blended {
+            draws.push((*header, first, 1));
+            first += 1;
+        }
+        first as usize
+    }
+
+    /// Writes every instance, in [`Self::prepare`] order, into `out` (at least `count × INSTANCE_SIZE` bytes).
+    pub fn write_instances(&self, out: &mut [u8]) {
+        let mut offset = 0;
+        let mut put = |bytes: &[u8]| {
+            out[offset..offset + bytes.len()].copy_from_slice(bytes);
+            offset += bytes.len();
+        };
+        for g in &self.groups {
+            put(bytemuck::cast_slice(&g.instances));
+        }
+        for (_, instance, _) in &self.blended {
+            put(bytemuck::bytes_of(instance));
+        }
+    }
+
+    /// The frame's uniform block.
+    pub fn uniforms(&self) -> FrameUniforms {
+        FrameUniforms {
+            view_projection: self.view_projection,
+            camera_position: self.camera_position.extend(1.0),
+            ambient: crate::color::linear_rgb(self.ambient).extend(1.0),
+            counts: UVec4::new(self.lights.len() as u32, 0, 0, 0),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn header(blend: bool, material: u64) -> DrawHeader {
+        let key = PipelineKey { mask: 1, topology: Topology::Triangles, blend, cutout: false, double_sided: false, wireframe: false };
+        let material = MaterialBinding { set: material, ..Default::default() };
+        DrawHeader { key, vertex_buffer: 1, offsets: [Some(0), None, None, None], index_buffer: 2, index_count: 3, material }
+    }
+
+    #[test]
+    fn draws_of_one_mesh_and_material_group_and_blended_ones_sort_back_to_front() {
+        let mut batch = SceneBatch::default();
+        let at = |z: f32| Mat4::from_translation(Vec3::new(0.0, 0.0, z));
+        batch.push(header(false, 7), (7, 1), at(0.0), 1.0, Vec3::ZERO);
+        batch.push(header(true, 8), (8, 1), at(-1.0), 1.0, Vec3::new(0.0, 0.0, -1.0));
+        batch.push(header(false, 7), (7, 1), at(1.0), 1.0, Vec3::ZERO);
+        batch.push(header(true, 8), (8, 1), at(-5.0), 1.0, Vec3::new(0.0, 0.0, -5.0));
+        let mut draws = Vec::new();
+        assert_eq!(batch.prepare(&mut draws), 4);
+        let ranges: Vec<(u64, u32, u32)> = draws.iter().map(|(h, first, n)| (h.material.set, *first, *n)).collect();
+        assert_eq!(ranges, vec![(7, 0, 2), (8, 2, 1), (8, 3, 1)], "one instanced opaque draw, then the blended ones");
+        let mut bytes = vec![0u8; 4 * INSTANCE_SIZE as usize];
+        batch.write_instances(&mut bytes);
+        let instances: &[Instance] = bytemuck::cast_slice(&bytes);
+        assert_eq!(instances[2].model.w_axis.z, -5.0, "the farther blended draw comes first");
+        batch.clear();
+        assert!(batch.is_empty() && batch.lights.is_empty());
+    }
+
+    #[test]
+    fn the_key_state_culls_only_single_sided_filled_triangles_and_blends_without_depth_writes() {
+        let key =
+            PipelineKey { mask: 1, topology: Topology::Triangles, blend: false, cutout: false, double_sided: false, wireframe: false };
+        assert_eq!((key.state().cull, key.state().depth_write, key.state().blend), (Cull::Back, true, Blend::Opaque));
+        assert_eq!(PipelineKey { double_sided: true, ..key }.state().cull, Cull::None);
+        assert!(!PipelineKey { topology: Topology::Lines, wireframe: true, ..key }.state().wireframe, "lines stay lines");
+        let blended = PipelineKey { blend: true, ..key }.state();
+        assert_eq!((blended.depth_write, blended.blend), (false, Blend::Alpha));
+        assert_eq!(PipelineKey { cutout: true, ..key }.fragment_shader(), "lit_mask.frag");
+    }
+}

@@ -1,0 +1,282 @@
+//! The scene batch on Vulkan: the lit shaders' pipelines (one per [`PipelineKey`], made at
+//! first use), the frame set (uniforms + lights in a storage buffer) and the instance stream
+//! of each frame in flight, and the recording of the batch's instanced draws.
+
+use std::collections::HashMap;
+use std::sync::Arc;
+
+use ash::vk;
+use ash::vk::Handle;
+
+use super::map::{PipelineParts, TargetFormat, pipeline_desc};
+use crate::backend::batch::{
+    ABSENT_COLOR, ABSENT_NORMAL, ABSENT_UV, ATTRIBUTE_SIZES, FRAME_UNIFORMS_SIZE, INSTANCE_SIZE, LIGHT_SIZE, MaterialBinding, PipelineKey,
+    PreparedDraw, SceneBatch,
+};
+use crate::backend::desc::{VertexAttribute, VertexFormat, VertexLayout};
+use crate::backend::vulkan::descriptor::PooledSet;
+use crate::backend::vulkan::{BufferDesc, Device, FRAMES_IN_FLIGHT, MemoryIntent, Owned, RawBuffer, RawPipeline};
+use crate::error::{Error, Result};
+use crate::shaders::builtin;
+
+/// One frame in flight's buffers and the set binding them.
+struct Slot {
+    uniforms: Owned<RawBuffer>,
+    lights: Owned<RawBuffer>,
+    light_capacity: u64,
+    instances: Owned<RawBuffer>,
+    instance_capacity: u64,
+    set: Owned<PooledSet>,
+}
+
+/// Where each absent attribute's default sits in the defaults buffer (normal +Y, white, uv 0).
+const DEFAULT_OFFSETS: [u64; 4] = [0, 0, 12, 28];
+
+pub(crate) struct SceneRenderer {
+    device: Arc<Device>,
+    frame_layout: vk::DescriptorSetLayout,
+    /// The lit shaders' set 1 (material uniforms, diffuse and specular maps).
+    pub material_layout: vk::DescriptorSetLayout,
+    pipelines: HashMap<PipelineKey, Owned<RawPipeline>>,
+    defaults: Owned<RawBuffer>,
+    slots: Vec<Slot>,
+    target: TargetFormat,
+    /// The last frame's draw list (its allocation is reused).
+    draws: Vec<PreparedDraw>,
+}
+
+impl SceneRenderer {
+    pub fn new(device: Arc<Device>, target: TargetFormat) -> Result<Self> {
+        let vf = vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::FRAGMENT;
+        let f = vk::ShaderStageFlags::FRAGMENT;
+        let frame_layout = device.create_set_layout(
+            "scene.frame layout",
+            &[(0, vk::DescriptorType::UNIFORM_BUFFER, vf), (1, vk::DescriptorType::STORAGE_BUFFER, f)],
+        )?;
+        let material_layout = device.create_set_layout(
+            "scene.material layout",
+            &[
+                (0, vk::DescriptorType::UNIFORM_BUFFER, f),
+                (1, vk::DescriptorType::COMBINED_IMAGE_SAMPLER, f),
+                (2, vk::DescriptorType::COMBINED_IMAGE_SAMPLER, f),
+            ],
+        )?;
+        let mut defaults = Vec::new();
+        defaults.extend_from_slice(bytemuck::bytes_of(&ABSENT_NORMAL));
+        defaults.extend_from_slice(bytemuck::bytes_of(&ABSENT_COLOR));
+        defaults.extend_from_slice(bytemuck::bytes_of(&ABSENT_UV));
+        let defaults = device.create_buffer_with_data("scene.default attributes", vk::BufferUsageFlags::VERTEX_BUFFER, &defaults)?;
+        let mut renderer = SceneRenderer {
+            defaults: Owned::new(&device, defaults),
+            device,
+            frame_layout,
+            material_layout,
+            pipelines: HashMap::new(),
+            slots: Vec::new(),
+            target,
+            draws: Vec::new(),
+        };
+        for i in 0..FRAMES_IN_FLIGHT {
+            let slot = renderer.create_slot(i, 16, 1024)?;
+            renderer.slots.push(slot);
+        }
+        Ok(renderer)
+    }
+
+    fn create_slot(&self, i: usize, lights: u64, instances: u64) -> Result<Slot> {
+        let d = &self.device;
+        let upload = |name: &str, size: u64, usage| -> Result<Owned<RawBuffer>> {
+            Ok(Owned::new(d, d.create_buffer(&BufferDesc { name, size, usage, intent: MemoryIntent::Upload })?))
+        };
+        let uniforms = upload(&format!("scene.frame {i}.uniforms"), 256, vk::BufferUsageFlags::UNIFORM_BUFFER)?;
+        let light_buf = upload(&format!("scene.frame {i}.lights"), lights * LIGHT_SIZE, vk::BufferUsageFlags::STORAGE_BUFFER)?;
+        let instance_buf = upload(&format!("scene.frame {i}.instances"), instances * INSTANCE_SIZE, vk::BufferUsageFlags::VERTEX_BUFFER)?;
+        let set = Owned::new(d, d.allocate_set(self.frame_layout, &format!("scene.frame {i}.set"))?);
+        let slot = Slot { uniforms, lights: light_buf, light_capacity: lights, instances: instance_buf, instance_capacity: instances, set };
+        self.write_frame_set(&slot);
+        Ok(slot)
+    }
+
+    fn write_frame_set(&self, slot: &Slot) {
+        let ubo = [vk::DescriptorBufferInfo { buffer: slot.uniforms.handle, offset: 0, range: FRAME_UNIFORMS_SIZE }];
+        let ssbo = [vk::DescriptorBufferInfo { buffer: slot.lights.handle, offset: 0, range: vk::WHOLE_SIZE }];
+        let writes = [
+            vk::WriteDescriptorSet::default()
+                .dst_set(slot.set.set)
+                .dst_binding(0)
+                .descriptor_type(vk::DescriptorType::UNIFORM_BUFFER)
+                .buffer_info(&ubo),
+            vk::WriteDescriptorSet::default()
+                .dst_set(slot.set.set)
+                .dst_binding(1)
+                .descriptor_type(vk::DescriptorType::STORAGE_BUFFER)
+                .buffer_info(&ssbo),
+        ];
+        // SAFETY: the set is not in use (its frame's fence was waited, or it is new).
+        unsafe { self.device.raw.update_descriptor_sets(&writes, &[]) };
+    }
+
+    /// A material's descriptor set: its uniform block and two maps.
+    pub fn material_set(&self, name: &str, material: &MaterialBinding) -> Result<Owned<PooledSet>> {
+        let set = Owned::new(&self.device, self.device.allocate_set(self.material_layout, &format!("{name}.set"))?);
+        let buffer_info = [vk::DescriptorBufferInfo { buffer: vk::Buffer::from_raw(material.uniforms), offset: 0, range: vk::WHOLE_SIZE }];
+        let image = |t: crate::backend::batch::TextureHandle| vk::DescriptorImageInfo {
+            sampler: vk::Sampler::from_raw(t.sampler),
+            image_view: vk::ImageView::from_raw(t.image),
+            image_layout: vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL,
+        };
+        let (d, s) = ([image(material.diffuse)], [image(material.specular)]);
+        let writes = [
+            vk::WriteDescriptorSet::default()
+                .dst_set(set.set)
+                .dst_binding(0)
+                .descriptor_type(vk::DescriptorType::UNIFORM_BUFFER)
+                .buffer_info(&buffer_info),
+            vk::WriteDescriptorSet::default()
+                .dst_set(set.set)
+                .dst_binding(1)
+                .descriptor_type(vk::DescriptorType::COMBINED_IMAGE_SAMPLER)
+                .image_info(&d),
+            vk::WriteDescriptorSet::default()
+                .dst_set(set.set)
+                .dst_binding(2)
+                .descriptor_type(vk::DescriptorType::COMBINED_IMAGE_SAMPLER)
+                .image_info(&s),
+        ];
+        // SAFETY: the set is new and unused.
+        unsafe { self.device.raw.update_descriptor_sets(&writes, &[]) };
+        Ok(set)
+    }
+
+    fn pipeline(&mut self, key: PipelineKey) -> Result<&RawPipeline> {
+        if !self.pipelines.contains_key(&key) {
+            let pipeline = self.create_pipeline(key)?;
+            self.pipelines.insert(key, Owned::new(&self.device, pipeline));
+        }
+        self.pipelines.get(&key).map(|p| &**p).ok_or_else(|| Error::InvalidArgument("pipeline cache".into()))
+    }
+
+    fn create_pipeline(&self, key: PipelineKey) -> Result<RawPipeline> {
+        let stride = |slot: usize| if key.mask & (1 << slot) != 0 { ATTRIBUTE_SIZES[slot] } else { 0 };
+        let attr = |location: u32, format: VertexFormat| VertexAttribute { location, binding: location, format, offset: 0 };
+        let mut attributes = vec![
+            attr(0, VertexFormat::Float32x3),
+            attr(1, VertexFormat::Float32x3),
+            attr(2, VertexFormat::Float32x4),
+            attr(3, VertexFormat::Float32x2),
+        ];
+        for column in 0..5u32 {
+            attributes.push(VertexAttribute { location: 4 + column, binding: 4, format: VertexFormat::Float32x4, offset: column * 16 });
+        }
+        let vertex_layout = VertexLayout {
+            strides: vec![ATTRIBUTE_SIZES[0], stride(1), stride(2), stride(3), INSTANCE_SIZE as u32],
+            instance_bindings: vec![4],
+            attributes,
+        };
+        let name = key.name();
+        let layouts = [self.frame_layout, self.material_layout];
+        let parts = PipelineParts {
+            name: &name,
+            vertex_spirv: builtin("lit.vert")?,
+            fragment_spirv: builtin(key.fragment_shader())?,
+            vertex_layout,
+            push_constant_size: 0,
+            set_layouts: &layouts,
+        };
+        self.device.create_graphics_pipeline(&pipeline_desc(&self.device, parts, key.state(), self.target))
+    }
+
+    /// Records the frame's scene draws into `cmd` (inside rendering). `slot_index` is the frame-in-flight index.
+    pub fn record(&mut self, cmd: vk::CommandBuffer, slot_index: usize, batch: &mut SceneBatch) -> Result<()> {
+        if batch.is_empty() {
+            return Ok(());
+        }
+        let mut draws = std::mem::take(&mut self.draws);
+        let total = batch.prepare(&mut draws);
+        self.upload_frame_data(slot_index, batch, total)?;
+
+        let device = self.device.clone();
+        let raw = &device.raw;
+        let frame_set = self.slots[slot_index].set.set;
+        let instance_buffer = self.slots[slot_index].instances.handle;
+        let defaults = self.defaults.handle;
+        let (mut bound_pipeline, mut bound_material) = (vk::Pipeline::null(), vk::DescriptorSet::null());
+        for &(item, first_instance, count) in &draws {
+            let pipeline = self.pipeline(item.key)?;
+            let (handle, layout) = (pipeline.handle, pipeline.layout);
+            let material_set = vk::DescriptorSet::from_raw(item.material.set);
+            // SAFETY: cmd is recording inside rendering; every handle is kept alive by deferred destruction.
+            unsafe {
+                if handle != bound_pipeline {
+                    raw.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, handle);
+                    raw.cmd_bind_descriptor_sets(cmd, vk::PipelineBindPoint::GRAPHICS, layout, 0, &[frame_set, material_set], &[]);
+                    bound_pipeline = handle;
+                    bound_material = material_set;
+                } else if material_set != bound_material {
+                    raw.cmd_bind_descriptor_sets(cmd, vk::PipelineBindPoint::GRAPHICS, layout, 1, &[material_set], &[]);
+                    bound_material = material_set;
+                }
+                let mut buffers = [defaults; 5];
+                let mut offsets = [0u64; 5];
+                for a in 0..4 {
+                    match item.offsets[a] {
+                        Some(o) => {
+                            buffers[a] = vk::Buffer::from_raw(item.vertex_buffer);
+                            offsets[a] = o;
+                        }
+                        None => offsets[a] = DEFAULT_OFFSETS[a],
+                    }
+                }
+                buffers[4] = instance_buffer;
+                raw.cmd_bind_vertex_buffers(cmd, 0, &buffers, &offsets);
+                raw.cmd_bind_index_buffer(cmd, vk::Buffer::from_raw(item.index_buffer), 0, vk::IndexType::UINT32);
+                raw.cmd_draw_indexed(cmd, item.index_count, count, 0, 0, first_instance);
+            }
+        }
+        self.draws = draws;
+        Ok(())
+    }
+
+    fn upload_frame_data(&mut self, slot_index: usize, batch: &SceneBatch, instance_count: usize) -> Result<()> {
+        let need_lights = (batch.lights.len() as u64).max(1);
+        let need_instances = (instance_count as u64).max(1);
+        let slot = &self.slots[slot_index];
+        if need_lights > slot.light_capacity || need_instances > slot.instance_capacity {
+            let lights = need_lights.max(slot.light_capacity).next_power_of_two();
+            let inst = need_instances.max(slot.instance_capacity).next_power_of_two();
+            // The old slot's buffers and set are deferred: the frame before may still read them.
+            self.slots[slot_index] = self.create_slot(slot_index, lights, inst)?;
+        }
+        let slot = &mut self.slots[slot_index];
+        write(&mut slot.uniforms, bytemuck::bytes_of(&batch.uniforms()))?;
+        write(&mut slot.lights, bytemuck::cast_slice(&batch.lights))?;
+        // Instances straight into the mapped buffer: groups in order, then blended back to front.
+        match slot.instances.mapped_mut() {
+            Some(mapped) => batch.write_instances(mapped),
+            None => return Err(Error::InvalidArgument(format!("{}: not host-visible", slot.instances.name))),
+        }
+        Ok(())
+    }
+}
+
+fn write(buffer: &mut RawBuffer, bytes: &[u8]) -> Result<()> {
+    match buffer.mapped_mut() {
+        Some(mapped) => {
+            mapped[..bytes.len()].copy_from_slice(bytes);
+            Ok(())
+        }
+        None => Err(Error::InvalidArgument(format!("{}: not host-visible", buffer.name))),
+    }
+}
+
+impl Drop for SceneRenderer {
+    fn drop(&mut self) {
+        // The pipelines, buffers and sets are `Owned` (deferred); the layouts may go now: sets
+        // made from them stay valid, and none is written after the renderer is gone.
+        // SAFETY: no pipeline is created from them after this.
+        unsafe {
+            self.device.raw.destroy_descriptor_set_layout(self.frame_layout, None);
+            self.device.raw.destroy_descriptor_set_layout(self.material_layout, None);
+        }
+    }
+}

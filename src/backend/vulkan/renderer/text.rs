@@ -1,0 +1,121 @@
+//! The text batch on Vulkan: one alpha-blended pipeline (`text.vert` / `text.frag`, the target
+//! size as a push constant), a vertex buffer per frame in flight, one draw per atlas.
+
+use std::sync::Arc;
+
+use ash::vk;
+use ash::vk::Handle;
+
+use super::map::{PipelineParts, TargetFormat, pipeline_desc};
+use crate::backend::batch::{TEXT_VERTEX_SIZE, TextBatch, TextDraw, TextureHandle};
+use crate::backend::desc::{Blend, Cull, RenderState, Topology, VertexFormat, VertexLayout};
+use crate::backend::vulkan::descriptor::PooledSet;
+use crate::backend::vulkan::{BufferDesc, Device, FRAMES_IN_FLIGHT, MemoryIntent, Owned, RawBuffer, RawPipeline};
+use crate::error::{Error, Result};
+use crate::shaders::builtin;
+
+pub(crate) struct TextRenderer {
+    device: Arc<Device>,
+    set_layout: vk::DescriptorSetLayout,
+    pipeline: Owned<RawPipeline>,
+    buffers: Vec<(Owned<RawBuffer>, u64)>,
+    draws: Vec<TextDraw>,
+}
+
+impl TextRenderer {
+    pub fn new(device: Arc<Device>, target: TargetFormat) -> Result<Self> {
+        let set_layout =
+            device.create_set_layout("text.layout", &[(0, vk::DescriptorType::COMBINED_IMAGE_SAMPLER, vk::ShaderStageFlags::FRAGMENT)])?;
+        let layouts = [set_layout];
+        let parts = PipelineParts {
+            name: "text",
+            vertex_spirv: builtin("text.vert")?,
+            fragment_spirv: builtin("text.frag")?,
+            vertex_layout: VertexLayout::interleaved(&[VertexFormat::Float32x2, VertexFormat::Float32x2, VertexFormat::Float32x4]),
+            push_constant_size: 8,
+            set_layouts: &layouts,
+        };
+        let state = RenderState { topology: Topology::Triangles, cull: Cull::None, blend: Blend::Alpha, ..Default::default() };
+        let pipeline = Owned::new(&device, device.create_graphics_pipeline(&pipeline_desc(&device, parts, state, target))?);
+        let mut buffers = Vec::new();
+        for i in 0..FRAMES_IN_FLIGHT {
+            buffers.push((Owned::new(&device, create_vertex_buffer(&device, i, 4096)?), 4096));
+        }
+        Ok(TextRenderer { device, set_layout, pipeline, buffers, draws: Vec::new() })
+    }
+
+    /// Records the frame's text (inside rendering, after the scene); returns the draw calls.
+    pub fn record(&mut self, cmd: vk::CommandBuffer, slot: usize, extent: vk::Extent2D, batch: &TextBatch) -> Result<u32> {
+        if batch.is_empty() {
+            return Ok(0);
+        }
+        let total = batch.vertex_count() as u64;
+        if total > self.buffers[slot].1 {
+            let capacity = total.next_power_of_two();
+            // The old buffer is deferred: the frame before may still read it.
+            self.buffers[slot] = (Owned::new(&self.device, create_vertex_buffer(&self.device, slot, capacity)?), capacity);
+        }
+        let buffer = &mut self.buffers[slot].0;
+        let handle = buffer.handle;
+        let name = buffer.name.clone();
+        let mapped = buffer.mapped_mut().ok_or_else(|| Error::InvalidArgument(format!("{name}: not host-visible")))?;
+        let mut draws = std::mem::take(&mut self.draws);
+        batch.pack(mapped, &mut draws);
+        let raw = &self.device.raw;
+        let viewport = [extent.width as f32, extent.height as f32];
+        // SAFETY: cmd is recording inside rendering; buffers and sets outlive the frame.
+        unsafe {
+            raw.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, self.pipeline.handle);
+            raw.cmd_push_constants(
+                cmd,
+                self.pipeline.layout,
+                vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::FRAGMENT,
+                0,
+                bytemuck::cast_slice(&viewport),
+            );
+            raw.cmd_bind_vertex_buffers(cmd, 0, &[handle], &[0]);
+            for (binding, first, count) in &draws {
+                let set = vk::DescriptorSet::from_raw(binding.set);
+                raw.cmd_bind_descriptor_sets(cmd, vk::PipelineBindPoint::GRAPHICS, self.pipeline.layout, 0, &[set], &[]);
+                raw.cmd_draw(cmd, *count, 1, *first, 0);
+            }
+        }
+        let n = draws.len() as u32;
+        self.draws = draws;
+        Ok(n)
+    }
+
+    /// The descriptor set an atlas is drawn with.
+    pub fn atlas_set(&self, name: &str, atlas: &TextureHandle) -> Result<Owned<PooledSet>> {
+        let set = Owned::new(&self.device, self.device.allocate_set(self.set_layout, name)?);
+        let info = [vk::DescriptorImageInfo {
+            sampler: vk::Sampler::from_raw(atlas.sampler),
+            image_view: vk::ImageView::from_raw(atlas.image),
+            image_layout: vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL,
+        }];
+        let write = [vk::WriteDescriptorSet::default()
+            .dst_set(set.set)
+            .dst_binding(0)
+            .descriptor_type(vk::DescriptorType::COMBINED_IMAGE_SAMPLER)
+            .image_info(&info)];
+        // SAFETY: a new, unused set.
+        unsafe { self.device.raw.update_descriptor_sets(&write, &[]) };
+        Ok(set)
+    }
+}
+
+fn create_vertex_buffer(device: &Device, slot: usize, vertices: u64) -> Result<RawBuffer> {
+    device.create_buffer(&BufferDesc {
+        name: &format!("text.frame {slot}.vertices"),
+        size: vertices * TEXT_VERTEX_SIZE,
+        usage: vk::BufferUsageFlags::VERTEX_BUFFER,
+        intent: MemoryIntent::Upload,
+    })
+}
+
+impl Drop for TextRenderer {
+    fn drop(&mut self) {
+        // SAFETY: no set is allocated from the layout after this (see SceneRenderer's drop).
+        unsafe { self.device.raw.destroy_descriptor_set_layout(self.set_layout, None) };
+    }
+}
