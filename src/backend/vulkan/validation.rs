@@ -1,5 +1,5 @@
 //! The Vulkan validation layer's messages: classified here, counted by the neutral
-//! [`ValidationCounter`](crate::backend::validation::ValidationCounter).
+//! [`ValidationCounter`].
 //!
 //! Counting rules: messages of *validation* type with severity warning or error are counted
 //! (unless suppressed by VUID in [`suppressions`]); general and performance messages are only

@@ -26,11 +26,11 @@ fn main() -> ExitCode {
     let settings = Settings { width: 64, height: 64, headless: true, ..Default::default() };
     let report = lucerna::run_headless(&settings, |gfx| {
         let vertices = gfx.create_vertex_buffer("dependent.vertices", &[[-0.8f32, -0.8], [0.8, -0.8], [0.0, 0.8]])?;
-        let pipeline = gfx.create_pipeline(&GraphicsPipelineDesc {
+        let pipeline = gfx.create_pipeline(&PipelineDesc {
             name: "flat",
             vertex_spirv: shaders::get("flat.vert").unwrap_or_default(),
             fragment_spirv: shaders::get("flat.frag").unwrap_or_default(),
-            vertex_layout: VertexLayout::interleaved(&[vk::Format::R32G32_SFLOAT]),
+            vertex_layout: VertexLayout::interleaved(&[VertexFormat::Float32x2]),
             push_constant_size: 16,
             depth_test: false,
             ..Default::default()
