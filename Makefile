@@ -91,6 +91,7 @@ bench: deps
 
 # The pictures in examples/README.md and the README, rendered by the engine itself.
 pictures: deps
+	$(CARGO) run --release --example cube -- --headless --frames 30 --size 400x300 --out examples/pictures/cube.png
 	$(CARGO) run --release --example triangle -- --headless --size 400x300 --out examples/pictures/triangle.png
 	$(CARGO) run --release --example triangle_raw -- --size 400x300 --out examples/pictures/triangle_raw.png
 	$(CARGO) run --release --example showcase -- --headless --frames 60 --size 800x450 --out examples/pictures/showcase.png

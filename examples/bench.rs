@@ -272,7 +272,7 @@ struct Cubes {
 
 impl Cubes {
     fn new(gfx: &mut lucerna::Gfx, n: usize) -> lucerna::Result<Self> {
-        let cube = Arc::new(Model::from_mesh(gfx, "cube", &MeshData::cube(0.8), &MaterialDesc::default())?);
+        let cube = Model::from_mesh(gfx, "cube", &MeshData::cube(0.8), &MaterialDesc::default())?;
         let (positions, camera, lights) = cube_grid(n);
         let entities = positions.into_iter().map(|p| Entity { model: cube.clone(), transform: Transform::from_translation(p) }).collect();
         Ok(Cubes { entities, camera, lights })
@@ -318,7 +318,7 @@ fn terrain_mesh() -> (MeshData, Camera, Light) {
 }
 
 struct TerrainBench {
-    model: Model,
+    model: Arc<Model>,
     camera: Camera,
     light: Light,
 }

@@ -1,11 +1,11 @@
 //! Marching-cubes-style terrain with overhangs and caves: the isosurface (surface nets) of a
 //! 3D fractal density field, coloured rock / moss by slope, lit. FPS camera; F3 wireframe.
 
-use lucerna::glam::{Mat4, UVec3, Vec3, Vec4};
+use std::sync::Arc;
+
+use lucerna::glam::UVec3;
 use lucerna::prelude::*;
 use lucerna::procedural::{Fbm, colorize, surface_nets};
-use lucerna::render::{Attenuation, Light, MaterialDesc};
-use lucerna::scene::{FpsCamera, Model};
 
 /// Density: negative is rock. A ground level falling with height, broken by 3D fBm so the
 /// surface folds into overhangs, arches and caves.
@@ -15,7 +15,7 @@ pub fn density(noise: &Fbm, p: Vec3) -> f32 {
 
 /// The scene.
 pub struct Caves {
-    model: Model,
+    model: Arc<Model>,
     camera: FpsCamera,
     /// Always draw wireframe (F3, the engine's debug mode, does so too).
     pub wireframe: bool,
@@ -55,13 +55,8 @@ impl App for Caves {
             frame.set_wireframe(true); // F3 (the engine's debug mode) turns it on too
         }
         frame.set_ambient(Vec3::splat(0.25));
-        frame.add_light(Light::Directional { direction: Vec3::new(-0.5, -0.8, -0.2), color: Vec3::new(1.0, 0.95, 0.85), intensity: 0.8 });
-        frame.add_light(Light::Point {
-            position: Vec3::new(0.0, 8.0, 10.0),
-            color: Vec3::new(1.0, 0.7, 0.4),
-            intensity: 2.0,
-            attenuation: Attenuation::default(),
-        });
+        frame.add_light(Light::directional(Vec3::new(-0.5, -0.8, -0.2)).with_color(Vec3::new(1.0, 0.95, 0.85)).with_intensity(0.8));
+        frame.add_light(Light::point(Vec3::new(0.0, 8.0, 10.0)).with_color(Vec3::new(1.0, 0.7, 0.4)).with_intensity(2.0));
         self.model.draw(frame, Mat4::IDENTITY);
         Ok(())
     }

@@ -4,13 +4,9 @@
 //! lit by 4 coloured point lights and a directional light. FPS camera (mouse look, WASD, Space /
 //! Shift); F3 toggles the debug mode (wireframe).
 
-use std::path::Path;
 use std::sync::Arc;
 
-use lucerna::glam::{Mat4, Quat, Vec2, Vec3, Vec4};
 use lucerna::prelude::*;
-use lucerna::render::{Attenuation, Light, MaterialDesc, MeshData, TextureOptions};
-use lucerna::scene::{Entity, FpsCamera, Model, Transform};
 
 /// Atlas layout of the die texture: 5 × 4 cells of 64 px, one per face.
 const CELL: u32 = 64;
@@ -113,7 +109,7 @@ fn hue_to_rgb(h: f32) -> Vec3 {
 
 /// The scene.
 pub struct Meshes {
-    die: Model,
+    die: Arc<Model>,
     cubes: Vec<Entity>,
     camera: FpsCamera,
     /// Always draw wireframe (F3, the engine's debug mode, does so too).
@@ -130,14 +126,13 @@ impl Meshes {
             &icosahedron(),
             &MaterialDesc { diffuse: Vec4::ONE, diffuse_map: Some(die_texture), shininess: 48.0, ..Default::default() },
         )?;
-        let stone = lucerna::asset::load_image(&Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/textures/stone.jpg"))?;
-        let stone = Arc::new(gfx.create_texture("stone", &stone, TextureOptions::default())?);
-        let cube = Arc::new(Model::from_mesh(
+        let stone = gfx.load_texture(concat!(env!("CARGO_MANIFEST_DIR"), "/assets/textures/stone.jpg"))?;
+        let cube = Model::from_mesh(
             gfx,
             "cube",
             &MeshData::cube(1.0),
             &MaterialDesc { diffuse: Vec4::ONE, diffuse_map: Some(stone), specular: Vec3::splat(0.3), ..Default::default() },
-        )?);
+        )?;
         let cubes = (0..12)
             .map(|i| {
                 let a = i as f32 / 12.0 * std::f32::consts::TAU;
@@ -167,12 +162,12 @@ impl App for Meshes {
             frame.set_wireframe(true); // F3 (the engine's debug mode) turns it on too
         }
         frame.set_ambient(Vec3::splat(0.08));
-        frame.add_light(Light::Directional { direction: Vec3::new(-0.4, -1.0, -0.3), color: Vec3::new(1.0, 0.97, 0.9), intensity: 0.5 });
+        frame.add_light(Light::directional(Vec3::new(-0.4, -1.0, -0.3)).with_color(Vec3::new(1.0, 0.97, 0.9)).with_intensity(0.5));
         let colors = [Vec3::new(1.0, 0.3, 0.2), Vec3::new(0.2, 1.0, 0.3), Vec3::new(0.3, 0.4, 1.0), Vec3::new(1.0, 0.9, 0.3)];
         for (i, color) in colors.into_iter().enumerate() {
             let a = i as f32 * std::f32::consts::FRAC_PI_2 + t * 0.5;
             let position = Vec3::new(a.cos() * 2.5, 1.5, a.sin() * 2.5);
-            frame.add_light(Light::Point { position, color, intensity: 1.5, attenuation: Attenuation::default() });
+            frame.add_light(Light::point(position).with_color(color).with_intensity(1.5));
         }
         let spin = Mat4::from_rotation_y(t * 0.6) * Mat4::from_rotation_x(t * 0.35) * Mat4::from_scale(Vec3::splat(1.5));
         self.die.draw(frame, Mat4::from_translation(Vec3::new(0.0, 0.5, 0.0)) * spin);

@@ -5,10 +5,13 @@
 //! With a display it opens a window (Escape quits, F12 takes a screenshot, the title shows FPS);
 //! with `--headless` it writes `showcase.png`.
 
+use std::sync::Arc;
+
 use bytemuck::{Pod, Zeroable};
-use glam::{Mat4, Vec3};
 use lucerna::prelude::*;
+use lucerna::procedural::{TerrainDesc, terrain, thesis_heights};
 use lucerna::render::shaders::builtin;
+use lucerna::scene::ModelOptions;
 
 /// Position and sRGB colour, the layout of `shaders/colored.vert`.
 #[repr(C)]
@@ -21,7 +24,7 @@ struct ColoredVertex {
 /// A unit cube (`MeshData::cube`) with one sRGB colour per face, for the colored pipeline.
 fn cube() -> (Vec<ColoredVertex>, Vec<u32>) {
     let colors = [[0.90, 0.30, 0.25], [0.25, 0.75, 0.90], [0.95, 0.85, 0.30], [0.45, 0.35, 0.85], [0.35, 0.85, 0.45], [0.95, 0.55, 0.20]];
-    let mesh = lucerna::render::MeshData::cube(1.0);
+    let mesh = MeshData::cube(1.0);
     let vertices = mesh.positions.iter().enumerate().map(|(i, p)| ColoredVertex { position: p.to_array(), color: colors[i / 4] }).collect();
     (vertices, mesh.indices)
 }
@@ -31,8 +34,8 @@ pub struct Showcase {
     pipeline: Pipeline,
     cube: (Buffer, Buffer),
     triangle: Buffer,
-    terrain: lucerna::scene::Model,
-    spot: std::sync::Arc<lucerna::scene::Model>,
+    terrain: Arc<Model>,
+    spot: Arc<Model>,
     title_updated: f64,
 }
 
@@ -57,20 +60,15 @@ impl Showcase {
             push_constant_size: 64,
             ..Default::default()
         })?;
-        let island =
-            lucerna::procedural::TerrainDesc { columns: 96, rows: 96, size: lucerna::glam::Vec2::splat(8.0), ..Default::default() };
-        let heights = lucerna::procedural::thesis_heights(7, 2.0, 0.35);
+        let island = TerrainDesc { columns: 96, rows: 96, size: Vec2::splat(8.0), ..Default::default() };
+        let heights = thesis_heights(7, 2.0, 0.35);
         // An island: heights fall off towards the rim.
-        let mesh = lucerna::procedural::terrain(&island, |x, z| heights(x, z) + 0.2 - 0.03 * (x * x + z * z));
-        let terrain = lucerna::scene::Model::from_mesh(
-            gfx,
-            "island",
-            &mesh,
-            &lucerna::render::MaterialDesc { diffuse: glam::Vec4::ONE, specular: Vec3::splat(0.05), ..Default::default() },
-        )?;
+        let mesh = terrain(&island, |x, z| heights(x, z) + 0.2 - 0.03 * (x * x + z * z));
+        let material = MaterialDesc { diffuse: Vec4::ONE, specular: Vec3::splat(0.05), ..Default::default() };
+        let terrain = Model::from_mesh(gfx, "island", &mesh, &material)?;
         let spot_dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/models/spot");
-        let options = lucerna::scene::ModelOptions { diffuse_map: Some(spot_dir.join("spot_texture.png")), ..Default::default() };
-        let spot = lucerna::scene::Model::load_with(gfx, spot_dir.join("spot_triangulated.obj"), &options)?;
+        let options = ModelOptions { diffuse_map: Some(spot_dir.join("spot_texture.png")), ..Default::default() };
+        let spot = Model::load_with(gfx, spot_dir.join("spot_triangulated.obj"), &options)?;
         Ok(Showcase { pipeline, cube, triangle, terrain, spot, title_updated: 0.0 })
     }
 }
@@ -84,11 +82,7 @@ impl App for Showcase {
         let view_projection = projection * view;
         frame.set_camera(view_projection, eye);
         frame.set_ambient(Vec3::splat(0.3));
-        frame.add_light(lucerna::render::Light::Directional {
-            direction: Vec3::new(-0.4, -0.8, -0.5),
-            color: Vec3::new(1.0, 0.96, 0.9),
-            intensity: 0.9,
-        });
+        frame.add_light(Light::directional(Vec3::new(-0.4, -0.8, -0.5)).with_color(Vec3::new(1.0, 0.96, 0.9)).with_intensity(0.9));
         self.terrain.draw(frame, Mat4::from_translation(Vec3::new(0.0, -1.4, -3.0)) * Mat4::from_rotation_y(1.2));
         let spot =
             Mat4::from_translation(Vec3::new(0.0, -0.55, -0.6)) * Mat4::from_rotation_y(2.6 + t * 0.3) * Mat4::from_scale(Vec3::splat(0.7));

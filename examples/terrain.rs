@@ -6,11 +6,8 @@
 use std::process::ExitCode;
 use std::sync::Arc;
 
-use lucerna::glam::{Mat4, Vec2, Vec3};
 use lucerna::prelude::*;
 use lucerna::procedural::{TerrainDesc, terrain, thesis_heights};
-use lucerna::render::{Light, MaterialDesc};
-use lucerna::scene::{FpsCamera, Model};
 
 /// The terrain scene.
 pub struct Terrain {
@@ -28,12 +25,12 @@ impl Terrain {
     pub fn new(gfx: &mut Gfx, n: usize) -> lucerna::Result<Self> {
         let desc = TerrainDesc { columns: n, rows: n, size: Vec2::splat(150.0), ..Default::default() };
         let mesh = terrain(&desc, thesis_heights(2024, 30.0, 3.0));
-        let lit = Arc::new(Model::from_mesh(
+        let lit = Model::from_mesh(
             gfx,
             "terrain",
             &mesh,
-            &MaterialDesc { diffuse: lucerna::glam::Vec4::ONE, specular: Vec3::splat(0.05), shininess: 8.0, ..Default::default() },
-        )?);
+            &MaterialDesc { diffuse: Vec4::ONE, specular: Vec3::splat(0.05), shininess: 8.0, ..Default::default() },
+        )?;
         let unlit = Model {
             meshes: Vec::new(),
             materials: vec![Arc::new(gfx.create_material("terrain.unlit", &MaterialDesc::colored())?)],
@@ -60,7 +57,7 @@ impl App for Terrain {
             frame.set_wireframe(true); // F3 (the engine's debug mode) turns it on too
         }
         frame.set_ambient(Vec3::splat(0.35));
-        frame.add_light(Light::Directional { direction: Vec3::new(-0.5, -0.7, -0.4), color: Vec3::new(1.0, 0.96, 0.88), intensity: 0.9 });
+        frame.add_light(Light::directional(Vec3::new(-0.5, -0.7, -0.4)).with_color(Vec3::new(1.0, 0.96, 0.88)).with_intensity(0.9));
         let (mesh, _) = &self.lit.meshes[0];
         let material = if self.lighting { &self.lit.materials[0] } else { &self.unlit.materials[0] };
         frame.draw_mesh(mesh, material, Mat4::IDENTITY);
@@ -75,24 +72,9 @@ pub fn settings() -> Settings {
 
 #[allow(dead_code)] // unused when tests include this file as a module
 fn main() -> ExitCode {
-    let program = lucerna::app::args::program_name();
-    let result = (|| {
-        let args = lucerna::app::Args::parse_with(std::env::args().skip(1), &["grid"])?;
-        if args.help {
-            println!("{program} [--grid N (default 150)] {}", lucerna::app::args::USAGE);
-            return Ok(());
-        }
-        let n = match args.extra("grid") {
-            None => 150,
-            Some(v) => v
-                .parse::<usize>()
-                .ok()
-                .filter(|n| (2..=4096).contains(n))
-                .ok_or_else(|| lucerna::Error::InvalidArgument(format!("--grid {v:?}: a whole number 2..=4096")))?,
-        };
-        let mut settings = settings();
-        args.apply(&mut settings, &program);
-        lucerna::run(settings, |gfx| Terrain::new(gfx, n))
-    })();
-    lucerna::app::report(&program, result)
+    let cli = lucerna::app::Cli { usage: "[--grid N (default 150)]", options: &["grid"], positional: 0 };
+    lucerna::run_main_with(settings(), cli, |args| {
+        let n = args.number("grid", 150, 2..=4096)?;
+        Ok(move |gfx: &mut Gfx| Terrain::new(gfx, n))
+    })
 }

@@ -6,10 +6,8 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::sync::Arc;
 
-use lucerna::glam::{Mat4, Vec3};
 use lucerna::prelude::*;
-use lucerna::render::Light;
-use lucerna::scene::{Model, ModelOptions, OrbitCamera};
+use lucerna::scene::ModelOptions;
 
 /// The viewer: one model, an orbit camera, a key and a fill light.
 pub struct Viewer {
@@ -42,12 +40,8 @@ impl App for Viewer {
         // Key light from the upper left behind the viewer, a dimmer fill from the right.
         let view_dir = camera.forward;
         let right = view_dir.cross(Vec3::Y).normalize_or_zero();
-        frame.add_light(Light::Directional {
-            direction: (view_dir - right * 0.6 - Vec3::Y * 0.8).normalize(),
-            color: Vec3::ONE,
-            intensity: 0.9,
-        });
-        frame.add_light(Light::Directional { direction: (view_dir + right).normalize(), color: Vec3::new(0.8, 0.85, 1.0), intensity: 0.3 });
+        frame.add_light(Light::directional((view_dir - right * 0.6 - Vec3::Y * 0.8).normalize()).with_intensity(0.9));
+        frame.add_light(Light::directional((view_dir + right).normalize()).with_color(Vec3::new(0.8, 0.85, 1.0)).with_intensity(0.3));
         self.model.draw(frame, Mat4::IDENTITY);
         Ok(())
     }
@@ -60,24 +54,12 @@ pub fn settings() -> Settings {
 
 #[allow(dead_code)] // unused when tests include this file as a module
 fn main() -> ExitCode {
-    let program = lucerna::app::args::program_name();
-    let result = (|| {
-        let usage = format!("usage: {program} PATH.obj [--texture PATH.png] [--normals smooth|flat]");
-        let args = lucerna::app::Args::parse_with(std::env::args().skip(1), &["texture", "normals"])?;
-        if args.help {
-            println!("{usage} {}", lucerna::app::args::USAGE);
-            return Ok(());
-        }
-        let path = args.positional.first().map(PathBuf::from).ok_or_else(|| lucerna::Error::InvalidArgument(usage.clone()))?;
-        let flat_normals = match args.extra("normals") {
-            None | Some("smooth") => false,
-            Some("flat") => true,
-            Some(other) => return Err(lucerna::Error::InvalidArgument(format!("--normals {other:?}: smooth or flat; {usage}"))),
-        };
+    let usage = "PATH.obj [--texture PATH.png] [--normals smooth|flat]";
+    let cli = lucerna::app::Cli { usage, options: &["texture", "normals"], positional: 1 };
+    lucerna::run_main_with(settings(), cli, |args| {
+        let path = args.positional.first().map(PathBuf::from).ok_or_else(|| lucerna::Error::InvalidArgument(format!("usage: {usage}")))?;
+        let flat_normals = args.choice("normals", &["smooth", "flat"])? == "flat";
         let options = ModelOptions { diffuse_map: args.extra("texture").map(PathBuf::from), flat_normals };
-        let mut settings = settings();
-        args.apply(&mut settings, &program);
-        lucerna::run(settings, |gfx| Viewer::new(gfx, &path, &options))
-    })();
-    lucerna::app::report(&program, result)
+        Ok(move |gfx: &mut Gfx| Viewer::new(gfx, &path, &options))
+    })
 }

@@ -4,11 +4,10 @@
 
 use std::sync::Arc;
 
-use lucerna::glam::{IVec3, Mat4, Vec3, Vec4};
+use lucerna::glam::IVec3;
 use lucerna::prelude::*;
 use lucerna::procedural::{AIR, Atlas, Chunk, Face, Fbm, Perlin, mesh_chunk};
-use lucerna::render::{Light, MaterialDesc, TextureOptions, Wrap};
-use lucerna::scene::{FpsCamera, Model};
+use lucerna::render::Wrap;
 
 const CHUNK: usize = 16;
 const GRASS: u8 = 1;
@@ -59,7 +58,7 @@ fn tile(block: u8, face: Face) -> u32 {
 
 /// The scene: one model per chunk.
 pub struct Voxels {
-    chunks: Vec<Model>,
+    chunks: Vec<Arc<Model>>,
     camera: FpsCamera,
     /// Always draw wireframe (F3, the engine's debug mode, does so too).
     pub wireframe: bool,
@@ -111,7 +110,7 @@ impl App for Voxels {
             frame.set_wireframe(true); // F3 (the engine's debug mode) turns it on too
         }
         frame.set_ambient(Vec3::splat(0.4));
-        frame.add_light(Light::Directional { direction: Vec3::new(-0.4, -0.8, -0.3), color: Vec3::ONE, intensity: 0.8 });
+        frame.add_light(Light::directional(Vec3::new(-0.4, -0.8, -0.3)).with_intensity(0.8));
         for chunk in &self.chunks {
             chunk.draw(frame, Mat4::IDENTITY);
         }

@@ -41,7 +41,7 @@ pub mod scene;
 pub mod shaders;
 pub mod testing;
 
-pub use app::{App, Context, Frame, Settings, run, run_headless, run_main};
+pub use app::{App, Context, Frame, Settings, run, run_headless, run_main, run_main_with};
 pub use backend::{
     BackendKind, Blend, Cull, Msaa, PipelineDesc, PresentMode, Topology, ValidationMode, VertexAttribute, VertexFormat, VertexLayout,
 };

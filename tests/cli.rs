@@ -45,6 +45,18 @@ fn triangle_headless_writes_a_png_and_ends_with_the_validation_line() {
 }
 
 #[test]
+fn the_cube_example_renders_its_reference() {
+    let dir = std::env::temp_dir().join(format!("lucerna-cli-cube-{}", std::process::id()));
+    let out_path = dir.join("cube.png");
+    let out = run("cube", &["--headless", "--out", out_path.to_str().unwrap_or_default(), "--size", "160x120", "--frames", "30"], &[]);
+    assert_eq!(out.status.code(), Some(0), "stderr: {}", String::from_utf8_lossy(&out.stderr));
+    assert_eq!(last_stderr_line(&out), clean_summary());
+    let image = lucerna::testing::load_png(&out_path).unwrap_or_else(|e| panic!("{e}"));
+    lucerna::testing::assert_reference("cube", &image, lucerna::testing::Tolerance::default());
+    let _ = std::fs::remove_dir_all(dir);
+}
+
+#[test]
 fn bad_arguments_exit_1_with_a_message_not_a_panic() {
     for args in [&["--size", "huge"][..], &["--frames", "-3"], &["--what"], &["--out"]] {
         let out = run("triangle", args, &[]);
@@ -137,7 +149,8 @@ fn examples_run_windowed_and_close_after_their_frames() {
     let data = |rel: &str| format!("{}/tests/data/obj/{rel}", env!("CARGO_MANIFEST_DIR"));
     let spot = data("spot/spot_triangulated.obj");
     let texture = data("spot/spot_texture.png");
-    let runs: [(&str, Vec<&str>); 8] = [
+    let runs: [(&str, Vec<&str>); 9] = [
+        ("cube", vec!["--frames", "5"]),
         ("triangle", vec!["--frames", "5"]),
         ("text", vec!["--frames", "5"]),
         ("terrain", vec!["--frames", "5"]),

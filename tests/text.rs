@@ -49,7 +49,7 @@ fn headless_runs_show_no_overlay_unless_asked() {
 }
 
 /// One lit cube in debug mode, switched on from code.
-struct DebugCube(Model);
+struct DebugCube(std::sync::Arc<Model>);
 
 impl App for DebugCube {
     fn render(&mut self, frame: &mut Frame<'_>) -> lucerna::Result<()> {

@@ -1,10 +1,24 @@
 //! The command-line arguments every example accepts:
 //! `--headless --frames N --out PATH.png --size WxH`.
 
+use std::fmt::Display;
+use std::ops::RangeInclusive;
 use std::path::PathBuf;
+use std::str::FromStr;
 
 use super::settings::Settings;
 use crate::error::{Error, Result};
+
+/// What a program takes besides the common arguments, for [`crate::run_main_with`].
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Cli<'a> {
+    /// Its own part of the usage line (`"PATH.obj [--texture PATH.png]"`).
+    pub usage: &'a str,
+    /// The names of its `--NAME VALUE` options.
+    pub options: &'a [&'a str],
+    /// How many arguments that are not options it takes at most (the viewer's model path).
+    pub positional: usize,
+}
 
 /// The usage line printed with argument errors.
 pub const USAGE: &str =
@@ -76,6 +90,27 @@ impl Args {
     /// The value of an extra option.
     pub fn extra(&self, name: &str) -> Option<&str> {
         self.extra.iter().rev().find(|(n, _)| n == name).map(|(_, v)| v.as_str())
+    }
+
+    /// The value of `--NAME` as a number within `range`, or `default` when it is absent; a
+    /// value that is not one is an error naming the option and the range.
+    pub fn number<T: FromStr + PartialOrd + Display>(&self, name: &str, default: T, range: RangeInclusive<T>) -> Result<T> {
+        let Some(v) = self.extra(name) else { return Ok(default) };
+        match v.parse::<T>() {
+            Ok(n) if range.contains(&n) => Ok(n),
+            _ => Err(Error::InvalidArgument(format!("--{name} {v:?}: expected a number in {}..={}", range.start(), range.end()))),
+        }
+    }
+
+    /// The value of `--NAME`, one of `choices` (the first when absent).
+    pub fn choice<'c>(&self, name: &str, choices: &[&'c str]) -> Result<&'c str> {
+        let first = choices.first().copied().unwrap_or_default();
+        let Some(v) = self.extra(name) else { return Ok(first) };
+        choices
+            .iter()
+            .copied()
+            .find(|c| *c == v)
+            .ok_or_else(|| Error::InvalidArgument(format!("--{name} {v:?}: expected one of {}", choices.join(", "))))
     }
 
     /// Applies the arguments to `settings`. `program` names the default `--out` (`<program>.png`).
@@ -161,6 +196,19 @@ mod tests {
         assert!(msg(&["--frames", "0"]).contains("at least one frame"));
         assert!(msg(&["--frames"]).contains("needs a value"));
         assert!(msg(&["--bogus"]).contains("unknown argument \"--bogus\""));
+    }
+
+    #[test]
+    fn numbers_and_choices_are_checked_against_what_the_program_takes() {
+        let a = Args::parse_with(["--grid", "64", "--normals", "flat", "--n", "9000"].map(String::from), &["grid", "normals", "n"]);
+        let a = a.unwrap_or_default();
+        assert_eq!(a.number("grid", 150usize, 2..=4096).ok(), Some(64));
+        assert_eq!(a.number("absent", 150usize, 2..=4096).ok(), Some(150));
+        let e = a.number("n", 1usize, 2..=4096).err().map(|e| e.to_string()).unwrap_or_default();
+        assert!(e.contains("--n \"9000\"") && e.contains("2..=4096"), "{e}");
+        assert_eq!(a.choice("normals", &["smooth", "flat"]).ok(), Some("flat"));
+        assert_eq!(a.choice("absent", &["smooth", "flat"]).ok(), Some("smooth"));
+        assert!(a.choice("grid", &["smooth", "flat"]).is_err());
     }
 
     #[test]

@@ -16,7 +16,7 @@ pub mod window;
 use std::process::ExitCode;
 
 pub use crate::input::{self, Input, Key, MouseButton};
-pub use args::Args;
+pub use args::{Args, Cli};
 pub use frame::{Context, Frame};
 pub use headless::{HeadlessReport, run_headless};
 pub use settings::Settings;
@@ -37,6 +37,13 @@ pub trait App {
     fn render(&mut self, frame: &mut Frame<'_>) -> Result<()>;
 }
 
+/// A closure is an app that only renders: `lucerna::run_main(settings, |gfx| Ok(move |frame: &mut Frame<'_>| { … }))`.
+impl<F: FnMut(&mut Frame<'_>) -> Result<()>> App for F {
+    fn render(&mut self, frame: &mut Frame<'_>) -> Result<()> {
+        self(frame)
+    }
+}
+
 /// Runs an app: in a window, or headless when `settings.headless` or `LUCERNA_HEADLESS=1`
 /// (then the last of `settings.frames` frames is written to `settings.out`, if set).
 pub fn run<A: App, F: FnOnce(&mut Gfx) -> Result<A>>(settings: Settings, init: F) -> Result<()> {
@@ -55,20 +62,50 @@ pub fn run<A: App, F: FnOnce(&mut Gfx) -> Result<A>>(settings: Settings, init: F
 
 /// `main` for examples and small programs: parses `--headless --frames N --out PATH --size WxH`
 /// into `settings`, runs, and turns any error into a message on stderr and exit code 1.
-pub fn run_main<A: App, F: FnOnce(&mut Gfx) -> Result<A>>(mut settings: Settings, init: F) -> ExitCode {
+pub fn run_main<A: App, F: FnOnce(&mut Gfx) -> Result<A>>(settings: Settings, init: F) -> ExitCode {
+    run_main_with(settings, Cli::default(), |_| Ok(init))
+}
+
+/// [`run_main`] for a program with arguments of its own (`cli`): `setup` reads them from the
+/// parsed [`Args`] ([`Args::number`], [`Args::choice`], `positional`) and returns the init
+/// closure. `--help` prints the whole usage line; any error exits 1 with a message.
+///
+/// ```no_run
+/// # use lucerna::prelude::*;
+/// # struct Terrain;
+/// # impl App for Terrain { fn render(&mut self, _: &mut Frame<'_>) -> lucerna::Result<()> { Ok(()) } }
+/// fn main() -> std::process::ExitCode {
+///     let cli = lucerna::app::Cli { usage: "[--grid N]", options: &["grid"], positional: 0 };
+///     lucerna::run_main_with(Settings::default(), cli, |args| {
+///         let n: usize = args.number("grid", 150, 2..=4096)?;
+///         Ok(move |_gfx: &mut Gfx| { let _ = n; Ok(Terrain) })
+///     })
+/// }
+/// ```
+pub fn run_main_with<A: App, F: FnOnce(&mut Gfx) -> Result<A>>(
+    mut settings: Settings,
+    cli: Cli<'_>,
+    setup: impl FnOnce(&Args) -> Result<F>,
+) -> ExitCode {
     logger::install();
     let program = args::program_name();
-    let args = match Args::parse(std::env::args().skip(1)) {
+    let usage =
+        if cli.usage.is_empty() { format!("{program}: {}", args::USAGE) } else { format!("{program} {}; {}", cli.usage, args::USAGE) };
+    let args = match Args::parse_with(std::env::args().skip(1), cli.options) {
         Ok(a) => a,
         Err(e) => return fail(&program, &e),
     };
     if args.help {
-        println!("{program}: {}", args::USAGE);
+        println!("{usage}");
         return ExitCode::SUCCESS;
     }
-    if let Some(extra) = args.positional.first() {
-        return fail(&program, &crate::Error::InvalidArgument(format!("unknown argument {extra:?}; {}", args::USAGE)));
+    if let Some(extra) = args.positional.get(cli.positional) {
+        return fail(&program, &crate::Error::InvalidArgument(format!("unknown argument {extra:?}; usage: {usage}")));
     }
+    let init = match setup(&args) {
+        Ok(init) => init,
+        Err(e) => return fail(&program, &e),
+    };
     args.apply(&mut settings, &program);
     report(&program, run(settings, init))
 }

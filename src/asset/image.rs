@@ -15,7 +15,8 @@ pub const MAX_DECODE_BYTES: u64 = 1 << 30;
 
 /// Loads a PNG or JPEG file as RGBA8 (grey, grey+alpha, palette, RGB and 16-bit are converted;
 /// interlaced PNGs decode too). The error names the file.
-pub fn load_image(path: &Path) -> Result<RgbaImage> {
+pub fn load_image(path: impl AsRef<Path>) -> Result<RgbaImage> {
+    let path = path.as_ref();
     let reader = ImageReader::open(path).map_err(|e| Error::io(path, e))?;
     decode(reader, path)
 }

@@ -84,7 +84,8 @@ impl ModelData {
 }
 
 /// Loads an OBJ file (and its MTL libraries).
-pub fn load_obj(path: &Path, options: &ObjOptions) -> Result<ModelData> {
+pub fn load_obj(path: impl AsRef<Path>, options: &ObjOptions) -> Result<ModelData> {
+    let path = path.as_ref();
     let bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
     let text = String::from_utf8(bytes)
         .map_err(|e| model_error(path, line_of_offset_bytes(e.as_bytes(), e.utf8_error().valid_up_to()), "not UTF-8 text"))?;

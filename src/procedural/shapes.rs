@@ -1,6 +1,7 @@
 //! Base meshes: a plane as triangle strips with primitive restart (the thesis' construction),
-//! a cube from six planes, a sphere from a normalised cube (the thesis' method) and a UV
-//! sphere; and mesh manipulation (displacement, colouring).
+//! a sphere from a normalised cube made of six such planes (the thesis' method) and a UV
+//! sphere; and mesh manipulation (displacement, colouring). The one plain cube is
+//! [`MeshData::cube`].
 
 use glam::{Mat4, Quat, Vec2, Vec3, Vec4};
 
@@ -40,8 +41,9 @@ pub fn strip_indices(columns: usize, rows: usize) -> Vec<u32> {
     indices
 }
 
-/// A cube of edge `size` from six `n × n` planes (strips joined by restarts), normals outward.
-pub fn cube(n: usize, size: f32) -> MeshData {
+/// A cube of edge `size` from six `n × n` planes (strips joined by restarts), normals outward:
+/// the base of [`cube_sphere`].
+fn planes_cube(n: usize, size: f32) -> MeshData {
     let faces = [
         Quat::IDENTITY,                                      // +Y
         Quat::from_rotation_x(std::f32::consts::PI),         // −Y
@@ -65,9 +67,10 @@ pub fn cube(n: usize, size: f32) -> MeshData {
     out.unwrap_or_default()
 }
 
-/// A sphere of `radius` from a normalised `n × n`-per-face cube (even triangles, no poles).
+/// A sphere of `radius` from a cube of six `n × n` planes, each vertex pushed out to the
+/// sphere (even triangles, no poles).
 pub fn cube_sphere(n: usize, radius: f32) -> MeshData {
-    let mut mesh = cube(n, 2.0);
+    let mut mesh = planes_cube(n, 2.0);
     let normals: Vec<Vec3> = mesh.positions.iter().map(|p| p.normalize_or_zero()).collect();
     mesh.positions = normals.iter().map(|n| *n * radius).collect();
     mesh.normals = Some(normals);
@@ -150,7 +153,7 @@ mod tests {
 
     #[test]
     fn cube_and_spheres_are_closed_outward_and_round() {
-        let c = cube(4, 2.0);
+        let c = planes_cube(4, 2.0);
         assert!(c.validate("cube").is_ok());
         assert_eq!(c.triangles().len(), 6 * 3 * 3 * 2);
         outward(&c);

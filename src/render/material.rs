@@ -61,6 +61,11 @@ impl Default for MaterialDesc {
 }
 
 impl MaterialDesc {
+    /// A lit material whose colour is `map` (white diffuse, the default specular).
+    pub fn textured(map: Arc<Texture>) -> Self {
+        MaterialDesc { diffuse: Vec4::ONE, diffuse_map: Some(map), ..Default::default() }
+    }
+
     /// An unlit material showing vertex colours (times `diffuse`).
     pub fn colored() -> Self {
         MaterialDesc { diffuse: Vec4::ONE, lit: false, ..Default::default() }

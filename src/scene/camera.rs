@@ -28,6 +28,11 @@ impl Default for Camera {
 }
 
 impl Camera {
+    /// A camera at `eye` looking at `target` (the default lens: 45° vertical, 0.1 to 1000).
+    pub fn look_at(eye: Vec3, target: Vec3) -> Camera {
+        Camera { position: eye, forward: (target - eye).try_normalize().unwrap_or(Vec3::NEG_Z), ..Camera::default() }
+    }
+
     /// World → view (right-handed, +Y up).
     pub fn view(&self) -> Mat4 {
         let up = if self.forward.cross(Vec3::Y).length_squared() < 1e-8 { Vec3::Z } else { Vec3::Y };
@@ -189,6 +194,14 @@ impl OrbitCamera {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn look_at_points_the_camera_at_its_target() {
+        let c = Camera::look_at(Vec3::new(3.0, 2.0, 3.0), Vec3::ZERO);
+        let clip = c.view_projection(1.0) * Vec3::ZERO.extend(1.0);
+        assert!((clip.x / clip.w).abs() < 1e-5 && (clip.y / clip.w).abs() < 1e-5, "the target projects to the centre: {clip}");
+        assert_eq!(Camera::look_at(Vec3::ONE, Vec3::ONE).forward, Vec3::NEG_Z, "eye on the target: a default direction, not NaN");
+    }
 
     #[test]
     fn fps_camera_looks_down_minus_z_and_clamps_pitch() {

@@ -8,8 +8,9 @@ use std::sync::Arc;
 use glam::{Mat4, Vec4};
 
 use super::transform::Transform;
-use crate::asset::{MaterialData, ModelData, ObjOptions, load_image, load_obj};
+use crate::asset::{MaterialData, ModelData, ObjOptions, load_obj};
 use crate::error::Result;
+use crate::render::gfx::canonical;
 use crate::render::texture::TextureAlpha;
 use crate::render::{AlphaMode, Bounds, Gfx, Material, MaterialDesc, Mesh, MeshData, Pass, Texture, TextureOptions};
 
@@ -66,11 +67,12 @@ impl Model {
         Ok(Model { meshes, materials, bounds: data.bounds() })
     }
 
-    /// A model of one mesh and one material.
-    pub fn from_mesh(gfx: &Gfx, name: &str, data: &MeshData, material: &MaterialDesc) -> Result<Model> {
+    /// A model of one mesh and one material (shared like a loaded one: `Arc<Model>`, which
+    /// entities hold).
+    pub fn from_mesh(gfx: &Gfx, name: &str, data: &MeshData, material: &MaterialDesc) -> Result<Arc<Model>> {
         let mesh = gfx.create_mesh(name, data)?;
         let material = Arc::new(gfx.create_material(&format!("{name}.material"), material)?);
-        Ok(Model { bounds: mesh.bounds, meshes: vec![(mesh, 0)], materials: vec![material] })
+        Ok(Arc::new(Model { bounds: mesh.bounds, meshes: vec![(mesh, 0)], materials: vec![material] }))
     }
 
     /// Queues every mesh at `transform` (instanced with other draws of the same model).
@@ -99,19 +101,10 @@ impl Entity {
     }
 }
 
-fn canonical(path: &Path) -> PathBuf {
-    std::fs::canonicalize(path).unwrap_or_else(|_| path.to_path_buf())
-}
-
 /// A texture file, shared with every other user of the same file; `None` (with a warning
 /// naming the file) when it cannot be loaded, so the model still loads.
 fn texture(gfx: &Gfx, path: &Path, srgb: bool) -> Option<Arc<Texture>> {
-    let key = format!("texture:{}:{srgb}", canonical(path).display());
-    let loaded = gfx.cached(&key, || {
-        let image = load_image(path)?;
-        gfx.create_texture(&path.display().to_string(), &image, TextureOptions { srgb, ..Default::default() })
-    });
-    match loaded {
+    match gfx.load_texture_with(path, TextureOptions { srgb, ..Default::default() }) {
         Ok(t) => Some(t),
         Err(e) => {
             log::warn!("texture {}: {e}; using a neutral texture", path.display());
