@@ -106,8 +106,7 @@ pub trait Backend {
     fn draw_text(&self, batch: &TextBatch) -> Result<u32>;
 
     /// Ends the frame: submits, presents when windowed, and with `capture` returns the frame's
-    /// pixels (RGBA8, rows top-first) once the GPU has finished it. The first frame is waited
-    /// for too, so "first frame finished" is a measured time.
+    /// pixels (RGBA8, rows top-first) once the GPU has finished it.
     fn end_frame(&mut self, capture: bool) -> Result<Option<image::RgbaImage>>;
 
     /// Waits until the GPU has finished every submitted frame.

@@ -267,8 +267,13 @@ impl Gfx {
     }
 
     /// Ends rendering, submits (and presents). With `capture`, returns the frame's pixels.
+    /// The first frame is waited for too, so "first frame finished" is a measured time.
     pub(crate) fn end_frame(&mut self, capture: bool) -> Result<Option<image::RgbaImage>> {
-        self.backend.end_frame(capture)
+        let image = self.backend.end_frame(capture)?;
+        if !capture && self.backend.frames_submitted() == 1 {
+            self.backend.wait_idle()?;
+        }
+        Ok(image)
     }
 
     /// Waits until the GPU has finished every submitted frame.

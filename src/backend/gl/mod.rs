@@ -280,10 +280,6 @@ impl Backend for GlGfx {
             if let Ok(fence) = gl.fence_sync(glow::SYNC_GPU_COMMANDS_COMPLETE, 0) {
                 self.fences.push_back(fence);
             }
-            if self.frames_submitted == 0 && !capture {
-                // The first frame is waited for too, so "first frame finished" is a measured time.
-                gl.finish();
-            }
             image
         };
         self.ctx.swap_buffers()?;

@@ -400,15 +400,14 @@ impl Backend for VulkanGfx {
             _ => self.frames.submit(&device, None, None)?,
         }
         self.frames_submitted += 1;
-        if !capture && self.frames_submitted > 1 {
+        if !capture {
             return Ok(None);
         }
-        // The first frame is waited for too, so "first frame finished" is a measured time.
         // SAFETY: the fence belongs to this device.
         unsafe { device.raw.wait_for_fences(&[fence], true, u64::MAX) }.vk("vkWaitForFences", "captured frame")?;
-        match (&self.readback, capture) {
-            (Some(readback), true) => readback.to_rgba().map(Some),
-            _ => Ok(None),
+        match &self.readback {
+            Some(readback) => readback.to_rgba().map(Some),
+            None => Ok(None),
         }
     }
 
