@@ -12,7 +12,7 @@ use bytemuck::{Pod, Zeroable};
 use lucerna::backend::vulkan::barrier::ImageState;
 use lucerna::backend::vulkan::target::begin_rendering;
 use lucerna::backend::vulkan::{Device, FrameRing, GraphicsPipelineDesc, Instance, InstanceDesc, OffscreenTarget, Readback, vk};
-use lucerna::backend::{ValidationMode, VertexFormat, VertexLayout};
+use lucerna::backend::{RenderState, ValidationMode, VertexFormat, VertexLayout};
 
 mod shaders {
     include!(concat!(env!("OUT_DIR"), "/example_shaders.rs"));
@@ -56,7 +56,7 @@ pub fn render(width: u32, height: u32, frames: u32, validation: ValidationMode) 
         vertex_spirv: shaders::get("triangle.vert").unwrap_or_default(),
         fragment_spirv: shaders::get("triangle.frag").unwrap_or_default(),
         vertex_layout: VertexLayout::interleaved(&[VertexFormat::Float32x2, VertexFormat::Float32x3]),
-        depth_test: false,
+        state: RenderState { depth_test: false, ..Default::default() },
         ..Default::default()
     })?;
     let mut ring = FrameRing::new(&device)?;

@@ -8,10 +8,10 @@ use bytemuck::{Pod, Zeroable};
 use lucerna::backend::vulkan::barrier::ImageState;
 use lucerna::backend::vulkan::target::begin_rendering;
 use lucerna::backend::vulkan::{Device, FrameRing, GraphicsPipelineDesc, Instance, InstanceDesc, OffscreenTarget, RawBuffer, vk};
-use lucerna::backend::{ValidationMode, VertexAttribute, VertexFormat, VertexLayout};
+use lucerna::backend::{RenderState, ValidationMode, VertexAttribute, VertexFormat, VertexLayout};
 use lucerna::glam::{Mat4, UVec4, Vec3, Vec4};
+use lucerna::render::MeshData;
 use lucerna::render::shaders::builtin;
-use lucerna::render::{MeshData, Topology};
 
 /// Frame uniforms, lights, material and instance layouts of `shaders/lit.*`.
 #[repr(C)]
@@ -171,12 +171,7 @@ pub fn render(scene: &CubeScene, width: u32, height: u32, frames: u32, validatio
         vertex_spirv: builtin("lit.vert")?,
         fragment_spirv: builtin("lit.frag")?,
         vertex_layout: VertexLayout { strides: vec![12, 12, color_stride, 8, 80], instance_bindings: vec![4], attributes },
-        topology: if cube.topology == Topology::TriangleStrip {
-            vk::PrimitiveTopology::TRIANGLE_STRIP
-        } else {
-            vk::PrimitiveTopology::TRIANGLE_LIST
-        },
-        primitive_restart: cube.topology == Topology::TriangleStrip,
+        state: RenderState { topology: cube.topology, ..Default::default() },
         set_layouts: &layouts,
         ..Default::default()
     })?;

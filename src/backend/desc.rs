@@ -210,8 +210,9 @@ pub enum Blend {
 }
 
 /// The fixed-function state of a pipeline: what both backends set the same way, from the one
-/// mapping each has (Vulkan pipeline state, GL state calls).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+/// mapping each has (Vulkan pipeline state, GL state calls). The default is a `PipelineDesc`'s:
+/// triangles, back faces culled, depth tested and written, opaque.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub struct RenderState {
     /// Primitive topology (strips restart at [`RESTART_INDEX`]).
     pub topology: Topology,
@@ -225,6 +226,19 @@ pub struct RenderState {
     pub depth_write: bool,
     /// Colour blending.
     pub blend: Blend,
+}
+
+impl Default for RenderState {
+    fn default() -> Self {
+        RenderState {
+            topology: Topology::Triangles,
+            cull: Cull::Back,
+            wireframe: false,
+            depth_test: true,
+            depth_write: true,
+            blend: Blend::Opaque,
+        }
+    }
 }
 
 /// How to make a graphics pipeline for the context's target (its colour and depth formats and

@@ -12,7 +12,7 @@ pub use scene::{
     ABSENT_COLOR, ABSENT_NORMAL, ABSENT_UV, ATTRIBUTE_SIZES, DrawHeader, FRAME_UNIFORMS_SIZE, FrameUniforms, GpuLight, INSTANCE_SIZE,
     Instance, LIGHT_SIZE, PipelineKey, PreparedDraw, SceneBatch,
 };
-pub use text::{TEXT_VERTEX_SIZE, TextBatch, TextDraw, TextVertex};
+pub use text::{TEXT_STATE, TEXT_VERTEX_SIZE, TextBatch, TextDraw, TextVertex};
 
 /// A sampled texture as raw handles: Vulkan's image view and sampler, or GL's texture and
 /// sampler names.

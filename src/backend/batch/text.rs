@@ -5,6 +5,17 @@ use bytemuck::{Pod, Zeroable};
 use glam::{Vec2, Vec4};
 
 use super::TextureBinding;
+use crate::backend::desc::{Blend, Cull, RenderState, Topology};
+
+/// How text is drawn, on both backends: triangles, no culling, no depth, alpha blended.
+pub const TEXT_STATE: RenderState = RenderState {
+    topology: Topology::Triangles,
+    cull: Cull::None,
+    wireframe: false,
+    depth_test: false,
+    depth_write: false,
+    blend: Blend::Alpha,
+};
 
 /// One corner of a glyph or box quad.
 #[repr(C)]

@@ -7,8 +7,7 @@ use glow::HasContext;
 use super::state::{self, bind_texture};
 use super::stream::Stream;
 use super::{PUSH_CONSTANT_BINDING, program};
-use crate::backend::batch::{TEXT_VERTEX_SIZE, TextBatch, TextDraw};
-use crate::backend::desc::{Blend, Cull, RenderState, Topology};
+use crate::backend::batch::{TEXT_STATE, TEXT_VERTEX_SIZE, TextBatch, TextDraw};
 use crate::error::{Error, Result};
 use crate::shaders::builtin_gl;
 
@@ -67,7 +66,7 @@ impl GlText {
             gl.use_program(Some(self.program));
             gl.bind_vertex_array(Some(self.vao));
             gl.bind_vertex_buffer(0, Some(self.vertices.buffer), 0, TEXT_VERTEX_SIZE as i32);
-            state::apply(gl, &RenderState { topology: Topology::Triangles, cull: Cull::None, blend: Blend::Alpha, ..Default::default() });
+            state::apply(gl, &TEXT_STATE);
             for &(binding, first, count) in &self.draws {
                 bind_texture(gl, ATLAS_UNIT, binding.texture);
                 gl.draw_arrays(glow::TRIANGLES, first as i32, count as i32);

@@ -53,11 +53,6 @@ pub struct RawBuffer {
 }
 
 impl RawBuffer {
-    /// A null buffer owning nothing (destroying it is a no-op), for moving a buffer out of a struct.
-    pub fn placeholder() -> Self {
-        RawBuffer { handle: vk::Buffer::null(), size: 0, name: String::new(), allocation: None }
-    }
-
     /// The mapped bytes of an `Upload`/`Readback` buffer.
     pub fn mapped(&self) -> Option<&[u8]> {
         self.allocation.as_ref()?.mapped_slice().map(|s| &s[..self.size as usize])

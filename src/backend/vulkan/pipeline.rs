@@ -3,7 +3,7 @@
 use ash::vk;
 
 use super::device::Device;
-use crate::backend::desc::{Blend, VertexFormat, VertexLayout};
+use crate::backend::desc::{Blend, Cull, RenderState, Topology, VertexFormat, VertexLayout};
 use crate::error::{Error, Result, VkResultExt};
 
 /// The Vulkan format of a vertex attribute.
@@ -20,8 +20,10 @@ pub fn vertex_format(format: VertexFormat) -> vk::Format {
     }
 }
 
-/// How to make a graphics pipeline in Vulkan terms (the renderer maps lucerna's neutral
-/// `PipelineDesc` to this; raw-Vulkan users fill it themselves).
+/// How to make a graphics pipeline in Vulkan terms: shaders, vertex input and lucerna's
+/// neutral render state (mapped to Vulkan here, the one place), plus what only Vulkan has —
+/// descriptor set layouts and the attachments' formats and samples. The renderer fills it from
+/// a `PipelineDesc`; raw-Vulkan users fill it themselves.
 #[derive(Debug, Clone)]
 pub struct GraphicsPipelineDesc<'a> {
     /// Debug name ("triangle").
@@ -30,27 +32,11 @@ pub struct GraphicsPipelineDesc<'a> {
     pub vertex_spirv: &'a [u8],
     /// Fragment shader SPIR-V, entry point `main`.
     pub fragment_spirv: &'a [u8],
-    /// The vertex shader's GL-form GLSL for the GL backend, overriding the one `lucerna_build`
-    /// embeds in the SPIR-V (needed only for SPIR-V made elsewhere); Vulkan ignores it.
-    pub vertex_gl: Option<&'a str>,
-    /// The fragment shader's GLSL for the GL backend; Vulkan ignores it.
-    pub fragment_gl: Option<&'a str>,
     /// Vertex input.
     pub vertex_layout: VertexLayout,
-    /// Primitive topology.
-    pub topology: vk::PrimitiveTopology,
-    /// Restart strips at index `0xFFFFFFFF`.
-    pub primitive_restart: bool,
-    /// Fill, or lines for wireframe.
-    pub polygon_mode: vk::PolygonMode,
-    /// Faces culled (front faces are counter-clockwise).
-    pub cull_mode: vk::CullModeFlags,
-    /// Test depth (`LESS`).
-    pub depth_test: bool,
-    /// Write depth (when testing it); off for blended surfaces.
-    pub depth_write: bool,
-    /// Colour blending.
-    pub blend: Blend,
+    /// Topology (strips restart at `RESTART_INDEX`), culling, wireframe (filled on devices
+    /// without `fillModeNonSolid`), depth test and write, blending.
+    pub state: RenderState,
     /// Bytes of push constants the host pushes (vertex + fragment stages).
     pub push_constant_size: u32,
     /// Descriptor set layouts, by set index.
@@ -69,22 +55,34 @@ impl Default for GraphicsPipelineDesc<'_> {
             name: "pipeline",
             vertex_spirv: &[],
             fragment_spirv: &[],
-            vertex_gl: None,
-            fragment_gl: None,
             vertex_layout: VertexLayout::default(),
-            topology: vk::PrimitiveTopology::TRIANGLE_LIST,
-            primitive_restart: false,
-            polygon_mode: vk::PolygonMode::FILL,
-            cull_mode: vk::CullModeFlags::BACK,
-            depth_test: true,
-            depth_write: true,
-            blend: Blend::Opaque,
+            state: RenderState::default(),
             push_constant_size: 0,
             set_layouts: &[],
             color_format: super::image::COLOR_FORMAT,
             depth_format: super::image::DEPTH_FORMAT,
             samples: vk::SampleCountFlags::TYPE_1,
         }
+    }
+}
+
+/// The topology, and whether indexed draws restart at `RESTART_INDEX` (strips do).
+pub fn topology(t: Topology) -> (vk::PrimitiveTopology, bool) {
+    match t {
+        Topology::Triangles => (vk::PrimitiveTopology::TRIANGLE_LIST, false),
+        Topology::TriangleStrip => (vk::PrimitiveTopology::TRIANGLE_STRIP, true),
+        Topology::Lines => (vk::PrimitiveTopology::LINE_LIST, false),
+        Topology::LineStrip => (vk::PrimitiveTopology::LINE_STRIP, true),
+        Topology::Points => (vk::PrimitiveTopology::POINT_LIST, false),
+    }
+}
+
+/// Culled faces.
+pub fn cull(c: Cull) -> vk::CullModeFlags {
+    match c {
+        Cull::None => vk::CullModeFlags::NONE,
+        Cull::Back => vk::CullModeFlags::BACK,
+        Cull::Front => vk::CullModeFlags::FRONT,
     }
 }
 
@@ -180,20 +178,22 @@ impl Device {
         let vertex_input = vk::PipelineVertexInputStateCreateInfo::default()
             .vertex_binding_descriptions(&bindings)
             .vertex_attribute_descriptions(&attributes);
-        let input_assembly =
-            vk::PipelineInputAssemblyStateCreateInfo::default().topology(desc.topology).primitive_restart_enable(desc.primitive_restart);
+        let state = desc.state;
+        let (topology, restart) = topology(state.topology);
+        let input_assembly = vk::PipelineInputAssemblyStateCreateInfo::default().topology(topology).primitive_restart_enable(restart);
+        let wireframe = state.wireframe && state.topology.is_triangles() && self.features.fill_mode_non_solid;
         let viewport = vk::PipelineViewportStateCreateInfo::default().viewport_count(1).scissor_count(1);
         let raster = vk::PipelineRasterizationStateCreateInfo::default()
-            .polygon_mode(desc.polygon_mode)
-            .cull_mode(desc.cull_mode)
+            .polygon_mode(if wireframe { vk::PolygonMode::LINE } else { vk::PolygonMode::FILL })
+            .cull_mode(cull(state.cull))
             .front_face(vk::FrontFace::COUNTER_CLOCKWISE)
             .line_width(1.0);
         let multisample = vk::PipelineMultisampleStateCreateInfo::default().rasterization_samples(desc.samples);
         let depth = vk::PipelineDepthStencilStateCreateInfo::default()
-            .depth_test_enable(desc.depth_test)
-            .depth_write_enable(desc.depth_test && desc.depth_write)
+            .depth_test_enable(state.depth_test)
+            .depth_write_enable(state.depth_test && state.depth_write)
             .depth_compare_op(vk::CompareOp::LESS);
-        let attachment = match desc.blend {
+        let attachment = match state.blend {
             Blend::Opaque => vk::PipelineColorBlendAttachmentState::default().color_write_mask(vk::ColorComponentFlags::RGBA),
             Blend::Alpha => vk::PipelineColorBlendAttachmentState::default()
                 .color_write_mask(vk::ColorComponentFlags::RGBA)

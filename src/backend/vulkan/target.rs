@@ -79,13 +79,6 @@ pub struct FrameTarget {
     pub extent: vk::Extent2D,
 }
 
-impl FrameTarget {
-    /// A copy (the type is `Copy`; this reads better at call sites that keep the original).
-    pub fn clone_target(&self) -> FrameTarget {
-        *self
-    }
-}
-
 /// Records the start of rendering: transitions the attachments (discarding old contents) and
 /// begins dynamic rendering with `clear` colour and depth 1.0. Viewport (flipped so +Y is up)
 /// and scissor cover the whole target.

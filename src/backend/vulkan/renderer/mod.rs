@@ -14,15 +14,15 @@ use ash::vk;
 use ash::vk::Handle;
 use raw_window_handle::{HasDisplayHandle, HasWindowHandle};
 
-pub use map::{PipelineParts, TargetFormat, pipeline_desc};
+pub use map::TargetFormat;
 use scene::SceneRenderer;
 use text::TextRenderer;
 
 use super::barrier::{ImageState, image_barrier, transition};
 use super::target::begin_rendering;
 use super::{
-    Acquire, Attachments, COLOR_FORMAT, Device, FrameRing, FrameTarget, Instance, InstanceDesc, OffscreenTarget, Owned, RawImage,
-    RawPipeline, Readback, Surface, Swapchain,
+    Acquire, Attachments, COLOR_FORMAT, Device, FrameRing, FrameTarget, GraphicsPipelineDesc, Instance, InstanceDesc, OffscreenTarget,
+    Owned, RawImage, RawPipeline, Readback, Surface, Swapchain,
 };
 use crate::backend::batch::{MaterialBinding, SceneBatch, TextBatch, TextureHandle};
 use crate::backend::desc::{BufferUsage, GfxDesc, PipelineDesc, TextureOptions, check_size};
@@ -211,16 +211,17 @@ impl Backend for VulkanGfx {
     }
 
     fn create_pipeline(&self, desc: &PipelineDesc<'_>) -> Result<GpuPipeline> {
-        let parts = PipelineParts {
+        let raw = self.device.create_graphics_pipeline(&GraphicsPipelineDesc {
             name: desc.name,
             vertex_spirv: desc.vertex_spirv,
             fragment_spirv: desc.fragment_spirv,
             vertex_layout: desc.vertex_layout.clone(),
+            state: desc.state(),
             push_constant_size: desc.push_constant_size,
-            set_layouts: &[],
-        };
-        let target = TargetFormat { color: self.color_format(), samples: self.samples };
-        let raw = self.device.create_graphics_pipeline(&pipeline_desc(&self.device, parts, desc.state(), target))?;
+            color_format: self.color_format(),
+            samples: self.samples,
+            ..Default::default()
+        })?;
         Ok(GpuPipeline {
             name: desc.name.to_string(),
             push_constant_size: desc.push_constant_size,

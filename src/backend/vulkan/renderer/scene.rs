@@ -8,14 +8,14 @@ use std::sync::Arc;
 use ash::vk;
 use ash::vk::Handle;
 
-use super::map::{PipelineParts, TargetFormat, pipeline_desc};
+use super::map::TargetFormat;
 use crate::backend::batch::{
     ABSENT_COLOR, ABSENT_NORMAL, ABSENT_UV, ATTRIBUTE_SIZES, FRAME_UNIFORMS_SIZE, INSTANCE_SIZE, LIGHT_SIZE, MaterialBinding, PipelineKey,
     PreparedDraw, SceneBatch,
 };
 use crate::backend::desc::{VertexAttribute, VertexFormat, VertexLayout};
 use crate::backend::vulkan::descriptor::PooledSet;
-use crate::backend::vulkan::{BufferDesc, Device, FRAMES_IN_FLIGHT, MemoryIntent, Owned, RawBuffer, RawPipeline};
+use crate::backend::vulkan::{BufferDesc, Device, FRAMES_IN_FLIGHT, GraphicsPipelineDesc, MemoryIntent, Owned, RawBuffer, RawPipeline};
 use crate::error::{Error, Result};
 use crate::shaders::builtin;
 
@@ -175,15 +175,18 @@ impl SceneRenderer {
         };
         let name = key.name();
         let layouts = [self.frame_layout, self.material_layout];
-        let parts = PipelineParts {
+        self.device.create_graphics_pipeline(&GraphicsPipelineDesc {
             name: &name,
             vertex_spirv: builtin("lit.vert")?,
             fragment_spirv: builtin(key.fragment_shader())?,
             vertex_layout,
+            state: key.state(),
             push_constant_size: 0,
             set_layouts: &layouts,
-        };
-        self.device.create_graphics_pipeline(&pipeline_desc(&self.device, parts, key.state(), self.target))
+            color_format: self.target.color,
+            samples: self.target.samples,
+            ..Default::default()
+        })
     }
 
     /// Records the frame's scene draws into `cmd` (inside rendering). `slot_index` is the frame-in-flight index.

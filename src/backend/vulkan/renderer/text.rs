@@ -6,11 +6,11 @@ use std::sync::Arc;
 use ash::vk;
 use ash::vk::Handle;
 
-use super::map::{PipelineParts, TargetFormat, pipeline_desc};
+use super::map::TargetFormat;
 use crate::backend::batch::{TEXT_VERTEX_SIZE, TextBatch, TextDraw, TextureHandle};
-use crate::backend::desc::{Blend, Cull, RenderState, Topology, VertexFormat, VertexLayout};
+use crate::backend::desc::{VertexFormat, VertexLayout};
 use crate::backend::vulkan::descriptor::PooledSet;
-use crate::backend::vulkan::{BufferDesc, Device, FRAMES_IN_FLIGHT, MemoryIntent, Owned, RawBuffer, RawPipeline};
+use crate::backend::vulkan::{BufferDesc, Device, FRAMES_IN_FLIGHT, GraphicsPipelineDesc, MemoryIntent, Owned, RawBuffer, RawPipeline};
 use crate::error::{Error, Result};
 use crate::shaders::builtin;
 
@@ -27,16 +27,19 @@ impl TextRenderer {
         let set_layout =
             device.create_set_layout("text.layout", &[(0, vk::DescriptorType::COMBINED_IMAGE_SAMPLER, vk::ShaderStageFlags::FRAGMENT)])?;
         let layouts = [set_layout];
-        let parts = PipelineParts {
+        let pipeline = device.create_graphics_pipeline(&GraphicsPipelineDesc {
             name: "text",
             vertex_spirv: builtin("text.vert")?,
             fragment_spirv: builtin("text.frag")?,
             vertex_layout: VertexLayout::interleaved(&[VertexFormat::Float32x2, VertexFormat::Float32x2, VertexFormat::Float32x4]),
+            state: crate::backend::batch::TEXT_STATE,
             push_constant_size: 8,
             set_layouts: &layouts,
-        };
-        let state = RenderState { topology: Topology::Triangles, cull: Cull::None, blend: Blend::Alpha, ..Default::default() };
-        let pipeline = Owned::new(&device, device.create_graphics_pipeline(&pipeline_desc(&device, parts, state, target))?);
+            color_format: target.color,
+            samples: target.samples,
+            ..Default::default()
+        })?;
+        let pipeline = Owned::new(&device, pipeline);
         let mut buffers = Vec::new();
         for i in 0..FRAMES_IN_FLIGHT {
             buffers.push((Owned::new(&device, create_vertex_buffer(&device, i, 4096)?), 4096));
