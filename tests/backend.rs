@@ -50,7 +50,7 @@ fn one_frame_through_the_boundary_draws_user_scene_and_text_draws_in_order() {
     let vertices = backend.create_buffer("boundary.quad", BufferUsage::Vertex, bytes(&quad)).unwrap_or_else(|e| panic!("{e}"));
     let indices =
         backend.create_buffer("boundary.quad indices", BufferUsage::Index, bytes(&[0u32, 1, 2, 0, 2, 3])).unwrap_or_else(|e| panic!("{e}"));
-    // The material block of shaders/lit.frag: diffuse (linear green), specular + shininess, params (cut-off 0, unlit).
+    // The material block of shaders/lit.frag: diffuse (linear green), specular + shininess, params (no cut-off).
     let block: [f32; 12] = [0.0, 1.0, 0.0, 1.0, 0.5, 0.5, 0.5, 32.0, 0.0, 0.0, 0.0, 0.0];
     let uniforms = backend.create_buffer("boundary.material", BufferUsage::Uniform, bytes(&block)).unwrap_or_else(|e| panic!("{e}"));
     let white = backend.create_texture("boundary.white", 1, 1, &[255; 4], TextureOptions { mipmaps: false, ..Default::default() });
@@ -61,7 +61,17 @@ fn one_frame_through_the_boundary_draws_user_scene_and_text_draws_in_order() {
     material.set = material_object.handle;
     let mut scene = SceneBatch::default(); // identity view-projection: positions are clip space
     scene.lights.push(GpuLight { position: Vec4::ZERO, direction: Vec4::NEG_Y, color: Vec4::ONE, attenuation: Vec4::X, cone: Vec4::ZERO });
-    let key = PipelineKey { mask: 1, topology: Topology::Triangles, blend: false, cutout: false, double_sided: true, wireframe: false };
+    let key = PipelineKey {
+        mask: 1,
+        topology: Topology::Triangles,
+        blend: false,
+        cutout: false,
+        double_sided: true,
+        wireframe: false,
+        diffuse_map: false,
+        specular_map: false,
+        lit: false,
+    };
     let header = DrawHeader {
         key,
         vertex_buffer: vertices.handle,

@@ -1,6 +1,11 @@
 // The body of lit.frag and lit_mask.frag: Phong (or unlit) shading of a material, colour ×
 // map × vertex colour. Only the ALPHA_MASK variant may discard: a shader that can discard
 // keeps lavapipe (and many GPUs) from rejecting hidden fragments before shading them.
+//
+// Specialization constants (backend::batch::PipelineKey::specialization) remove what a draw
+// does not use: sampling absent maps (a 1×1 white texture would multiply by exactly 1), the
+// per-fragment linearisation of absent vertex colours (white: exactly 1), and lighting for
+// unlit materials. The driver folds them, so each variant pays only for what it shades.
 #include "color.glsl"
 #include "frame.glsl"
 #include "phong.glsl"
@@ -21,14 +26,25 @@ layout(set = 1, binding = 2) uniform sampler2D specular_map;
 
 layout(location = 0) out vec4 out_color;
 
+layout(constant_id = 0) const bool HAS_DIFFUSE_MAP = true;
+layout(constant_id = 1) const bool HAS_SPECULAR_MAP = true;
+layout(constant_id = 2) const bool HAS_VERTEX_COLOR = true;
+layout(constant_id = 3) const bool LIT = true;
+
 void main() {
-    vec4 base = material.diffuse * texture(diffuse_map, v_uv) * vec4(srgb_to_linear(v_color.rgb), v_color.a);
+    vec4 base = material.diffuse;
+    if (HAS_DIFFUSE_MAP) {
+        base *= texture(diffuse_map, v_uv);
+    }
+    if (HAS_VERTEX_COLOR) {
+        base *= vec4(srgb_to_linear(v_color.rgb), v_color.a);
+    }
 #ifdef ALPHA_MASK
     if (base.a < material.params.x) {
         discard;
     }
 #endif
-    if (material.params.y < 0.5) {
+    if (!LIT) {
         out_color = base;
         return;
     }
@@ -37,7 +53,10 @@ void main() {
     if (!gl_FrontFacing) {
         n = -n; // two-sided surfaces are lit on the side seen
     }
-    vec3 ks = material.specular.rgb * texture(specular_map, v_uv).rgb;
+    vec3 ks = material.specular.rgb;
+    if (HAS_SPECULAR_MAP) {
+        ks *= texture(specular_map, v_uv).rgb;
+    }
     vec3 color = frame.ambient.rgb * base.rgb;
     for (uint i = 0u; i < frame.counts.x; i++) {
         color += phong_light(lights[i], v_world, n, v, base.rgb, ks, material.specular.w);

@@ -273,6 +273,9 @@ pub struct PipelineDesc<'a> {
     /// Bytes of push constants the host pushes (vertex + fragment stages; a std140 uniform
     /// block on GL).
     pub push_constant_size: u32,
+    /// Specialization constants of both stages, `(constant_id, value)` (a `bool` is 0 or 1). On
+    /// GL, `bool`, `int` and `uint` constants are set (`lucerna_build::gl`).
+    pub specialization: &'a [(u32, u32)],
 }
 
 impl Default for PipelineDesc<'_> {
@@ -291,6 +294,7 @@ impl Default for PipelineDesc<'_> {
             depth_write: true,
             blend: Blend::Opaque,
             push_constant_size: 0,
+            specialization: &[],
         }
     }
 }

@@ -225,6 +225,25 @@ pub fn check_pipeline(desc: &PipelineDesc<'_>) -> Result<()> {
     check_shaders(desc.name, desc.vertex_spirv, desc.fragment_spirv, &desc.vertex_layout, desc.push_constant_size)
 }
 
+/// `gl_source` (the GL form `lucerna_build` writes) with its specialization constants set:
+/// `(constant_id, value)` pairs become `#define LUCERNA_SPEC_<id> <value>u` after `#version`,
+/// which the GL form's `const T NAME = T(LUCERNA_SPEC_<id>);` reads (bool, int and uint
+/// constants). Ids the shader does not declare change nothing, as on Vulkan.
+pub fn specialize_gl(gl_source: &str, constants: &[(u32, u32)]) -> String {
+    if constants.is_empty() {
+        return gl_source.to_string();
+    }
+    let (version, rest) = gl_source.split_once('\n').unwrap_or((gl_source, ""));
+    let mut out = String::with_capacity(gl_source.len() + 40 * constants.len());
+    out.push_str(version);
+    out.push('\n');
+    for (id, value) in constants {
+        out.push_str(&format!("#define LUCERNA_SPEC_{id} {value}u\n"));
+    }
+    out.push_str(rest);
+    out
+}
+
 /// What `lucerna_build::gl::EMBED_PREFIX` starts the embedded GL source with.
 const EMBED_PREFIX: &str = "lucerna-gl:";
 
@@ -263,5 +282,13 @@ mod tests {
             assert_eq!(embedded_gl(spirv).as_deref(), crate::shaders::gl(name), "{name}");
         }
         assert_eq!(embedded_gl(b"not spirv at all, no"), None);
+    }
+
+    #[test]
+    fn gl_specialization_defines_the_macros_right_after_the_version() {
+        let gl = "#version 450\n#ifndef LUCERNA_SPEC_1\n#define LUCERNA_SPEC_1 true\n#endif\nconst bool M = bool(LUCERNA_SPEC_1);\n";
+        let s = specialize_gl(gl, &[(1, 0), (9, 1)]);
+        assert!(s.starts_with("#version 450\n#define LUCERNA_SPEC_1 0u\n#define LUCERNA_SPEC_9 1u\n#ifndef"), "{s}");
+        assert_eq!(specialize_gl(gl, &[]), gl);
     }
 }

@@ -187,6 +187,8 @@ impl Gfx {
             _textures: vec![diffuse, specular],
             alpha: desc.alpha,
             double_sided: desc.double_sided,
+            maps: (desc.diffuse_map.is_some(), desc.specular_map.is_some()),
+            lit: desc.lit,
             id: next_id(),
         })
     }

@@ -105,5 +105,8 @@ pub struct Material {
     pub alpha: AlphaMode,
     /// Back faces drawn.
     pub double_sided: bool,
+    /// Samples a diffuse map / a specular map; Phong-lit (what its shader variant shades).
+    pub(crate) maps: (bool, bool),
+    pub(crate) lit: bool,
     pub(crate) id: u64,
 }

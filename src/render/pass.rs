@@ -93,6 +93,9 @@ impl<'a> Pass<'a> {
             cutout: matches!(material.alpha, AlphaMode::Mask(_)),
             double_sided: material.double_sided,
             wireframe: self.scene.wireframe,
+            diffuse_map: material.maps.0,
+            specular_map: material.maps.1,
+            lit: material.lit,
         };
         let header = DrawHeader {
             key,

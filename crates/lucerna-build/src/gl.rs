@@ -15,6 +15,10 @@
 //!   ignores and the GL backend reads, so pipelines made from `get(name)` run on GL unchanged.
 //! - `gl_VertexIndex` / `gl_InstanceIndex` are defined as GL's `gl_VertexID` / `gl_InstanceID`,
 //!   and `LUCERNA_GL` is defined (Vulkan compiles see `VULKAN` instead).
+//! - Specialization constants (`layout(constant_id = N) const T NAME = V;`, `bool`, `int` or
+//!   `uint`) become `const T NAME = T(LUCERNA_SPEC_N);`, with `LUCERNA_SPEC_N` defined as `V`
+//!   unless the program defines it first: the GL backend specializes a shader by inserting
+//!   `#define LUCERNA_SPEC_N value` after `#version` ([`SPEC_PREFIX`]).
 
 use std::fs;
 use std::path::{Path, PathBuf};
@@ -23,6 +27,9 @@ use crate::BuildError;
 
 /// What the embedded GL source's `OpSourceExtension` string starts with.
 pub const EMBED_PREFIX: &str = "lucerna-gl:";
+
+/// The macro a specialization constant `N` reads on GL: `LUCERNA_SPEC_N`.
+pub const SPEC_PREFIX: &str = "LUCERNA_SPEC_";
 
 const OP_SOURCE_EXTENSION: u32 = 4;
 
@@ -74,7 +81,8 @@ pub const fn gl_binding(set: u32, binding: u32) -> u32 {
 pub fn translate(path: &Path, include_dir: &Path, defines: &[(String, String)]) -> Result<(String, Vec<PathBuf>), BuildError> {
     let mut files = Vec::new();
     let mut body = String::new();
-    expand(path, include_dir, &mut files, &mut body, 0)?;
+    let mut spec_defaults = Vec::new();
+    expand(path, include_dir, &mut Expansion { files: &mut files, out: &mut body, spec_defaults: &mut spec_defaults }, 0)?;
     let mut lines = body.lines();
     let version = lines.next().unwrap_or_default();
     if !version.trim_start().starts_with("#version") {
@@ -91,6 +99,9 @@ pub fn translate(path: &Path, include_dir: &Path, defines: &[(String, String)]) 
     for (key, value) in defines {
         out.push_str(&format!("#define {key} {value}\n"));
     }
+    for (id, value) in &spec_defaults {
+        out.push_str(&format!("#ifndef {SPEC_PREFIX}{id}\n#define {SPEC_PREFIX}{id} {value}\n#endif\n"));
+    }
     out.push_str("#line 2 0\n");
     for line in lines {
         out.push_str(line);
@@ -99,13 +110,21 @@ pub fn translate(path: &Path, include_dir: &Path, defines: &[(String, String)]) 
     Ok((out, files))
 }
 
-fn expand(path: &Path, include_dir: &Path, files: &mut Vec<PathBuf>, out: &mut String, depth: u32) -> Result<(), BuildError> {
+/// What expanding a shader collects: the files read, the text, and each specialization
+/// constant's id and default value.
+struct Expansion<'a> {
+    files: &'a mut Vec<PathBuf>,
+    out: &'a mut String,
+    spec_defaults: &'a mut Vec<(u32, String)>,
+}
+
+fn expand(path: &Path, include_dir: &Path, x: &mut Expansion<'_>, depth: u32) -> Result<(), BuildError> {
     if depth > 32 {
         return Err(BuildError::Compile { path: path.to_path_buf(), message: "includes nested deeper than 32 (a cycle?)".into() });
     }
     let source = fs::read_to_string(path).map_err(|source| BuildError::Io { path: path.to_path_buf(), source })?;
-    let number = files.len();
-    files.push(path.to_path_buf());
+    let number = x.files.len();
+    x.files.push(path.to_path_buf());
     for (i, line) in source.lines().enumerate() {
         let trimmed = line.trim_start();
         if let Some(rest) = trimmed.strip_prefix("#include") {
@@ -116,17 +135,37 @@ fn expand(path: &Path, include_dir: &Path, files: &mut Vec<PathBuf>, out: &mut S
                 let message = format!("{}:{}: error: cannot find include \"{requested}\"", path.display(), i + 1);
                 return Err(BuildError::Compile { path: path.to_path_buf(), message });
             };
-            out.push_str(&format!("#line 1 {}\n", files.len()));
-            expand(found, include_dir, files, out, depth + 1)?;
-            out.push_str(&format!("#line {} {number}\n", i + 2));
+            x.out.push_str(&format!("#line 1 {}\n", x.files.len()));
+            expand(found, include_dir, x, depth + 1)?;
+            x.out.push_str(&format!("#line {} {number}\n", i + 2));
         } else if trimmed.starts_with("#extension GL_GOOGLE_include_directive") {
-            out.push('\n');
+            x.out.push('\n');
+        } else if let Some((id, ty, name, value)) = spec_constant(trimmed) {
+            x.spec_defaults.push((id, value.to_string()));
+            x.out.push_str(&format!("const {ty} {name} = {ty}({SPEC_PREFIX}{id});\n"));
         } else {
-            out.push_str(&rewrite_layouts(line));
-            out.push('\n');
+            x.out.push_str(&rewrite_layouts(line));
+            x.out.push('\n');
         }
     }
     Ok(())
+}
+
+/// `(id, type, name, default)` of a `layout(constant_id = N) const T NAME = V;` line.
+fn spec_constant(line: &str) -> Option<(u32, &str, &str, &str)> {
+    let line = line.split("//").next().unwrap_or_default().trim_end();
+    let rest = line.strip_prefix("layout")?.trim_start().strip_prefix('(')?;
+    let (qualifiers, decl) = rest.split_once(')')?;
+    let (key, id) = qualifiers.split_once('=')?;
+    if key.trim() != "constant_id" {
+        return None;
+    }
+    let id = id.trim().parse().ok()?;
+    let decl = decl.trim().strip_prefix("const")?.trim_start();
+    let (ty, rest) = decl.split_once(char::is_whitespace)?;
+    let (name, value) = rest.split_once('=')?;
+    let value = value.trim().strip_suffix(';')?.trim();
+    Some((id, ty, name.trim(), value))
 }
 
 /// Rewrites every `layout(...)` qualifier list on a line (see the module docs).
@@ -204,6 +243,20 @@ mod tests {
         let text: Vec<u8> = out[15..14 + count].iter().flat_map(|w| w.to_le_bytes()).take_while(|&b| b != 0).collect();
         assert_eq!(String::from_utf8(text).unwrap(), "lucerna-gl:void main() {}");
         assert_eq!(out[14 + count..], words[14..], "the rest follows unchanged");
+    }
+
+    #[test]
+    fn specialization_constants_read_a_macro_with_their_default() {
+        assert_eq!(spec_constant("layout(constant_id = 3) const bool LIT = true;"), Some((3, "bool", "LIT", "true")));
+        assert_eq!(spec_constant("layout(constant_id=7) const uint N = 4u; // lights"), Some((7, "uint", "N", "4u")));
+        assert_eq!(spec_constant("layout(location = 0) in vec3 p;"), None);
+        let dir = std::env::temp_dir().join(format!("lucerna-build-spec-{}", std::process::id()));
+        fs::create_dir_all(&dir).unwrap();
+        fs::write(dir.join("s.frag"), "#version 450\nlayout(constant_id = 2) const bool HAS_MAP = false;\nvoid main() {}\n").unwrap();
+        let (text, _) = translate(&dir.join("s.frag"), &dir.join("include"), &[]).unwrap();
+        assert!(text.contains("#ifndef LUCERNA_SPEC_2\n#define LUCERNA_SPEC_2 false\n#endif\n#line 2 0\n"), "{text}");
+        assert!(text.contains("const bool HAS_MAP = bool(LUCERNA_SPEC_2);\nvoid main() {}"), "{text}");
+        fs::remove_dir_all(dir).unwrap();
     }
 
     #[test]

@@ -84,9 +84,33 @@ pub struct PipelineKey {
     pub double_sided: bool,
     /// Debug wireframe.
     pub wireframe: bool,
+    /// The material samples a diffuse map (else its colour alone).
+    pub diffuse_map: bool,
+    /// The material samples a specular map.
+    pub specular_map: bool,
+    /// Phong-lit (else the unlit colour).
+    pub lit: bool,
 }
 
+/// The lit fragment shader's specialization constants (`shaders/include/lit_frag.glsl`).
+const SPEC_DIFFUSE_MAP: u32 = 0;
+const SPEC_SPECULAR_MAP: u32 = 1;
+const SPEC_VERTEX_COLOR: u32 = 2;
+const SPEC_LIT: u32 = 3;
+
 impl PipelineKey {
+    /// The lit shaders' specialization constants for this key: only what the draw uses is
+    /// shaded (no sampling of absent maps, no linearising of absent vertex colours, no lights
+    /// for unlit materials).
+    pub fn specialization(&self) -> [(u32, u32); 4] {
+        [
+            (SPEC_DIFFUSE_MAP, self.diffuse_map as u32),
+            (SPEC_SPECULAR_MAP, self.specular_map as u32),
+            (SPEC_VERTEX_COLOR, (self.mask & (1 << 2) != 0) as u32),
+            (SPEC_LIT, self.lit as u32),
+        ]
+    }
+
     /// The fixed-function state this key draws with: culling only for single-sided, filled
     /// triangles; depth written unless blended.
     pub fn state(&self) -> RenderState {
@@ -109,8 +133,15 @@ impl PipelineKey {
     /// A debug name for the pipeline.
     pub fn name(&self) -> String {
         format!(
-            "scene.lit mask{:04b} {:?} blend{} ds{} wire{}",
-            self.mask, self.topology, self.blend as u8, self.double_sided as u8, self.wireframe as u8
+            "scene.lit mask{:04b} {:?} blend{} ds{} wire{} maps{}{} lit{}",
+            self.mask,
+            self.topology,
+            self.blend as u8,
+            self.double_sided as u8,
+            self.wireframe as u8,
+            self.diffuse_map as u8,
+            self.specular_map as u8,
+            self.lit as u8
         )
     }
 }
@@ -273,8 +304,28 @@ impl SceneBatch {
 mod tests {
     use super::*;
 
+    const KEY: PipelineKey = PipelineKey {
+        mask: 1,
+        topology: Topology::Triangles,
+        blend: false,
+        cutout: false,
+        double_sided: false,
+        wireframe: false,
+        diffuse_map: false,
+        specular_map: false,
+        lit: true,
+    };
+
+    #[test]
+    fn specialization_says_what_the_draw_uses() {
+        let plain = KEY.specialization();
+        assert_eq!(plain, [(0, 0), (1, 0), (2, 0), (3, 1)], "no maps, no vertex colours, lit");
+        let full = PipelineKey { mask: 0b1111, diffuse_map: true, specular_map: true, lit: false, ..KEY }.specialization();
+        assert_eq!(full, [(0, 1), (1, 1), (2, 1), (3, 0)]);
+    }
+
     fn header(blend: bool, material: u64) -> DrawHeader {
-        let key = PipelineKey { mask: 1, topology: Topology::Triangles, blend, cutout: false, double_sided: false, wireframe: false };
+        let key = PipelineKey { blend, ..KEY };
         let material = MaterialBinding { set: material, ..Default::default() };
         DrawHeader { key, vertex_buffer: 1, offsets: [Some(0), None, None, None], index_buffer: 2, index_count: 3, material }
     }
@@ -301,8 +352,7 @@ mod tests {
 
     #[test]
     fn the_key_state_culls_only_single_sided_filled_triangles_and_blends_without_depth_writes() {
-        let key =
-            PipelineKey { mask: 1, topology: Topology::Triangles, blend: false, cutout: false, double_sided: false, wireframe: false };
+        let key = KEY;
         assert_eq!((key.state().cull, key.state().depth_write, key.state().blend), (Cull::Back, true, Blend::Opaque));
         assert_eq!(PipelineKey { double_sided: true, ..key }.state().cull, Cull::None);
         assert!(!PipelineKey { topology: Topology::Lines, wireframe: true, ..key }.state().wireframe, "lines stay lines");

@@ -11,7 +11,7 @@ use glow::HasContext;
 use super::resources::{GarbageQueue, GlGarbage};
 use super::state;
 use crate::backend::desc::{PipelineDesc, RenderState, VertexFormat};
-use crate::backend::shader::embedded_gl;
+use crate::backend::shader::{embedded_gl, specialize_gl};
 use crate::error::{Error, Result};
 
 /// A user pipeline on GL.
@@ -58,6 +58,7 @@ pub unsafe fn create(gl: &glow::Context, desc: &PipelineDesc<'_>, garbage: &Arc<
     };
     let vertex = desc.vertex_gl.map(str::to_string).or_else(|| embedded_gl(desc.vertex_spirv)).ok_or_else(|| missing("vertex"))?;
     let fragment = desc.fragment_gl.map(str::to_string).or_else(|| embedded_gl(desc.fragment_spirv)).ok_or_else(|| missing("fragment"))?;
+    let (vertex, fragment) = (specialize_gl(&vertex, desc.specialization), specialize_gl(&fragment, desc.specialization));
     let (vertex, fragment) = (vertex.as_str(), fragment.as_str());
     // SAFETY: the caller guarantees a current context; the program is deleted on failure.
     unsafe {

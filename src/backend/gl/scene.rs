@@ -3,6 +3,8 @@
 //! attributes read a constant generic value (what Vulkan's stride-0 default binding gives);
 //! render state is set per draw from the same `PipelineKey::state`.
 
+use std::collections::HashMap;
+
 use glam::Vec4;
 use glow::HasContext;
 
@@ -12,6 +14,7 @@ use super::stream::Stream;
 use crate::backend::batch::{
     ABSENT_COLOR, ABSENT_NORMAL, ABSENT_UV, ATTRIBUTE_SIZES, INSTANCE_SIZE, MaterialBinding, PipelineKey, PreparedDraw, SceneBatch,
 };
+use crate::backend::shader::specialize_gl;
 use crate::error::{Error, Result};
 use crate::shaders::builtin_gl;
 
@@ -24,9 +27,13 @@ const SPECULAR_UNIT: u32 = 10;
 /// The vertex-buffer binding of the instance stream (locations 4–8).
 const INSTANCE_BINDING: u32 = 4;
 
+/// What selects a program: the fragment shader and its specialization (the pipeline key's
+/// render state is set per draw instead).
+type ProgramKey = (&'static str, [(u32, u32); 4]);
+
 pub(crate) struct GlScene {
-    lit: glow::Program,
-    lit_mask: glow::Program,
+    /// One linked program per shader variant, made at first use.
+    programs: HashMap<ProgramKey, glow::Program>,
     vao: glow::VertexArray,
     frame_uniforms: Stream,
     lights: Stream,
@@ -40,9 +47,6 @@ impl GlScene {
     pub unsafe fn new(gl: &glow::Context) -> Result<Self> {
         // SAFETY: the caller guarantees a current context.
         unsafe {
-            let vert = ("lit.vert", builtin_gl("lit.vert")?);
-            let lit = program::link(gl, "scene.lit", vert, ("lit.frag", builtin_gl("lit.frag")?))?;
-            let lit_mask = program::link(gl, "scene.lit_mask", vert, ("lit_mask.frag", builtin_gl("lit_mask.frag")?))?;
             let vao = gl.create_vertex_array().map_err(|e| Error::Gl(format!("glCreateVertexArray scene: {e}")))?;
             gl.bind_vertex_array(Some(vao));
             // Locations 0–3 (position, normal, colour, uv) each from their own binding.
@@ -58,8 +62,7 @@ impl GlScene {
             gl.vertex_binding_divisor(INSTANCE_BINDING, 1);
             gl.bind_vertex_array(None);
             Ok(GlScene {
-                lit,
-                lit_mask,
+                programs: HashMap::new(),
                 vao,
                 frame_uniforms: Stream::new(gl, "scene.frame uniforms", glow::UNIFORM_BUFFER)?,
                 lights: Stream::new(gl, "scene.lights", glow::SHADER_STORAGE_BUFFER)?,
@@ -90,8 +93,9 @@ impl GlScene {
             gl.bind_vertex_array(Some(self.vao));
             let mut bound: Option<(glow::Program, PipelineKey)> = None;
             let mut bound_material = None;
-            for &(item, first_instance, count) in &self.draws {
-                let program = if item.key.cutout { self.lit_mask } else { self.lit };
+            for i in 0..self.draws.len() {
+                let (item, first_instance, count) = self.draws[i];
+                let program = self.program(gl, &item.key)?;
                 if bound.map(|b| b.0) != Some(program) {
                     gl.use_program(Some(program));
                 }
@@ -129,14 +133,32 @@ impl GlScene {
         Ok(())
     }
 
+    /// The program of `key`'s shader variant, linked at first use.
+    ///
+    /// # Safety
+    /// `gl` is current on this thread.
+    unsafe fn program(&mut self, gl: &glow::Context, key: &PipelineKey) -> Result<glow::Program> {
+        let id = (key.fragment_shader(), key.specialization());
+        if let Some(&program) = self.programs.get(&id) {
+            return Ok(program);
+        }
+        let vertex = specialize_gl(builtin_gl("lit.vert")?, &id.1);
+        let fragment = specialize_gl(builtin_gl(id.0)?, &id.1);
+        // SAFETY: the caller guarantees a current context.
+        let program = unsafe { program::link(gl, &key.name(), ("lit.vert", &vertex), (id.0, &fragment))? };
+        self.programs.insert(id, program);
+        Ok(program)
+    }
+
     /// # Safety
     /// `gl` is the context these names were made in, current on this thread; nothing uses
     /// them afterwards (call once).
     pub unsafe fn destroy(&self, gl: &glow::Context) {
         // SAFETY: the caller guarantees a current context.
         unsafe {
-            gl.delete_program(self.lit);
-            gl.delete_program(self.lit_mask);
+            for program in self.programs.values() {
+                gl.delete_program(*program);
+            }
             gl.delete_vertex_array(self.vao);
             self.frame_uniforms.destroy(gl);
             self.lights.destroy(gl);

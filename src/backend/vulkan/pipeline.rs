@@ -39,6 +39,9 @@ pub struct GraphicsPipelineDesc<'a> {
     pub state: RenderState,
     /// Bytes of push constants the host pushes (vertex + fragment stages).
     pub push_constant_size: u32,
+    /// Specialization constants of both stages, `(constant_id, value)` (a `bool` is 0 or 1;
+    /// ids a stage does not declare are ignored).
+    pub specialization: &'a [(u32, u32)],
     /// Descriptor set layouts, by set index.
     pub set_layouts: &'a [vk::DescriptorSetLayout],
     /// Colour attachment format.
@@ -58,6 +61,7 @@ impl Default for GraphicsPipelineDesc<'_> {
             vertex_layout: VertexLayout::default(),
             state: RenderState::default(),
             push_constant_size: 0,
+            specialization: &[],
             set_layouts: &[],
             color_format: super::image::COLOR_FORMAT,
             depth_format: super::image::DEPTH_FORMAT,
@@ -146,10 +150,16 @@ impl Device {
         let layout = unsafe { self.raw.create_pipeline_layout(&layout_info, None) }.vk("vkCreatePipelineLayout", desc.name)?;
         self.set_name(layout, &format!("{}.layout", desc.name));
 
-        let stages = [
-            vk::PipelineShaderStageCreateInfo::default().stage(vk::ShaderStageFlags::VERTEX).module(vs).name(c"main"),
-            vk::PipelineShaderStageCreateInfo::default().stage(vk::ShaderStageFlags::FRAGMENT).module(fs).name(c"main"),
-        ];
+        let entries: Vec<vk::SpecializationMapEntry> = (0..desc.specialization.len() as u32)
+            .map(|i| vk::SpecializationMapEntry { constant_id: desc.specialization[i as usize].0, offset: i * 4, size: 4 })
+            .collect();
+        let data: Vec<u8> = desc.specialization.iter().flat_map(|(_, v)| v.to_le_bytes()).collect();
+        let specialization = vk::SpecializationInfo::default().map_entries(&entries).data(&data);
+        let stage = |flags: vk::ShaderStageFlags, module: vk::ShaderModule| {
+            let info = vk::PipelineShaderStageCreateInfo::default().stage(flags).module(module).name(c"main");
+            if entries.is_empty() { info } else { info.specialization_info(&specialization) }
+        };
+        let stages = [stage(vk::ShaderStageFlags::VERTEX, vs), stage(vk::ShaderStageFlags::FRAGMENT, fs)];
         let bindings: Vec<_> = desc
             .vertex_layout
             .strides

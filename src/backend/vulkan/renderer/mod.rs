@@ -218,6 +218,7 @@ impl Backend for VulkanGfx {
             vertex_layout: desc.vertex_layout.clone(),
             state: desc.state(),
             push_constant_size: desc.push_constant_size,
+            specialization: desc.specialization,
             color_format: self.color_format(),
             samples: self.samples,
             ..Default::default()

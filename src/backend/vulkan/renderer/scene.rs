@@ -175,6 +175,7 @@ impl SceneRenderer {
         };
         let name = key.name();
         let layouts = [self.frame_layout, self.material_layout];
+        let specialization = key.specialization();
         self.device.create_graphics_pipeline(&GraphicsPipelineDesc {
             name: &name,
             vertex_spirv: builtin("lit.vert")?,
@@ -182,6 +183,7 @@ impl SceneRenderer {
             vertex_layout,
             state: key.state(),
             push_constant_size: 0,
+            specialization: &specialization,
             set_layouts: &layouts,
             color_format: self.target.color,
             samples: self.target.samples,
