@@ -20,11 +20,15 @@ const AMBIENT: Vec3 = Vec3::splat(0.1);
 struct Quad {
     mesh: Mesh,
     material: Material,
-    light: Light,
+    lights: Vec<Light>,
 }
 
 impl Quad {
     fn new(gfx: &mut Gfx, light: Light) -> lucerna::Result<Self> {
+        Quad::with_lights(gfx, vec![light])
+    }
+
+    fn with_lights(gfx: &mut Gfx, lights: Vec<Light>) -> lucerna::Result<Self> {
         let data = MeshData {
             positions: vec![Vec3::new(-1.0, -1.0, 0.0), Vec3::new(1.0, -1.0, 0.0), Vec3::new(1.0, 1.0, 0.0), Vec3::new(-1.0, 1.0, 0.0)],
             normals: Some(vec![Vec3::Z; 4]),
@@ -37,7 +41,7 @@ impl Quad {
             "quad.material",
             &MaterialDesc { diffuse: KD.extend(1.0), specular: KS, shininess: SHININESS, ..Default::default() },
         )?;
-        Ok(Quad { mesh, material, light })
+        Ok(Quad { mesh, material, lights })
     }
 }
 
@@ -46,14 +50,21 @@ impl App for Quad {
         let projection = Mat4::orthographic_rh(-1.0, 1.0, -1.0, 1.0, 0.1, 10.0);
         frame.set_camera(projection * Mat4::look_at_rh(EYE, Vec3::ZERO, Vec3::Y), EYE);
         frame.set_ambient(AMBIENT);
-        frame.add_light(self.light);
+        for light in &self.lights {
+            frame.add_light(*light);
+        }
         frame.draw_mesh(&self.mesh, &self.material, Mat4::IDENTITY);
         Ok(())
     }
 }
 
-/// The shader's Phong, on the CPU (linear colour).
-fn phong(light: &Light, p: Vec3) -> Vec3 {
+/// The shader's Phong, on the CPU (linear colour): ambient plus every light.
+fn phong(lights: &[Light], p: Vec3) -> Vec3 {
+    linear_rgb(AMBIENT) * linear_rgb(KD) + lights.iter().map(|l| phong_light(l, p)).sum::<Vec3>()
+}
+
+/// One light's diffuse and specular term.
+fn phong_light(light: &Light, p: Vec3) -> Vec3 {
     let (kd, ks) = (linear_rgb(KD), linear_rgb(KS));
     let n = Vec3::Z;
     let v = (EYE - p).normalize();
@@ -74,7 +85,7 @@ fn phong(light: &Light, p: Vec3) -> Vec3 {
     let lambert = n.dot(l).max(0.0);
     let r = -l - 2.0 * (-l).dot(n) * n;
     let spec = if lambert > 0.0 { r.dot(v).max(0.0).powf(SHININESS) } else { 0.0 };
-    linear_rgb(AMBIENT) * kd + (kd * lambert + ks * spec) * color * fall
+    (kd * lambert + ks * spec) * color * fall
 }
 
 fn encode(linear: f32) -> f32 {
@@ -83,8 +94,12 @@ fn encode(linear: f32) -> f32 {
 }
 
 fn check(name: &str, light: Light) {
+    check_lights(name, vec![light]);
+}
+
+fn check_lights(name: &str, lights: Vec<Light>) {
     let settings = Settings { width: SIZE, height: SIZE, clear_color: [0.0, 0.0, 0.0, 1.0], ..Default::default() };
-    let report = render_scene(&settings, |gfx| Quad::new(gfx, light)).unwrap_or_else(|e| panic!("{name}: {e}"));
+    let report = render_scene(&settings, |gfx| Quad::with_lights(gfx, lights.clone())).unwrap_or_else(|e| panic!("{name}: {e}"));
     assert_eq!(report.validation.errors + report.validation.warnings, 0, "{name}: validation");
     let mut worst = 0.0f32;
     let mut lit_pixels = 0;
@@ -92,7 +107,7 @@ fn check(name: &str, light: Light) {
         for px in (2..SIZE).step_by(5) {
             // Pixel centre → world on the quad (ortho camera covers -1..1, +Y up, rows top-first).
             let p = Vec3::new(-1.0 + (px as f32 + 0.5) * 2.0 / SIZE as f32, 1.0 - (py as f32 + 0.5) * 2.0 / SIZE as f32, 0.0);
-            let expected = phong(&light, p);
+            let expected = phong(&lights, p);
             let got = report.image.get_pixel(px, py).0;
             for c in 0..3 {
                 let diff = (encode(expected[c]) - f32::from(got[c])).abs();
@@ -162,4 +177,39 @@ fn many_lights_in_one_frame() {
     let report = render_scene(&settings, |gfx| Quad::new(gfx, one).map(Many)).unwrap_or_else(|e| panic!("{e}"));
     assert_eq!(report.validation.errors, 0);
     assert!(report.image.get_pixel(8, 8).0[0] > single + 40, "100 lights must add up: {} vs {single}", report.image.get_pixel(8, 8).0[0]);
+}
+
+/// A ring of dim lights of every kind, `n` in all, added in mixed order.
+fn ring(n: usize) -> Vec<Light> {
+    (0..n)
+        .map(|i| {
+            let a = i as f32 * 2.4;
+            let position = Vec3::new(0.8 * a.cos(), 0.8 * a.sin(), 1.2);
+            let intensity = 1.5 / n as f32;
+            match i % 3 {
+                0 => Light::point(position).with_intensity(intensity),
+                1 => Light::spot(position, Vec3::new(-0.2 * a.cos(), -0.2 * a.sin(), -1.0)).with_cone(0.5, 0.9).with_intensity(intensity),
+                _ => Light::directional(Vec3::new(0.3 * a.sin(), 0.3 * a.cos(), -1.0)).with_intensity(intensity * 0.5),
+            }
+        })
+        .collect()
+}
+
+#[test]
+fn mixed_kinds_in_any_order_match_the_cpu_phong() {
+    // Grouped by kind for the shader (one loop each, counts fixed in the pipeline).
+    check_lights("mixed", ring(6));
+}
+
+#[test]
+fn more_lights_of_a_kind_than_a_pipeline_fixes_are_counted_at_run_time() {
+    // 40 lights: 13–14 of each kind, within the uniform block but past MAX_FIXED_LIGHTS for none…
+    check_lights("forty", ring(40));
+    // …and 60, past it for every kind (their counts are read from the frame uniforms).
+    check_lights("sixty", ring(60));
+}
+
+#[test]
+fn more_lights_than_the_uniform_block_holds_come_from_the_storage_buffer() {
+    check_lights("three hundred", ring(300));
 }

@@ -6,7 +6,7 @@ layout(set = 0, binding = 0) uniform FrameUniforms {
     mat4 view_projection;
     vec4 camera_position; // xyz world position
     vec4 ambient;         // rgb linear ambient light
-    uvec4 counts;         // x: number of lights
+    uvec4 counts;         // lights: x directional, y point, z spot, w all (grouped in that order)
 } frame;
 
 #endif

@@ -58,8 +58,20 @@ void main() {
         ks *= texture(specular_map, v_uv).rgb;
     }
     vec3 color = frame.ambient.rgb * base.rgb;
-    for (uint i = 0u; i < frame.counts.x; i++) {
-        color += phong_light(lights[i], v_world, n, v, base.rgb, ks, material.specular.w);
+    // One branch-free loop per kind of light (see phong.glsl), fixed trip counts unless dynamic.
+    uint directional = DIRECTIONAL_LIGHTS == LIGHTS_DYNAMIC ? frame.counts.x : DIRECTIONAL_LIGHTS;
+    uint points = POINT_LIGHTS == LIGHTS_DYNAMIC ? frame.counts.y : POINT_LIGHTS;
+    uint spots = SPOT_LIGHTS == LIGHTS_DYNAMIC ? frame.counts.z : SPOT_LIGHTS;
+    for (uint i = 0u; i < directional; i++) {
+        color += directional_light(light_at(i), n, v, base.rgb, ks, material.specular.w);
+    }
+    for (uint i = directional; i < directional + points; i++) {
+        vec3 l;
+        float fall;
+        color += point_light(light_at(i), v_world, n, v, base.rgb, ks, material.specular.w, l, fall);
+    }
+    for (uint i = directional + points; i < directional + points + spots; i++) {
+        color += spot_light(light_at(i), v_world, n, v, base.rgb, ks, material.specular.w);
     }
     out_color = vec4(color, base.a);
 }

@@ -55,6 +55,47 @@ pub struct GpuLight {
 
 const _: () = assert!(std::mem::size_of::<GpuLight>() == 80);
 
+/// Lights the lit shaders' uniform block holds (`MAX_UNIFORM_LIGHTS` in
+/// `shaders/include/phong.glsl`); a frame with more reads them from a storage buffer.
+pub const MAX_UNIFORM_LIGHTS: usize = 128;
+
+/// A kind with more lights than this has its count read at run time instead of fixed in the
+/// shader (a fixed count unrolls the loop: fast to run, slower to build for large counts).
+pub const MAX_FIXED_LIGHTS: u32 = 16;
+
+/// The specialization value meaning "read the count from the frame uniforms".
+const LIGHTS_DYNAMIC: u32 = u32::MAX;
+
+/// How a frame's lights reach the lit shaders: how many of each kind (directional, point,
+/// spot), and whether they are in the storage buffer (more than [`MAX_UNIFORM_LIGHTS`]). Part
+/// of the scene pipelines' cache key: a new layout builds new pipelines at first use.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub struct LightLayout {
+    /// Lights of each kind, `MAX_FIXED_LIGHTS + 1` standing for "more" (read at run time).
+    pub counts: [u32; 3],
+    /// The lights are in the storage buffer.
+    pub storage: bool,
+}
+
+impl LightLayout {
+    /// The lit shaders' light specialization constants (ids 4–7).
+    pub fn specialization(&self) -> [(u32, u32); 4] {
+        let count = |n: u32| if n > MAX_FIXED_LIGHTS { LIGHTS_DYNAMIC } else { n };
+        [(4, count(self.counts[0])), (5, count(self.counts[1])), (6, count(self.counts[2])), (7, self.storage as u32)]
+    }
+}
+
+/// All specialization constants of a scene pipeline: the draw's and the frame's lights'.
+pub fn scene_specialization(key: &PipelineKey, lights: &LightLayout) -> [(u32, u32); 8] {
+    let (k, l) = (key.specialization(), lights.specialization());
+    [k[0], k[1], k[2], k[3], l[0], l[1], l[2], l[3]]
+}
+
+/// A light's kind as `shaders/include/phong.glsl` numbers it: 0 directional, 1 point, 2 spot.
+fn light_kind(light: &GpuLight) -> u32 {
+    light.attenuation.w as u32
+}
+
 /// Bytes of one [`GpuLight`].
 pub const LIGHT_SIZE: u64 = std::mem::size_of::<GpuLight>() as u64;
 
@@ -258,9 +299,11 @@ impl SceneBatch {
 
     /// Sorts blended draws back to front and lists the frame's draws: opaque groups in arrival
     /// order, then blended ones, with their ranges in the instance stream ([`Self::write_instances`]).
-    /// Returns the number of instances.
+    /// Groups the lights by kind — directional, point, spot, each kind in the order added — as
+    /// the lit shaders read them (one branch-free loop per kind). Returns the number of instances.
     pub fn prepare(&mut self, draws: &mut Vec<PreparedDraw>) -> usize {
         self.blended.sort_by(|a, b| b.2.total_cmp(&a.2));
+        self.lights.sort_by_key(light_kind);
         draws.clear();
         let mut first = 0u32;
         for g in &self.groups {
@@ -289,14 +332,27 @@ impl SceneBatch {
         }
     }
 
-    /// The frame's uniform block.
+    fn light_counts(&self) -> [u32; 3] {
+        let count = |k: u32| self.lights.iter().filter(|l| light_kind(l) == k).count() as u32;
+        [count(0), count(1), count(2)]
+    }
+
+    /// The frame's uniform block, with the count of each kind of light (grouped by
+    /// [`Self::prepare`]).
     pub fn uniforms(&self) -> FrameUniforms {
+        let [d, p, s] = self.light_counts();
         FrameUniforms {
             view_projection: self.view_projection,
             camera_position: self.camera_position.extend(1.0),
             ambient: crate::color::linear_rgb(self.ambient).extend(1.0),
-            counts: UVec4::new(self.lights.len() as u32, 0, 0, 0),
+            counts: UVec4::new(d, p, s, self.lights.len() as u32),
         }
+    }
+
+    /// How this frame's lights reach the shaders (after [`Self::prepare`]).
+    pub fn light_layout(&self) -> LightLayout {
+        let counts = self.light_counts().map(|n| n.min(MAX_FIXED_LIGHTS + 1));
+        LightLayout { counts, storage: self.lights.len() > MAX_UNIFORM_LIGHTS }
     }
 }
 
@@ -315,6 +371,36 @@ mod tests {
         specular_map: false,
         lit: true,
     };
+
+    #[test]
+    fn the_shader_holds_as_many_uniform_lights_as_the_host_thinks() {
+        let phong = include_str!("../../../shaders/include/phong.glsl");
+        assert!(phong.contains(&format!("#define MAX_UNIFORM_LIGHTS {MAX_UNIFORM_LIGHTS}\n")));
+    }
+
+    #[test]
+    fn lights_are_grouped_by_kind_and_their_layout_fixes_small_counts() {
+        let light = |kind: f32, x: f32| GpuLight {
+            position: Vec4::new(x, 0.0, 0.0, 1.0),
+            direction: Vec4::NEG_Y,
+            color: Vec4::ONE,
+            attenuation: Vec4::new(1.0, 0.0, 0.0, kind),
+            cone: Vec4::ZERO,
+        };
+        let mut batch = SceneBatch::default();
+        batch.lights.extend([light(1.0, 1.0), light(2.0, 2.0), light(0.0, 3.0), light(1.0, 4.0)]);
+        batch.prepare(&mut Vec::new());
+        let order: Vec<f32> = batch.lights.iter().map(|l| l.position.x).collect();
+        assert_eq!(order, [3.0, 1.0, 4.0, 2.0], "directional, points in the order added, spot");
+        assert_eq!(batch.uniforms().counts, UVec4::new(1, 2, 1, 4));
+        let layout = batch.light_layout();
+        assert_eq!(layout, LightLayout { counts: [1, 2, 1], storage: false });
+        assert_eq!(layout.specialization(), [(4, 1), (5, 2), (6, 1), (7, 0)]);
+        batch.lights = (0..200).map(|i| light(1.0, i as f32)).collect();
+        let many = batch.light_layout();
+        assert_eq!(many, LightLayout { counts: [0, MAX_FIXED_LIGHTS + 1, 0], storage: true });
+        assert_eq!(many.specialization()[1], (5, u32::MAX), "many point lights: the count is read at run time");
+    }
 
     #[test]
     fn specialization_says_what_the_draw_uses() {

@@ -12,7 +12,8 @@ use super::program;
 use super::state::{self, bind_texture};
 use super::stream::Stream;
 use crate::backend::batch::{
-    ABSENT_COLOR, ABSENT_NORMAL, ABSENT_UV, ATTRIBUTE_SIZES, INSTANCE_SIZE, MaterialBinding, PipelineKey, PreparedDraw, SceneBatch,
+    ABSENT_COLOR, ABSENT_NORMAL, ABSENT_UV, ATTRIBUTE_SIZES, INSTANCE_SIZE, LIGHT_SIZE, LightLayout, MAX_UNIFORM_LIGHTS, MaterialBinding,
+    PipelineKey, PreparedDraw, SceneBatch, scene_specialization,
 };
 use crate::backend::shader::specialize_gl;
 use crate::error::{Error, Result};
@@ -20,23 +21,27 @@ use crate::shaders::builtin_gl;
 
 /// GL bindings of the lit shaders' resources (`set × 8 + binding`, see `lucerna_build::gl`).
 const FRAME_UNIFORMS: u32 = 0;
-const LIGHTS: u32 = 1;
+const UNIFORM_LIGHTS: u32 = 1;
+const STORAGE_LIGHTS: u32 = 2;
 const MATERIAL_UNIFORMS: u32 = 8;
 const DIFFUSE_UNIT: u32 = 9;
 const SPECULAR_UNIT: u32 = 10;
+/// Bytes of the lit shaders' uniform light block.
+const UNIFORM_LIGHTS_SIZE: usize = MAX_UNIFORM_LIGHTS * LIGHT_SIZE as usize;
 /// The vertex-buffer binding of the instance stream (locations 4–8).
 const INSTANCE_BINDING: u32 = 4;
 
 /// What selects a program: the fragment shader and its specialization (the pipeline key's
 /// render state is set per draw instead).
-type ProgramKey = (&'static str, [(u32, u32); 4]);
+type ProgramKey = (&'static str, [(u32, u32); 8]);
 
 pub(crate) struct GlScene {
     /// One linked program per shader variant, made at first use.
     programs: HashMap<ProgramKey, glow::Program>,
     vao: glow::VertexArray,
     frame_uniforms: Stream,
-    lights: Stream,
+    uniform_lights: Stream,
+    storage_lights: Stream,
     instances: Stream,
     draws: Vec<PreparedDraw>,
 }
@@ -65,7 +70,8 @@ impl GlScene {
                 programs: HashMap::new(),
                 vao,
                 frame_uniforms: Stream::new(gl, "scene.frame uniforms", glow::UNIFORM_BUFFER)?,
-                lights: Stream::new(gl, "scene.lights", glow::SHADER_STORAGE_BUFFER)?,
+                uniform_lights: Stream::new(gl, "scene.lights", glow::UNIFORM_BUFFER)?,
+                storage_lights: Stream::new(gl, "scene.many lights", glow::SHADER_STORAGE_BUFFER)?,
                 instances: Stream::new(gl, "scene.instances", glow::ARRAY_BUFFER)?,
                 draws: Vec::new(),
             })
@@ -82,20 +88,31 @@ impl GlScene {
             return Ok(());
         }
         let total = frame.prepare(&mut self.draws);
+        let lights = frame.light_layout();
         // SAFETY: the caller guarantees a current context; every name drawn with is alive
         // (deletion waits for the next frame's garbage collection).
         unsafe {
             self.frame_uniforms.upload(gl, bytemuck::bytes_of(&frame.uniforms()));
-            self.lights.upload(gl, bytemuck::cast_slice(&frame.lights));
+            // The whole uniform block is always bound (GL reads past a short buffer undefined).
+            let light_bytes: &[u8] = bytemuck::cast_slice(&frame.lights);
+            if lights.storage {
+                self.storage_lights.upload(gl, light_bytes);
+            } else {
+                self.uniform_lights.fill(gl, UNIFORM_LIGHTS_SIZE, |out| {
+                    out[..light_bytes.len()].copy_from_slice(light_bytes);
+                    out[light_bytes.len()..].fill(0);
+                })?;
+            }
             self.instances.fill(gl, total * INSTANCE_SIZE as usize, |out| frame.write_instances(out))?;
             gl.bind_buffer_base(glow::UNIFORM_BUFFER, FRAME_UNIFORMS, Some(self.frame_uniforms.buffer));
-            gl.bind_buffer_base(glow::SHADER_STORAGE_BUFFER, LIGHTS, Some(self.lights.buffer));
+            gl.bind_buffer_base(glow::UNIFORM_BUFFER, UNIFORM_LIGHTS, Some(self.uniform_lights.buffer));
+            gl.bind_buffer_base(glow::SHADER_STORAGE_BUFFER, STORAGE_LIGHTS, Some(self.storage_lights.buffer));
             gl.bind_vertex_array(Some(self.vao));
             let mut bound: Option<(glow::Program, PipelineKey)> = None;
             let mut bound_material = None;
             for i in 0..self.draws.len() {
                 let (item, first_instance, count) = self.draws[i];
-                let program = self.program(gl, &item.key)?;
+                let program = self.program(gl, &item.key, &lights)?;
                 if bound.map(|b| b.0) != Some(program) {
                     gl.use_program(Some(program));
                 }
@@ -137,8 +154,8 @@ impl GlScene {
     ///
     /// # Safety
     /// `gl` is current on this thread.
-    unsafe fn program(&mut self, gl: &glow::Context, key: &PipelineKey) -> Result<glow::Program> {
-        let id = (key.fragment_shader(), key.specialization());
+    unsafe fn program(&mut self, gl: &glow::Context, key: &PipelineKey, lights: &LightLayout) -> Result<glow::Program> {
+        let id = (key.fragment_shader(), scene_specialization(key, lights));
         if let Some(&program) = self.programs.get(&id) {
             return Ok(program);
         }
@@ -161,7 +178,8 @@ impl GlScene {
             }
             gl.delete_vertex_array(self.vao);
             self.frame_uniforms.destroy(gl);
-            self.lights.destroy(gl);
+            self.uniform_lights.destroy(gl);
+            self.storage_lights.destroy(gl);
             self.instances.destroy(gl);
         }
     }

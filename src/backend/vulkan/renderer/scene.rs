@@ -1,6 +1,7 @@
-//! The scene batch on Vulkan: the lit shaders' pipelines (one per [`PipelineKey`], made at
-//! first use), the frame set (uniforms + lights in a storage buffer) and the instance stream
-//! of each frame in flight, and the recording of the batch's instanced draws.
+//! The scene batch on Vulkan: the lit shaders' pipelines (one per [`PipelineKey`] and
+//! [`LightLayout`], made at first use), the frame set (uniforms, lights in a uniform block or,
+//! past [`MAX_UNIFORM_LIGHTS`], a storage buffer) and the instance stream of each frame in
+//! flight, and the recording of the batch's instanced draws.
 
 use std::collections::HashMap;
 use std::sync::Arc;
@@ -10,8 +11,8 @@ use ash::vk::Handle;
 
 use super::map::TargetFormat;
 use crate::backend::batch::{
-    ABSENT_COLOR, ABSENT_NORMAL, ABSENT_UV, ATTRIBUTE_SIZES, FRAME_UNIFORMS_SIZE, INSTANCE_SIZE, LIGHT_SIZE, MaterialBinding, PipelineKey,
-    PreparedDraw, SceneBatch,
+    ABSENT_COLOR, ABSENT_NORMAL, ABSENT_UV, ATTRIBUTE_SIZES, FRAME_UNIFORMS_SIZE, INSTANCE_SIZE, LIGHT_SIZE, LightLayout,
+    MAX_UNIFORM_LIGHTS, MaterialBinding, PipelineKey, PreparedDraw, SceneBatch, scene_specialization,
 };
 use crate::backend::desc::{VertexAttribute, VertexFormat, VertexLayout};
 use crate::backend::vulkan::descriptor::PooledSet;
@@ -22,12 +23,16 @@ use crate::shaders::builtin;
 /// One frame in flight's buffers and the set binding them.
 struct Slot {
     uniforms: Owned<RawBuffer>,
-    lights: Owned<RawBuffer>,
-    light_capacity: u64,
+    uniform_lights: Owned<RawBuffer>,
+    storage_lights: Owned<RawBuffer>,
+    storage_capacity: u64,
     instances: Owned<RawBuffer>,
     instance_capacity: u64,
     set: Owned<PooledSet>,
 }
+
+/// Bytes of the lit shaders' uniform light block (all of it is bound, whatever the frame uses).
+const UNIFORM_LIGHTS_SIZE: u64 = MAX_UNIFORM_LIGHTS as u64 * LIGHT_SIZE;
 
 /// Where each absent attribute's default sits in the defaults buffer (normal +Y, white, uv 0).
 const DEFAULT_OFFSETS: [u64; 4] = [0, 0, 12, 28];
@@ -37,7 +42,7 @@ pub(crate) struct SceneRenderer {
     frame_layout: vk::DescriptorSetLayout,
     /// The lit shaders' set 1 (material uniforms, diffuse and specular maps).
     pub material_layout: vk::DescriptorSetLayout,
-    pipelines: HashMap<PipelineKey, Owned<RawPipeline>>,
+    pipelines: HashMap<(PipelineKey, LightLayout), Owned<RawPipeline>>,
     defaults: Owned<RawBuffer>,
     slots: Vec<Slot>,
     target: TargetFormat,
@@ -51,7 +56,11 @@ impl SceneRenderer {
         let f = vk::ShaderStageFlags::FRAGMENT;
         let frame_layout = device.create_set_layout(
             "scene.frame layout",
-            &[(0, vk::DescriptorType::UNIFORM_BUFFER, vf), (1, vk::DescriptorType::STORAGE_BUFFER, f)],
+            &[
+                (0, vk::DescriptorType::UNIFORM_BUFFER, vf),
+                (1, vk::DescriptorType::UNIFORM_BUFFER, f),
+                (2, vk::DescriptorType::STORAGE_BUFFER, f),
+            ],
         )?;
         let material_layout = device.create_set_layout(
             "scene.material layout",
@@ -89,17 +98,27 @@ impl SceneRenderer {
             Ok(Owned::new(d, d.create_buffer(&BufferDesc { name, size, usage, intent: MemoryIntent::Upload })?))
         };
         let uniforms = upload(&format!("scene.frame {i}.uniforms"), 256, vk::BufferUsageFlags::UNIFORM_BUFFER)?;
-        let light_buf = upload(&format!("scene.frame {i}.lights"), lights * LIGHT_SIZE, vk::BufferUsageFlags::STORAGE_BUFFER)?;
+        let uniform_lights = upload(&format!("scene.frame {i}.lights"), UNIFORM_LIGHTS_SIZE, vk::BufferUsageFlags::UNIFORM_BUFFER)?;
+        let storage_lights = upload(&format!("scene.frame {i}.many lights"), lights * LIGHT_SIZE, vk::BufferUsageFlags::STORAGE_BUFFER)?;
         let instance_buf = upload(&format!("scene.frame {i}.instances"), instances * INSTANCE_SIZE, vk::BufferUsageFlags::VERTEX_BUFFER)?;
         let set = Owned::new(d, d.allocate_set(self.frame_layout, &format!("scene.frame {i}.set"))?);
-        let slot = Slot { uniforms, lights: light_buf, light_capacity: lights, instances: instance_buf, instance_capacity: instances, set };
+        let slot = Slot {
+            uniforms,
+            uniform_lights,
+            storage_lights,
+            storage_capacity: lights,
+            instances: instance_buf,
+            instance_capacity: instances,
+            set,
+        };
         self.write_frame_set(&slot);
         Ok(slot)
     }
 
     fn write_frame_set(&self, slot: &Slot) {
         let ubo = [vk::DescriptorBufferInfo { buffer: slot.uniforms.handle, offset: 0, range: FRAME_UNIFORMS_SIZE }];
-        let ssbo = [vk::DescriptorBufferInfo { buffer: slot.lights.handle, offset: 0, range: vk::WHOLE_SIZE }];
+        let lights = [vk::DescriptorBufferInfo { buffer: slot.uniform_lights.handle, offset: 0, range: UNIFORM_LIGHTS_SIZE }];
+        let ssbo = [vk::DescriptorBufferInfo { buffer: slot.storage_lights.handle, offset: 0, range: vk::WHOLE_SIZE }];
         let writes = [
             vk::WriteDescriptorSet::default()
                 .dst_set(slot.set.set)
@@ -109,6 +128,11 @@ impl SceneRenderer {
             vk::WriteDescriptorSet::default()
                 .dst_set(slot.set.set)
                 .dst_binding(1)
+                .descriptor_type(vk::DescriptorType::UNIFORM_BUFFER)
+                .buffer_info(&lights),
+            vk::WriteDescriptorSet::default()
+                .dst_set(slot.set.set)
+                .dst_binding(2)
                 .descriptor_type(vk::DescriptorType::STORAGE_BUFFER)
                 .buffer_info(&ssbo),
         ];
@@ -148,15 +172,15 @@ impl SceneRenderer {
         Ok(set)
     }
 
-    fn pipeline(&mut self, key: PipelineKey) -> Result<&RawPipeline> {
-        if !self.pipelines.contains_key(&key) {
-            let pipeline = self.create_pipeline(key)?;
-            self.pipelines.insert(key, Owned::new(&self.device, pipeline));
+    fn pipeline(&mut self, key: PipelineKey, lights: LightLayout) -> Result<&RawPipeline> {
+        if !self.pipelines.contains_key(&(key, lights)) {
+            let pipeline = self.create_pipeline(key, lights)?;
+            self.pipelines.insert((key, lights), Owned::new(&self.device, pipeline));
         }
-        self.pipelines.get(&key).map(|p| &**p).ok_or_else(|| Error::InvalidArgument("pipeline cache".into()))
+        self.pipelines.get(&(key, lights)).map(|p| &**p).ok_or_else(|| Error::InvalidArgument("pipeline cache".into()))
     }
 
-    fn create_pipeline(&self, key: PipelineKey) -> Result<RawPipeline> {
+    fn create_pipeline(&self, key: PipelineKey, lights: LightLayout) -> Result<RawPipeline> {
         let stride = |slot: usize| if key.mask & (1 << slot) != 0 { ATTRIBUTE_SIZES[slot] } else { 0 };
         let attr = |location: u32, format: VertexFormat| VertexAttribute { location, binding: location, format, offset: 0 };
         let mut attributes = vec![
@@ -175,7 +199,7 @@ impl SceneRenderer {
         };
         let name = key.name();
         let layouts = [self.frame_layout, self.material_layout];
-        let specialization = key.specialization();
+        let specialization = scene_specialization(&key, &lights);
         self.device.create_graphics_pipeline(&GraphicsPipelineDesc {
             name: &name,
             vertex_spirv: builtin("lit.vert")?,
@@ -198,6 +222,7 @@ impl SceneRenderer {
         }
         let mut draws = std::mem::take(&mut self.draws);
         let total = batch.prepare(&mut draws);
+        let lights = batch.light_layout();
         self.upload_frame_data(slot_index, batch, total)?;
 
         let device = self.device.clone();
@@ -207,7 +232,7 @@ impl SceneRenderer {
         let defaults = self.defaults.handle;
         let (mut bound_pipeline, mut bound_material) = (vk::Pipeline::null(), vk::DescriptorSet::null());
         for &(item, first_instance, count) in &draws {
-            let pipeline = self.pipeline(item.key)?;
+            let pipeline = self.pipeline(item.key, lights)?;
             let (handle, layout) = (pipeline.handle, pipeline.layout);
             let material_set = vk::DescriptorSet::from_raw(item.material.set);
             // SAFETY: cmd is recording inside rendering; every handle is kept alive by deferred destruction.
@@ -243,18 +268,20 @@ impl SceneRenderer {
     }
 
     fn upload_frame_data(&mut self, slot_index: usize, batch: &SceneBatch, instance_count: usize) -> Result<()> {
-        let need_lights = (batch.lights.len() as u64).max(1);
+        let many = batch.lights.len() > MAX_UNIFORM_LIGHTS;
+        let need_lights = if many { batch.lights.len() as u64 } else { 1 };
         let need_instances = (instance_count as u64).max(1);
         let slot = &self.slots[slot_index];
-        if need_lights > slot.light_capacity || need_instances > slot.instance_capacity {
-            let lights = need_lights.max(slot.light_capacity).next_power_of_two();
+        if need_lights > slot.storage_capacity || need_instances > slot.instance_capacity {
+            let lights = need_lights.max(slot.storage_capacity).next_power_of_two();
             let inst = need_instances.max(slot.instance_capacity).next_power_of_two();
             // The old slot's buffers and set are deferred: the frame before may still read them.
             self.slots[slot_index] = self.create_slot(slot_index, lights, inst)?;
         }
         let slot = &mut self.slots[slot_index];
         write(&mut slot.uniforms, bytemuck::bytes_of(&batch.uniforms()))?;
-        write(&mut slot.lights, bytemuck::cast_slice(&batch.lights))?;
+        let lights = if many { &mut slot.storage_lights } else { &mut slot.uniform_lights };
+        write(lights, bytemuck::cast_slice(&batch.lights))?;
         // Instances straight into the mapped buffer: groups in order, then blended back to front.
         match slot.instances.mapped_mut() {
             Some(mapped) => batch.write_instances(mapped),
