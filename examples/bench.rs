@@ -274,7 +274,7 @@ impl Cubes {
     fn new(gfx: &mut lucerna::Gfx, n: usize) -> lucerna::Result<Self> {
         let cube = Model::from_mesh(gfx, "cube", &MeshData::cube(0.8), &MaterialDesc::default())?;
         let (positions, camera, lights) = cube_grid(n);
-        let entities = positions.into_iter().map(|p| Entity { model: cube.clone(), transform: Transform::from_translation(p) }).collect();
+        let entities = positions.into_iter().map(|p| Entity::new(cube.clone(), Transform::from_translation(p))).collect();
         Ok(Cubes { entities, camera, lights })
     }
 }

@@ -136,11 +136,8 @@ impl Meshes {
         let cubes = (0..12)
             .map(|i| {
                 let a = i as f32 / 12.0 * std::f32::consts::TAU;
-                Entity {
-                    model: cube.clone(),
-                    transform: Transform::from_translation(Vec3::new(a.cos() * 4.0, 0.0, a.sin() * 4.0))
-                        .with_rotation(Quat::from_rotation_y(-a)),
-                }
+                let at = Transform::from_translation(Vec3::new(a.cos() * 4.0, 0.0, a.sin() * 4.0)).with_rotation(Quat::from_rotation_y(-a));
+                Entity::new(cube.clone(), at)
             })
             .collect();
         let camera = FpsCamera { position: Vec3::new(0.0, 3.0, 10.0), pitch: -15.0, ..FpsCamera::default() };

@@ -2,6 +2,7 @@
 // Every mesh drawn by the scene renderer: per-vertex attributes (absent ones come from a
 // stride-0 default binding) and per-instance model matrices (vertex-only, so per-draw data never
 // reaches the fragment stage, which is costly on lavapipe).
+#include "color.glsl"
 #include "frame.glsl"
 
 layout(location = 0) in vec3 in_position;
@@ -13,11 +14,13 @@ layout(location = 5) in vec4 in_model1;
 layout(location = 6) in vec4 in_model2;
 layout(location = 7) in vec4 in_model3;
 layout(location = 8) in vec4 in_params; // x: point size in pixels
+layout(location = 9) in vec4 in_tint;   // sRGB colour multiplier and alpha
 
 layout(location = 0) out vec3 v_world;
 layout(location = 1) out vec3 v_normal;
 layout(location = 2) out vec4 v_color;
 layout(location = 3) out vec2 v_uv;
+layout(location = 4) flat out vec4 v_tint; // linear
 
 void main() {
     mat4 model = mat4(in_model0, in_model1, in_model2, in_model3);
@@ -26,6 +29,7 @@ void main() {
     v_normal = transpose(inverse(mat3(model))) * in_normal;
     v_color = in_color;
     v_uv = in_uv;
+    v_tint = vec4(srgb_to_linear(in_tint.rgb), in_tint.a);
     gl_PointSize = in_params.x;
     gl_Position = frame.view_projection * world;
 }

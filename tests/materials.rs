@@ -106,3 +106,37 @@ fn textures_get_a_full_mip_chain_unless_asked_not_to() {
     });
     assert!(report.is_ok_and(|r| r.validation.errors == 0));
 }
+
+#[test]
+fn tinted_copies_of_one_model_show_their_own_colours() {
+    // Four unlit white quads of one mesh and one material, each tinted (sRGB): one instanced
+    // draw (grouping ignores tints), four colours.
+    struct Tinted(std::sync::Arc<lucerna::scene::Model>);
+    impl App for Tinted {
+        fn render(&mut self, frame: &mut Frame<'_>) -> lucerna::Result<()> {
+            frame.set_camera(Mat4::orthographic_rh(-2.0, 2.0, -2.0, 2.0, -1.0, 1.0), Vec3::Z);
+            let tints = [
+                Vec4::new(1.0, 0.0, 0.0, 1.0),
+                Vec4::new(0.0, 1.0, 0.0, 1.0),
+                Vec4::new(0.0, 0.0, 1.0, 1.0),
+                Vec4::new(0.5, 0.5, 0.5, 1.0),
+            ];
+            for (i, tint) in tints.into_iter().enumerate() {
+                let at = Vec3::new(if i % 2 == 0 { -1.0 } else { 1.0 }, if i < 2 { 1.0 } else { -1.0 }, 0.0);
+                self.0.draw_tinted(frame, Mat4::from_translation(at), tint);
+            }
+            Ok(())
+        }
+    }
+    let report = render_scene(&settings(), |gfx| {
+        let model = lucerna::scene::Model::from_mesh(gfx, "quad", &quad(), &MaterialDesc::colored())?;
+        Ok(Tinted(model))
+    });
+    let image = report.unwrap_or_else(|e| panic!("{e}")).image;
+    let px = |x, y| image.get_pixel(x, y).0;
+    assert_eq!(px(8, 8), [255, 0, 0, 255], "top left red");
+    assert_eq!(px(24, 8), [0, 255, 0, 255], "top right green");
+    assert_eq!(px(8, 24), [0, 0, 255, 255], "bottom left blue");
+    let grey = px(24, 24);
+    assert!((127..=128).contains(&grey[0]) && grey[0] == grey[1] && grey[1] == grey[2], "an sRGB 0.5 tint stays 0.5: {grey:?}");
+}

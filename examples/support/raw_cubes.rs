@@ -36,6 +36,7 @@ struct MaterialUniforms([Vec4; 3]);
 struct InstanceData {
     model: Mat4,
     params: Vec4,
+    tint: Vec4,
 }
 
 /// Steady-state timing of a raw run.
@@ -90,7 +91,7 @@ pub fn render(scene: &CubeScene, width: u32, height: u32, frames: u32, validatio
     let color_stride = if cube.colors.is_some() { 16 } else { 0 };
     let white_color = upload(&device, "raw.colors", vk::BufferUsageFlags::VERTEX_BUFFER, bytemuck::cast_slice(colors))?;
     let indices = upload(&device, "raw.indices", vk::BufferUsageFlags::INDEX_BUFFER, bytemuck::cast_slice(&cube.indices))?;
-    let instances: Vec<InstanceData> = scene.models.iter().map(|&model| InstanceData { model, params: Vec4::X }).collect();
+    let instances: Vec<InstanceData> = scene.models.iter().map(|&model| InstanceData { model, params: Vec4::X, tint: Vec4::ONE }).collect();
     let instance_buffer = upload(&device, "raw.instances", vk::BufferUsageFlags::VERTEX_BUFFER, bytemuck::cast_slice(&instances))?;
     let uniforms = FrameUniforms {
         view_projection: scene.view_projection,
@@ -162,7 +163,7 @@ pub fn render(scene: &CubeScene, width: u32, height: u32, frames: u32, validatio
         attr(2, 2, VertexFormat::Float32x4, 0),
         attr(3, 3, VertexFormat::Float32x2, 0),
     ];
-    for c in 0..5 {
+    for c in 0..6 {
         attributes.push(attr(4 + c, 4, VertexFormat::Float32x4, c * 16));
     }
     let layouts = [frame_layout, material_layout];
@@ -170,7 +171,7 @@ pub fn render(scene: &CubeScene, width: u32, height: u32, frames: u32, validatio
         name: "raw cubes",
         vertex_spirv: builtin("lit.vert")?,
         fragment_spirv: builtin("lit.frag")?,
-        vertex_layout: VertexLayout { strides: vec![12, 12, color_stride, 8, 80], instance_bindings: vec![4], attributes },
+        vertex_layout: VertexLayout { strides: vec![12, 12, color_stride, 8, 96], instance_bindings: vec![4], attributes },
         state: RenderState { topology: cube.topology, ..Default::default() },
         set_layouts: &layouts,
         ..Default::default()

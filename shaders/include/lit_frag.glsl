@@ -14,6 +14,7 @@ layout(location = 0) in vec3 v_world;
 layout(location = 1) in vec3 v_normal;
 layout(location = 2) in vec4 v_color;
 layout(location = 3) in vec2 v_uv;
+layout(location = 4) flat in vec4 v_tint; // the instance's colour multiplier, linear
 
 // Layout mirrors render::material::MaterialUniforms.
 layout(set = 1, binding = 0) uniform MaterialUniforms {
@@ -39,6 +40,7 @@ void main() {
     if (HAS_VERTEX_COLOR) {
         base *= vec4(srgb_to_linear(v_color.rgb), v_color.a);
     }
+    base *= v_tint;
 #ifdef ALPHA_MASK
     if (base.a < material.params.x) {
         discard;

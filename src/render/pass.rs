@@ -5,7 +5,7 @@
 use std::ops::Range;
 
 use bytemuck::Pod;
-use glam::{Mat4, Vec3};
+use glam::{Mat4, Vec3, Vec4};
 
 use super::gfx::Gfx;
 use super::light::Light;
@@ -85,6 +85,12 @@ impl<'a> Pass<'a> {
     /// Draws `mesh` with `material` at `transform`. Draws of the same mesh and material are
     /// merged into one instanced draw when the pass finishes.
     pub fn draw_mesh(&mut self, mesh: &Mesh, material: &Material, transform: Mat4) {
+        self.draw_mesh_tinted(mesh, material, transform, Vec4::ONE);
+    }
+
+    /// [`Pass::draw_mesh`] with this instance's colour multiplied by `tint` (sRGB, alpha): so
+    /// many copies of one mesh and material in many colours are still one instanced draw.
+    pub fn draw_mesh_tinted(&mut self, mesh: &Mesh, material: &Material, transform: Mat4, tint: Vec4) {
         let blend = material.alpha == AlphaMode::Blend;
         let key = PipelineKey {
             mask: mesh.attribute_mask(),
@@ -107,7 +113,7 @@ impl<'a> Pass<'a> {
         };
         let point_size = if mesh.topology == Topology::Points { mesh.point_size } else { 1.0 };
         let center = if blend { transform.transform_point3(mesh.bounds.map_or(Vec3::ZERO, |b| b.center())) } else { Vec3::ZERO };
-        self.scene.push(header, (material.id, mesh.id), transform, point_size, center);
+        self.scene.push(header, (material.id, mesh.id), transform, tint, point_size, center);
     }
 
     /// Draws the collected batches. Called once when the frame's `render` returns.

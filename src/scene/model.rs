@@ -77,27 +77,45 @@ impl Model {
 
     /// Queues every mesh at `transform` (instanced with other draws of the same model).
     pub fn draw(&self, pass: &mut Pass<'_>, transform: Mat4) {
+        self.draw_tinted(pass, transform, Vec4::ONE);
+    }
+
+    /// [`Model::draw`] in a colour of its own: `tint` (sRGB, alpha) multiplies every material's
+    /// colour for this copy only; copies in different tints are still one instanced draw.
+    pub fn draw_tinted(&self, pass: &mut Pass<'_>, transform: Mat4, tint: Vec4) {
         for (mesh, material) in &self.meshes {
             if let Some(material) = self.materials.get(*material) {
-                pass.draw_mesh(mesh, material, transform);
+                pass.draw_mesh_tinted(mesh, material, transform, tint);
             }
         }
     }
 }
 
-/// A model placed in the world.
+/// A model placed in the world, in a colour of its own.
 #[derive(Clone)]
 pub struct Entity {
     /// What is drawn (shared between entities).
     pub model: Arc<Model>,
     /// Where.
     pub transform: Transform,
+    /// Multiplies the model's colours (sRGB, alpha); white leaves them as they are.
+    pub tint: Vec4,
 }
 
 impl Entity {
+    /// `model` at `transform`, untinted.
+    pub fn new(model: Arc<Model>, transform: Transform) -> Self {
+        Entity { model, transform, tint: Vec4::ONE }
+    }
+
+    /// The same entity tinted `tint` (sRGB, alpha).
+    pub fn with_tint(self, tint: Vec4) -> Self {
+        Entity { tint, ..self }
+    }
+
     /// Queues the entity's draws.
     pub fn draw(&self, pass: &mut Pass<'_>) {
-        self.model.draw(pass, self.transform.matrix());
+        self.model.draw_tinted(pass, self.transform.matrix(), self.tint);
     }
 }
 

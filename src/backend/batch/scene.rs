@@ -99,13 +99,17 @@ fn light_kind(light: &GpuLight) -> u32 {
 /// Bytes of one [`GpuLight`].
 pub const LIGHT_SIZE: u64 = std::mem::size_of::<GpuLight>() as u64;
 
-/// Per-instance data (`shaders/lit.vert`, locations 4–8): 80 bytes.
+/// Per-instance data (`shaders/lit.vert`, locations 4–9): 96 bytes.
 #[repr(C)]
 #[derive(Debug, Clone, Copy, Pod, Zeroable)]
 pub struct Instance {
     model: Mat4,
     params: Vec4,
+    /// Colour multiplier, sRGB and alpha (linearised per vertex).
+    tint: Vec4,
 }
+
+const _: () = assert!(std::mem::size_of::<Instance>() == 96);
 
 /// Bytes of one [`Instance`].
 pub const INSTANCE_SIZE: u64 = std::mem::size_of::<Instance>() as u64;
@@ -255,10 +259,11 @@ impl Default for SceneBatch {
 }
 
 impl SceneBatch {
-    /// Queues one draw. `ids` are the material's and mesh's ids (what groups draws); `center`
-    /// is the mesh's world-space centre (for sorting blended draws).
-    pub fn push(&mut self, header: DrawHeader, ids: (u64, u64), transform: Mat4, point_size: f32, center: Vec3) {
-        let instance = Instance { model: transform, params: Vec4::new(point_size, 0.0, 0.0, 0.0) };
+    /// Queues one draw. `ids` are the material's and mesh's ids (what groups draws); `tint`
+    /// multiplies its colour (sRGB, alpha); `center` is the mesh's world-space centre (for
+    /// sorting blended draws).
+    pub fn push(&mut self, header: DrawHeader, ids: (u64, u64), transform: Mat4, tint: Vec4, point_size: f32, center: Vec3) {
+        let instance = Instance { model: transform, params: Vec4::new(point_size, 0.0, 0.0, 0.0), tint };
         if header.key.blend {
             let distance = center.distance_squared(self.camera_position);
             self.blended.push((header, instance, distance));
@@ -420,10 +425,10 @@ mod tests {
     fn draws_of_one_mesh_and_material_group_and_blended_ones_sort_back_to_front() {
         let mut batch = SceneBatch::default();
         let at = |z: f32| Mat4::from_translation(Vec3::new(0.0, 0.0, z));
-        batch.push(header(false, 7), (7, 1), at(0.0), 1.0, Vec3::ZERO);
-        batch.push(header(true, 8), (8, 1), at(-1.0), 1.0, Vec3::new(0.0, 0.0, -1.0));
-        batch.push(header(false, 7), (7, 1), at(1.0), 1.0, Vec3::ZERO);
-        batch.push(header(true, 8), (8, 1), at(-5.0), 1.0, Vec3::new(0.0, 0.0, -5.0));
+        batch.push(header(false, 7), (7, 1), at(0.0), Vec4::ONE, 1.0, Vec3::ZERO);
+        batch.push(header(true, 8), (8, 1), at(-1.0), Vec4::ONE, 1.0, Vec3::new(0.0, 0.0, -1.0));
+        batch.push(header(false, 7), (7, 1), at(1.0), Vec4::ONE, 1.0, Vec3::ZERO);
+        batch.push(header(true, 8), (8, 1), at(-5.0), Vec4::ONE, 1.0, Vec3::new(0.0, 0.0, -5.0));
         let mut draws = Vec::new();
         assert_eq!(batch.prepare(&mut draws), 4);
         let ranges: Vec<(u64, u32, u32)> = draws.iter().map(|(h, first, n)| (h.material.set, *first, *n)).collect();
@@ -434,6 +439,21 @@ mod tests {
         assert_eq!(instances[2].model.w_axis.z, -5.0, "the farther blended draw comes first");
         batch.clear();
         assert!(batch.is_empty() && batch.lights.is_empty());
+    }
+
+    #[test]
+    fn tints_do_not_split_a_group() {
+        let mut batch = SceneBatch::default();
+        for (i, tint) in [Vec4::X, Vec4::Y, Vec4::Z].into_iter().enumerate() {
+            batch.push(header(false, 7), (7, 1), Mat4::from_translation(Vec3::X * i as f32), tint.with_w(1.0), 1.0, Vec3::ZERO);
+        }
+        let mut draws = Vec::new();
+        assert_eq!(batch.prepare(&mut draws), 3);
+        assert_eq!(draws.len(), 1, "three tints, one instanced draw");
+        let mut bytes = vec![0u8; 3 * INSTANCE_SIZE as usize];
+        batch.write_instances(&mut bytes);
+        let instances: &[Instance] = bytemuck::cast_slice(&bytes);
+        assert_eq!(instances[2].tint, Vec4::new(0.0, 0.0, 1.0, 1.0));
     }
 
     #[test]

@@ -28,7 +28,7 @@ const DIFFUSE_UNIT: u32 = 9;
 const SPECULAR_UNIT: u32 = 10;
 /// Bytes of the lit shaders' uniform light block.
 const UNIFORM_LIGHTS_SIZE: usize = MAX_UNIFORM_LIGHTS * LIGHT_SIZE as usize;
-/// The vertex-buffer binding of the instance stream (locations 4–8).
+/// The vertex-buffer binding of the instance stream (locations 4–9).
 const INSTANCE_BINDING: u32 = 4;
 
 /// What selects a program: the fragment shader and its specialization (the pipeline key's
@@ -59,7 +59,8 @@ impl GlScene {
                 gl.vertex_attrib_format_f32(location, components, glow::FLOAT, false, 0);
                 gl.vertex_attrib_binding(location, location);
             }
-            for column in 0..5u32 {
+            // The instance: four matrix columns, params, tint (locations 4–9).
+            for column in 0..6u32 {
                 gl.enable_vertex_attrib_array(4 + column);
                 gl.vertex_attrib_format_f32(4 + column, 4, glow::FLOAT, false, column * 16);
                 gl.vertex_attrib_binding(4 + column, INSTANCE_BINDING);

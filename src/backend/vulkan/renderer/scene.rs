@@ -189,7 +189,8 @@ impl SceneRenderer {
             attr(2, VertexFormat::Float32x4),
             attr(3, VertexFormat::Float32x2),
         ];
-        for column in 0..5u32 {
+        // The instance: four matrix columns, params, tint (locations 4–9).
+        for column in 0..6u32 {
             attributes.push(VertexAttribute { location: 4 + column, binding: 4, format: VertexFormat::Float32x4, offset: column * 16 });
         }
         let vertex_layout = VertexLayout {
