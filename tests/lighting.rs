@@ -72,20 +72,28 @@ fn phong_light(light: &Light, p: Vec3) -> Vec3 {
         Light::Directional { direction, color, intensity } => (-direction.normalize(), 1.0, linear_rgb(color) * intensity),
         Light::Point { position, color, intensity, attenuation: a } => {
             let d = (position - p).length();
-            ((position - p) / d, 1.0 / (a.constant + a.linear * d + a.quadratic * d * d), linear_rgb(color) * intensity)
+            ((position - p) / d, falloff(a, d), linear_rgb(color) * intensity)
         }
         Light::Spot { position, direction, inner, outer, color, intensity, attenuation: a } => {
             let d = (position - p).length();
             let l = (position - p) / d;
             let c = (-l).dot(direction.normalize());
             let cone = ((c - outer.cos()) / (inner.cos() - outer.cos())).clamp(0.0, 1.0);
-            (l, cone / (a.constant + a.linear * d + a.quadratic * d * d), linear_rgb(color) * intensity)
+            (l, cone * falloff(a, d), linear_rgb(color) * intensity)
         }
     };
     let lambert = n.dot(l).max(0.0);
     let r = -l - 2.0 * (-l).dot(n) * n;
     let spec = if lambert > 0.0 { r.dot(v).max(0.0).powf(SHININESS) } else { 0.0 };
     (kd * lambert + ks * spec) * color * fall
+}
+
+/// The falloff, written out here (not `Attenuation::at`) so the test is independent of it.
+fn falloff(a: Attenuation, d: f32) -> f32 {
+    match a {
+        Attenuation::Inverse { constant, linear, quadratic } => 1.0 / (constant + linear * d + quadratic * d * d),
+        Attenuation::Range(r) => (1.0 - d / r).clamp(0.0, 1.0).powi(2),
+    }
 }
 
 fn encode(linear: f32) -> f32 {
@@ -212,4 +220,18 @@ fn more_lights_of_a_kind_than_a_pipeline_fixes_are_counted_at_run_time() {
 #[test]
 fn more_lights_than_the_uniform_block_holds_come_from_the_storage_buffer() {
     check_lights("three hundred", ring(300));
+}
+
+#[test]
+fn range_falloff_matches_the_cpu_phong_and_ends_at_its_range() {
+    // The anchor scenes' falloff: (1 − d/r)², zero past r (the quad's far corners are out of reach).
+    check_lights(
+        "range",
+        vec![
+            Light::point(Vec3::new(-0.4, 0.3, 0.6)).with_attenuation(Attenuation::range(1.6)).with_intensity(1.2),
+            Light::spot(Vec3::new(0.5, -0.2, 0.8), Vec3::new(-0.2, 0.1, -1.0))
+                .with_cone(0.4, 0.8)
+                .with_attenuation(Attenuation::range(2.0)),
+        ],
+    );
 }

@@ -18,7 +18,7 @@ struct Light {
     vec4 direction;   // xyz direction the light travels (directional, spot), unit
     vec4 color;       // rgb linear colour × intensity
     vec4 attenuation; // x constant, y linear, z quadratic, w kind
-    vec4 cone;        // x cos(inner), y cos(outer)
+    vec4 cone;        // x cos(inner), y cos(outer) (spot); z range (> 0: (1 - d/range)² falloff)
 };
 
 // backend::batch::MAX_UNIFORM_LIGHTS.
@@ -75,7 +75,12 @@ vec3 point_light(Light light, vec3 p, vec3 n, vec3 v, vec3 kd, vec3 ks, float sh
     vec3 to_light = light.position.xyz - p;
     float d = length(to_light);
     l = to_light / max(d, 1e-6);
-    fall = 1.0 / (light.attenuation.x + light.attenuation.y * d + light.attenuation.z * d * d);
+    if (light.cone.z > 0.0) {
+        float t = clamp(1.0 - d / light.cone.z, 0.0, 1.0);
+        fall = t * t;
+    } else {
+        fall = 1.0 / (light.attenuation.x + light.attenuation.y * d + light.attenuation.z * d * d);
+    }
     return phong(l, light.color.rgb, n, v, kd, ks, shininess) * fall;
 }
 

@@ -6,21 +6,50 @@ use glam::{Vec3, Vec4};
 pub use crate::backend::batch::GpuLight;
 pub use crate::color::linear_rgb;
 
-/// Distance falloff of point and spot lights: `1 / (constant + linear·d + quadratic·d²)`.
+/// Distance falloff of point and spot lights, at distance `d` from the light.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Attenuation {
-    /// Constant term.
-    pub constant: f32,
-    /// Linear term.
-    pub linear: f32,
-    /// Quadratic term.
-    pub quadratic: f32,
+pub enum Attenuation {
+    /// `1 / (constant + linear·d + quadratic·d²)`: the classic form, never quite zero.
+    Inverse {
+        /// Constant term.
+        constant: f32,
+        /// Linear term.
+        linear: f32,
+        /// Quadratic term.
+        quadratic: f32,
+    },
+    /// `(1 − d / range)²`, clamped: full at the light, zero at `range` and beyond — a light
+    /// that reaches exactly as far as a scene says.
+    Range(f32),
 }
 
 impl Default for Attenuation {
     /// The classic "range ≈ 50" coefficients (1, 0.09, 0.032).
     fn default() -> Self {
-        Attenuation { constant: 1.0, linear: 0.09, quadratic: 0.032 }
+        Attenuation::Inverse { constant: 1.0, linear: 0.09, quadratic: 0.032 }
+    }
+}
+
+impl Attenuation {
+    /// Falloff that reaches zero at `range` (see [`Attenuation::Range`]).
+    pub fn range(range: f32) -> Self {
+        Attenuation::Range(range)
+    }
+
+    /// The falloff at distance `d` (what the shaders compute).
+    pub fn at(&self, d: f32) -> f32 {
+        match *self {
+            Attenuation::Inverse { constant, linear, quadratic } => 1.0 / (constant + linear * d + quadratic * d * d),
+            Attenuation::Range(range) => (1.0 - d / range.max(1e-6)).clamp(0.0, 1.0).powi(2),
+        }
+    }
+
+    /// The GPU form: `(constant, linear, quadratic)` and the range (0 for the inverse form).
+    fn terms(&self) -> (Vec3, f32) {
+        match *self {
+            Attenuation::Inverse { constant, linear, quadratic } => (Vec3::new(constant, linear, quadratic), 0.0),
+            Attenuation::Range(range) => (Vec3::new(1.0, 0.0, 0.0), range.max(1e-6)),
+        }
     }
 }
 
@@ -128,7 +157,7 @@ impl Light {
 impl Light {
     /// The shader's view of this light.
     pub fn to_gpu(&self) -> GpuLight {
-        let att = |a: &Attenuation, kind: f32| Vec4::new(a.constant, a.linear, a.quadratic, kind);
+        let att = |a: &Attenuation, kind: f32| a.terms().0.extend(kind);
         let dir = |d: Vec3| d.try_normalize().unwrap_or(Vec3::NEG_Y).extend(0.0);
         match *self {
             Light::Directional { direction, color, intensity } => GpuLight {
@@ -143,14 +172,14 @@ impl Light {
                 direction: Vec4::ZERO,
                 color: (linear_rgb(color) * intensity).extend(1.0),
                 attenuation: att(&attenuation, 1.0),
-                cone: Vec4::ZERO,
+                cone: Vec4::new(0.0, 0.0, attenuation.terms().1, 0.0),
             },
             Light::Spot { position, direction, inner, outer, color, intensity, attenuation } => GpuLight {
                 position: position.extend(1.0),
                 direction: dir(direction),
                 color: (linear_rgb(color) * intensity).extend(1.0),
                 attenuation: att(&attenuation, 2.0),
-                cone: Vec4::new(inner.cos(), outer.max(inner).cos(), 0.0, 0.0),
+                cone: Vec4::new(inner.cos(), outer.max(inner).cos(), attenuation.terms().1, 0.0),
             },
         }
     }
@@ -164,10 +193,20 @@ mod tests {
     fn short_constructors_fill_the_same_lights_as_the_long_forms() {
         let sun = Light::directional(Vec3::NEG_Y).with_color(Vec3::new(1.0, 0.9, 0.8)).with_intensity(2.0);
         assert_eq!(sun, Light::Directional { direction: Vec3::NEG_Y, color: Vec3::new(1.0, 0.9, 0.8), intensity: 2.0 });
-        let lamp = Light::point(Vec3::Y).with_attenuation(Attenuation { constant: 1.0, linear: 0.0, quadratic: 1.0 });
-        assert!(matches!(lamp, Light::Point { position: Vec3::Y, intensity: 1.0, attenuation: Attenuation { quadratic: 1.0, .. }, .. }));
+        let lamp = Light::point(Vec3::Y).with_attenuation(Attenuation::range(5.0));
+        assert!(matches!(lamp, Light::Point { position: Vec3::Y, intensity: 1.0, attenuation: Attenuation::Range(5.0), .. }));
         let spot = Light::spot(Vec3::ZERO, Vec3::X).with_cone(0.1, 0.2);
         assert!(matches!(spot, Light::Spot { inner: 0.1, outer: 0.2, color: Vec3::ONE, .. }));
         assert_eq!(sun.with_cone(0.1, 0.2).with_attenuation(Attenuation::default()), sun, "not a spot, no falloff: unchanged");
+    }
+
+    #[test]
+    fn range_falloff_is_full_at_the_light_and_zero_from_the_range_on() {
+        let a = Attenuation::range(4.0);
+        assert_eq!((a.at(0.0), a.at(2.0), a.at(4.0), a.at(9.0)), (1.0, 0.25, 0.0, 0.0));
+        let classic = Attenuation::default();
+        assert!((classic.at(10.0) - 1.0 / (1.0 + 0.9 + 3.2)).abs() < 1e-6);
+        let gpu = Light::point(Vec3::ZERO).with_attenuation(a).to_gpu();
+        assert_eq!((gpu.attenuation, gpu.cone.z), (Vec4::new(1.0, 0.0, 0.0, 1.0), 4.0), "range in cone.z, kind in attenuation.w");
     }
 }

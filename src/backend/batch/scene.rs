@@ -49,7 +49,7 @@ pub struct GpuLight {
     pub color: Vec4,
     /// constant, linear, quadratic, kind (0 directional, 1 point, 2 spot).
     pub attenuation: Vec4,
-    /// cos(inner), cos(outer).
+    /// cos(inner), cos(outer) (spot lights), range (> 0: `(1 − d/range)²` falloff).
     pub cone: Vec4,
 }
 
