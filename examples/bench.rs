@@ -7,12 +7,17 @@
 //! fps and ms_per_frame are over frames 2..=N (steady state); cpu_ms_per_frame is the calling
 //! thread's CPU time per frame (recording and submitting, waits excluded); first_frame_ms is from
 //! the start of that path's run (instance creation included) until its first frame had finished.
-//! For `triangle`, a last line gives the time from starting a fresh process until its first
-//! frame has finished: `scene=NAME process_start_to_first_frame_ms=F`.
-//! With `--features opengl`, `triangle`, `cubes-1k`, `cubes-10k` and `terrain-256` also run the
-//! engine on the GL backend in the same rounds: a `backend=gl` line and `scene=NAME gl_vs_vulkan=R`.
-//! Each path runs three times, interleaved (raw, engine, raw, engine, …), and the fastest run is reported,
-//! so a burst of machine noise hurts neither side alone.
+//! For `triangle` and the anchor scenes, a last line gives the time from starting a fresh process
+//! until its first frame has finished: `scene=NAME process_start_to_first_frame_ms=F`.
+//! With `--features opengl`, `triangle` and the anchor scenes also run the engine on the GL
+//! backend in the same rounds: a `backend=gl` line and `scene=NAME gl_vs_vulkan=R`.
+//! Each path runs three times, interleaved (raw, engine, raw, engine, …); the fastest run is
+//! reported, so a burst of machine noise hurts neither side alone — except for the anchor scenes.
+//!
+//! The anchor scenes (`cubes-1k`, `cubes-10k`, `terrain-256`, `sphere-100k`: the definitions of
+//! `../shared/bench/scenes`, in `support/anchor.rs`) compare `examples/anchor.rs` — the scene as a
+//! user writes it with the public API — with `support/raw_anchor.rs`, the cheapest correct raw
+//! renderer of it (the limit); medians of the three rounds, and `cpu_ns_per_entity`.
 
 #[allow(dead_code)]
 #[path = "triangle.rs"]
@@ -31,21 +36,24 @@ mod showcase;
 mod viewer;
 
 #[allow(dead_code)]
-#[path = "support/raw_cubes.rs"]
-mod raw_cubes;
+#[path = "anchor.rs"]
+mod anchor_scenes;
+
+#[allow(dead_code)]
+#[path = "support/raw_anchor.rs"]
+mod raw_anchor;
+
+/// The anchor scene definitions, where `raw_anchor` looks for them (`super::anchor`).
+use anchor_scenes::anchor;
 
 use std::process::ExitCode;
 use std::time::Duration;
 
-use std::sync::Arc;
-
 use lucerna::app::Args;
-use lucerna::glam::{Mat4, Vec3, Vec4};
-use lucerna::render::{Attenuation, Light, MaterialDesc, MeshData};
-use lucerna::scene::{Camera, Entity, Model, ModelOptions, Transform};
+use lucerna::scene::{Model, ModelOptions};
 use lucerna::{Settings, ValidationMode};
 
-const SCENES: &str = "triangle, text-10k, showcase, cubes-1k, cubes-10k, terrain-256, model, obj-load, noise, procedural";
+const SCENES: &str = "triangle, text-10k, showcase, cubes-1k, cubes-10k, terrain-256, sphere-100k, model, obj-load, noise, procedural";
 
 /// Interleaved runs per path; the fastest of each is reported.
 const ROUNDS: usize = 3;
@@ -153,7 +161,7 @@ fn run() -> lucerna::Result<()> {
                 println!("{}", raw.line(&scene, "raw"));
                 println!("scene={scene} ratio={:.3}", eng.fps / raw.fps);
                 gl.report(&scene, &eng);
-                println!("scene={scene} process_start_to_first_frame_ms={:.1}", process_start_to_first_frame()?.as_secs_f64() * 1000.0);
+                println!("scene={scene} process_start_to_first_frame_ms={:.1}", process_start_to_first_frame(None)?.as_secs_f64() * 1000.0);
             }
         }
         "showcase" => {
@@ -162,39 +170,7 @@ fn run() -> lucerna::Result<()> {
             let second = engine(&settings, showcase::Showcase::new)?;
             println!("{}", best(Some(first), second).line(&scene, "engine"));
         }
-        "cubes-1k" | "cubes-10k" => {
-            let n = if scene == "cubes-1k" { 1_000 } else { 10_000 };
-            let raw_scene = raw_cube_scene(n, width, height);
-            let (mut raw, mut eng, mut gl) = (None, None, GlSide::default());
-            for _ in 0..ROUNDS {
-                let r = raw_cubes::render(&raw_scene, width, height, frames, ValidationMode::Off)?;
-                raw = Some(best(raw, Figures::new(r.frames, r.steady, r.steady_cpu, r.first_frame)));
-                eng = Some(best(eng, engine(&base, |gfx| Cubes::new(gfx, n))?));
-                gl.round(&base, |gfx| Cubes::new(gfx, n))?;
-            }
-            if let (Some(raw), Some(eng)) = (raw, eng) {
-                println!("{}", eng.line(&scene, "engine"));
-                println!("{}", raw.line(&scene, "raw"));
-                println!("scene={scene} ratio={:.3}", eng.fps / raw.fps);
-                gl.report(&scene, &eng);
-            }
-        }
-        "terrain-256" => {
-            let raw_scene = terrain_scene(width, height);
-            let (mut raw, mut eng, mut gl) = (None, None, GlSide::default());
-            for _ in 0..ROUNDS {
-                let r = raw_cubes::render(&raw_scene, width, height, frames, ValidationMode::Off)?;
-                raw = Some(best(raw, Figures::new(r.frames, r.steady, r.steady_cpu, r.first_frame)));
-                eng = Some(best(eng, engine(&base, TerrainBench::new)?));
-                gl.round(&base, TerrainBench::new)?;
-            }
-            if let (Some(raw), Some(eng)) = (raw, eng) {
-                println!("{}", eng.line(&scene, "engine"));
-                println!("{}", raw.line(&scene, "raw"));
-                println!("scene={scene} ratio={:.3}", eng.fps / raw.fps);
-                gl.report(&scene, &eng);
-            }
-        }
+        "cubes-1k" | "cubes-10k" | "terrain-256" | "sphere-100k" => anchor_bench(&scene, frames)?,
         "model" => {
             let spot = data_path("spot/spot_triangulated.obj");
             let options = ModelOptions { diffuse_map: Some(data_path("spot/spot_texture.png")), ..Default::default() };
@@ -239,124 +215,35 @@ fn data_path(rel: &str) -> std::path::PathBuf {
     std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/obj").join(rel)
 }
 
-/// The cube grid: positions, camera and lights, shared by the engine and raw paths.
-fn cube_grid(n: usize) -> (Vec<Vec3>, Camera, Vec<Light>) {
-    let side = (n as f32).sqrt().ceil() as usize;
-    let positions =
-        (0..n).map(|i| Vec3::new((i % side) as f32 - side as f32 / 2.0, 0.0, (i / side) as f32 - side as f32 / 2.0) * 1.5).collect();
-    let extent = (n as f32).sqrt() * 1.5;
-    let camera = Camera {
-        position: Vec3::new(0.0, extent * 0.6, extent * 0.9),
-        forward: Vec3::new(0.0, -0.6, -0.9).normalize(),
-        ..Camera::default()
-    };
-    let mut lights = vec![Light::Directional { direction: Vec3::new(-0.3, -1.0, -0.4), color: Vec3::ONE, intensity: 0.7 }];
-    for i in 0..4 {
-        let a = i as f32 * std::f32::consts::FRAC_PI_2;
-        lights.push(Light::Point {
-            position: Vec3::new(a.cos(), 0.2, a.sin()) * extent * 0.4 + Vec3::Y * 2.0,
-            color: Vec3::ONE,
-            intensity: 1.0,
-            attenuation: Attenuation::default(),
-        });
+/// The median of a few figures by fps (the anchor scenes' targets are medians).
+fn median(mut runs: Vec<Figures>) -> Option<Figures> {
+    runs.sort_by(|a, b| a.fps.total_cmp(&b.fps));
+    runs.get(runs.len() / 2).copied()
+}
+
+/// An anchor scene: the public-API app of `examples/anchor.rs` against the limit renderer of
+/// `support/raw_anchor.rs` (and GL when compiled in), alternated `ROUNDS` times; medians.
+fn anchor_bench(scene: &str, frames: u32) -> lucerna::Result<()> {
+    let settings = Settings { frames, headless: true, validation: ValidationMode::Off, ..anchor_scenes::settings() };
+    let (mut raw, mut eng, mut gl) = (Vec::new(), Vec::new(), Vec::new());
+    for _ in 0..ROUNDS {
+        let r = raw_anchor::render(scene, frames, ValidationMode::Off)?;
+        raw.push(Figures::new(r.frames, r.steady, r.steady_cpu, r.first_frame));
+        eng.push(engine(&settings, |gfx| anchor_scenes::AnchorScene::new(gfx, scene))?);
+        let mut side = GlSide::default();
+        side.round(&settings, |gfx| anchor_scenes::AnchorScene::new(gfx, scene))?;
+        gl.extend(side.0);
     }
-    (positions, camera, lights)
-}
-
-/// `n` lit cubes in a grid, each its own entity; 1 directional + 4 point lights.
-struct Cubes {
-    entities: Vec<Entity>,
-    camera: Camera,
-    lights: Vec<Light>,
-}
-
-impl Cubes {
-    fn new(gfx: &mut lucerna::Gfx, n: usize) -> lucerna::Result<Self> {
-        let cube = Model::from_mesh(gfx, "cube", &MeshData::cube(0.8), &MaterialDesc::default())?;
-        let (positions, camera, lights) = cube_grid(n);
-        let entities = positions.into_iter().map(|p| Entity::new(cube.clone(), Transform::from_translation(p))).collect();
-        Ok(Cubes { entities, camera, lights })
-    }
-}
-
-impl lucerna::App for Cubes {
-    fn render(&mut self, frame: &mut lucerna::Frame<'_>) -> lucerna::Result<()> {
-        self.camera.apply(frame);
-        for light in &self.lights {
-            frame.add_light(*light);
-        }
-        for e in &self.entities {
-            e.draw(frame);
-        }
-        Ok(())
-    }
-}
-
-/// The raw path's copy of the same scene.
-fn raw_cube_scene(n: usize, width: u32, height: u32) -> raw_cubes::CubeScene {
-    let (positions, camera, lights) = cube_grid(n);
-    let d = MaterialDesc::default();
-    let lin = lucerna::render::light::linear_rgb;
-    raw_cubes::CubeScene {
-        mesh: MeshData::cube(0.8),
-        models: positions.into_iter().map(Mat4::from_translation).collect(),
-        view_projection: camera.view_projection(width as f32 / height as f32),
-        eye: camera.position,
-        lights: lights.iter().map(|l| l.to_gpu()).map(|g| [g.position, g.direction, g.color, g.attenuation, g.cone]).collect(),
-        ambient: lin(Vec3::splat(0.1)),
-        material: [lin(d.diffuse.truncate()).extend(d.diffuse.w), lin(d.specular).extend(d.shininess), Vec4::new(0.0, 1.0, 0.0, 0.0)],
-    }
-}
-
-/// The 256 × 256 heightfield (~130k triangles) both terrain paths draw, and its camera.
-fn terrain_mesh() -> (MeshData, Camera, Light) {
-    use lucerna::procedural::{TerrainDesc, terrain, thesis_heights};
-    let desc = TerrainDesc { columns: 256, rows: 256, size: lucerna::glam::Vec2::splat(150.0), ..Default::default() };
-    let mesh = terrain(&desc, thesis_heights(2024, 30.0, 3.0));
-    let camera = Camera { position: Vec3::new(0.0, 45.0, 105.0), forward: Vec3::new(0.0, -0.42, -0.9).normalize(), ..Camera::default() };
-    (mesh, camera, Light::Directional { direction: Vec3::new(-0.5, -0.7, -0.4), color: Vec3::ONE, intensity: 0.9 })
-}
-
-struct TerrainBench {
-    model: Arc<Model>,
-    camera: Camera,
-    light: Light,
-}
-
-impl TerrainBench {
-    fn new(gfx: &mut lucerna::Gfx) -> lucerna::Result<Self> {
-        let (mesh, camera, light) = terrain_mesh();
-        Ok(TerrainBench {
-            model: Model::from_mesh(gfx, "terrain", &mesh, &MaterialDesc { diffuse: Vec4::ONE, ..Default::default() })?,
-            camera,
-            light,
-        })
-    }
-}
-
-impl lucerna::App for TerrainBench {
-    fn render(&mut self, frame: &mut lucerna::Frame<'_>) -> lucerna::Result<()> {
-        self.camera.apply(frame);
-        frame.add_light(self.light);
-        self.model.draw(frame, Mat4::IDENTITY);
-        Ok(())
-    }
-}
-
-fn terrain_scene(width: u32, height: u32) -> raw_cubes::CubeScene {
-    let (mesh, camera, light) = terrain_mesh();
-    let d = MaterialDesc::default();
-    let lin = lucerna::render::light::linear_rgb;
-    let g = light.to_gpu();
-    raw_cubes::CubeScene {
-        mesh,
-        models: vec![Mat4::IDENTITY],
-        view_projection: camera.view_projection(width as f32 / height as f32),
-        eye: camera.position,
-        lights: vec![[g.position, g.direction, g.color, g.attenuation, g.cone]],
-        ambient: lin(Vec3::splat(0.1)),
-        material: [Vec4::ONE, lin(d.specular).extend(d.shininess), Vec4::new(0.0, 1.0, 0.0, 0.0)],
-    }
+    let (Some(raw), Some(eng)) = (median(raw), median(eng)) else { return Ok(()) };
+    println!("{}", eng.line(scene, "engine"));
+    println!("{}", raw.line(scene, "raw"));
+    println!("scene={scene} ratio={:.3}", eng.fps / raw.fps);
+    let entities = if scene.starts_with("cubes") { scene.trim_start_matches("cubes-").replace('k', "000").parse().unwrap_or(1) } else { 1 };
+    println!("scene={scene} entities={entities} cpu_ns_per_entity={:.0}", eng.cpu_ms_per_frame * 1e6 / f64::from(entities));
+    GlSide(median(gl)).report(scene, &eng);
+    let first = process_start_to_first_frame(Some(scene))?;
+    println!("scene={scene} process_start_to_first_frame_ms={:.1}", first.as_secs_f64() * 1000.0);
+    Ok(())
 }
 
 /// Times tobj alone, lucerna's CPU loader, and `Model::load` (parse + triangulate + normals +
@@ -587,9 +474,10 @@ const PROBE: &str = "--first-frame-probe";
 
 /// Wraps the triangle: when frame 2 starts rendering, frame 1 has finished on the GPU (headless
 /// runs wait for their first frame), so that is when the probe reports.
-struct Probe(triangle::Triangle);
+/// An app that says `first-frame-done` when its second frame starts (the first has finished).
+struct Probe<A>(A);
 
-impl lucerna::App for Probe {
+impl<A: lucerna::App> lucerna::App for Probe<A> {
     fn render(&mut self, frame: &mut lucerna::Frame<'_>) -> lucerna::Result<()> {
         if frame.ctx().frame_index() == 1 {
             use std::io::Write;
@@ -603,13 +491,14 @@ impl lucerna::App for Probe {
 
 /// Time from spawning a fresh process (this binary as a probe, engine path, 800×600, validation
 /// off) until it reports its first finished frame: exec, loader, instance, device and pipeline
-/// creation included.
-fn process_start_to_first_frame() -> lucerna::Result<Duration> {
+/// creation included. `scene`: an anchor scene, else the triangle.
+fn process_start_to_first_frame(scene: Option<&str>) -> lucerna::Result<Duration> {
     use std::io::BufRead;
     let exe = std::env::current_exe().map_err(|e| lucerna::Error::io_error("current executable", e))?;
     let start = std::time::Instant::now();
     let mut child = std::process::Command::new(&exe)
         .arg(PROBE)
+        .args(scene)
         .env("LUCERNA_VALIDATION", "0")
         .stdout(std::process::Stdio::piped())
         .spawn()
@@ -626,14 +515,20 @@ fn process_start_to_first_frame() -> lucerna::Result<Duration> {
     Ok(elapsed)
 }
 
-fn probe() -> lucerna::Result<()> {
+fn probe(scene: Option<String>) -> lucerna::Result<()> {
     let settings =
         Settings { frames: 2, headless: true, validation: ValidationMode::Off, clear_color: triangle::CLEAR, ..Settings::default() };
-    lucerna::run_headless(&settings, |gfx| triangle::Triangle::new(gfx).map(Probe)).map(drop)
+    match scene {
+        Some(scene) => {
+            let settings = Settings { frames: 2, headless: true, validation: ValidationMode::Off, ..anchor_scenes::settings() };
+            lucerna::run_headless(&settings, |gfx| anchor_scenes::AnchorScene::new(gfx, &scene).map(Probe)).map(drop)
+        }
+        None => lucerna::run_headless(&settings, |gfx| triangle::Triangle::new(gfx).map(Probe)).map(drop),
+    }
 }
 
 fn main() -> ExitCode {
-    let result = if std::env::args().nth(1).as_deref() == Some(PROBE) { probe() } else { run() };
+    let result = if std::env::args().nth(1).as_deref() == Some(PROBE) { probe(std::env::args().nth(2)) } else { run() };
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {

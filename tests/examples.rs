@@ -27,7 +27,7 @@ fn the_first_example_draws_a_lit_textured_cube_in_at_most_twelve_lines() {
 
 #[test]
 fn high_level_examples_name_no_vulkan_type() {
-    for name in ["cube", "triangle", "text", "showcase", "meshes", "viewer", "terrain", "voxels", "caves"] {
+    for name in ["cube", "triangle", "text", "showcase", "meshes", "viewer", "terrain", "voxels", "caves", "anchor"] {
         let source = example(name);
         for (i, line) in source.lines().enumerate() {
             assert!(!line.contains("vk::") && !line.contains("ash::"), "examples/{name}.rs:{}: {line}", i + 1);
