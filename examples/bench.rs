@@ -137,9 +137,10 @@ impl GlSide {
 }
 
 fn run() -> lucerna::Result<()> {
-    let args = Args::parse_with(std::env::args().skip(1), &["scene"])?;
+    let args = Args::parse_with(std::env::args().skip(1), &["scene", "path"])?;
     if args.help {
         println!("bench: --scene {{{SCENES}}} --frames N (default 1000) --size WxH (default 800x600)");
+        println!("       anchor scenes: --path engine|raw runs one path once (for profilers)");
         return Ok(());
     }
     let scene = args.extra("scene").unwrap_or("triangle").to_string();
@@ -170,7 +171,10 @@ fn run() -> lucerna::Result<()> {
             let second = engine(&settings, showcase::Showcase::new)?;
             println!("{}", best(Some(first), second).line(&scene, "engine"));
         }
-        "cubes-1k" | "cubes-10k" | "terrain-256" | "sphere-100k" => anchor_bench(&scene, frames)?,
+        "cubes-1k" | "cubes-10k" | "terrain-256" | "sphere-100k" => match args.extra("path") {
+            Some(_) => anchor_path(&scene, args.choice("path", &["engine", "raw"])?, frames)?,
+            None => anchor_bench(&scene, frames)?,
+        },
         "model" => {
             let spot = data_path("spot/spot_triangulated.obj");
             let options = ModelOptions { diffuse_map: Some(data_path("spot/spot_texture.png")), ..Default::default() };
@@ -243,6 +247,19 @@ fn anchor_bench(scene: &str, frames: u32) -> lucerna::Result<()> {
     GlSide(median(gl)).report(scene, &eng);
     let first = process_start_to_first_frame(Some(scene))?;
     println!("scene={scene} process_start_to_first_frame_ms={:.1}", first.as_secs_f64() * 1000.0);
+    Ok(())
+}
+
+/// One path of an anchor scene, once: what a profiler looks at.
+fn anchor_path(scene: &str, path: &str, frames: u32) -> lucerna::Result<()> {
+    let figures = if path == "raw" {
+        let r = raw_anchor::render(scene, frames, ValidationMode::Off)?;
+        Figures::new(r.frames, r.steady, r.steady_cpu, r.first_frame)
+    } else {
+        let settings = Settings { frames, headless: true, validation: ValidationMode::Off, ..anchor_scenes::settings() };
+        engine(&settings, |gfx| anchor_scenes::AnchorScene::new(gfx, scene))?
+    };
+    println!("{}", figures.line(scene, path));
     Ok(())
 }
 

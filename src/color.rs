@@ -1,11 +1,42 @@
 //! Colour conversions shared by every layer: users give sRGB colours (as colour pickers and MTL
 //! files show them), shading happens in linear space.
 
-use glam::Vec3;
+use std::sync::OnceLock;
+
+use glam::{Vec3, Vec4};
 
 /// The sRGB transfer function, inverse (IEC 61966-2-1): an sRGB channel to linear.
 pub fn srgb_to_linear(c: f32) -> f32 {
     if c <= 0.04045 { c / 12.92 } else { ((c + 0.055) / 1.055).powf(2.4) }
+}
+
+/// Segments of [`srgb_to_linear_fast`]'s table.
+const TABLE_SEGMENTS: usize = 1024;
+
+/// [`srgb_to_linear`] through a table with linear interpolation, for colours converted per
+/// instance per frame (tints), where three `powf`s would cost more than packing the instance.
+/// Within 1e-6 of the exact function on [0, 1] (the curve's second derivative is at most ~3, so
+/// interpolating over 1/1024 errs by at most 3 / (8 · 1024²)); exact at 0 and 1; values outside
+/// [0, 1] (and NaN) take the exact path.
+pub fn srgb_to_linear_fast(c: f32) -> f32 {
+    static TABLE: OnceLock<[f32; TABLE_SEGMENTS + 1]> = OnceLock::new();
+    if !(0.0..=1.0).contains(&c) {
+        return srgb_to_linear(c);
+    }
+    let table = TABLE.get_or_init(|| std::array::from_fn(|i| srgb_to_linear(i as f32 / TABLE_SEGMENTS as f32)));
+    let x = c * TABLE_SEGMENTS as f32;
+    let i = (x as usize).min(TABLE_SEGMENTS - 1);
+    let f = x - i as f32;
+    // a·(1−f) + b·f rather than a + (b−a)·f: exact at both ends, so white stays exactly 1.
+    table[i] * (1.0 - f) + table[i + 1] * f
+}
+
+/// An instance tint (sRGB, alpha) as the linear value the shaders multiply by; white is free.
+pub fn linear_tint(tint: Vec4) -> Vec4 {
+    if tint == Vec4::ONE {
+        return tint;
+    }
+    Vec4::new(srgb_to_linear_fast(tint.x), srgb_to_linear_fast(tint.y), srgb_to_linear_fast(tint.z), tint.w)
 }
 
 /// The sRGB transfer function (IEC 61966-2-1): a linear channel to sRGB.
@@ -42,5 +73,16 @@ mod tests {
         // Black and white are fixed points; mid grey is the familiar 0.5 linear = 0.735 sRGB.
         let c = linear_to_srgb(Vec3::new(0.0, 1.0, 0.5));
         assert!(c.abs_diff_eq(Vec3::new(0.0, 1.0, 0.735_357), 1e-5), "{c}");
+    }
+
+    #[test]
+    fn the_table_follows_the_exact_curve() {
+        let worst =
+            (0..=100_000).map(|i| i as f32 / 100_000.0).map(|c| (srgb_to_linear_fast(c) - srgb_to_linear(c)).abs()).fold(0.0, f32::max);
+        assert!(worst < 1e-6, "worst error {worst}");
+        assert_eq!((srgb_to_linear_fast(0.0), srgb_to_linear_fast(1.0)), (0.0, 1.0));
+        assert_eq!(srgb_to_linear_fast(2.0), srgb_to_linear(2.0), "out of range: exact");
+        assert!(srgb_to_linear_fast(f32::NAN).is_nan());
+        assert_eq!(linear_tint(Vec4::new(1.0, 0.5, 0.0, 0.25)).w, 0.25, "alpha stays linear");
     }
 }

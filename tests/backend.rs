@@ -50,8 +50,9 @@ fn one_frame_through_the_boundary_draws_user_scene_and_text_draws_in_order() {
     let vertices = backend.create_buffer("boundary.quad", BufferUsage::Vertex, bytes(&quad)).unwrap_or_else(|e| panic!("{e}"));
     let indices =
         backend.create_buffer("boundary.quad indices", BufferUsage::Index, bytes(&[0u32, 1, 2, 0, 2, 3])).unwrap_or_else(|e| panic!("{e}"));
-    // The material block of shaders/lit.frag: diffuse (linear green), specular + shininess, params (no cut-off).
-    let block: [f32; 12] = [0.0, 1.0, 0.0, 1.0, 0.5, 0.5, 0.5, 32.0, 0.0, 0.0, 0.0, 0.0];
+    // The material block of shaders/lit.frag: specular + shininess, params (no cut-off). The
+    // colour (linear green) is the instance's.
+    let block: [f32; 8] = [0.5, 0.5, 0.5, 32.0, 0.0, 0.0, 0.0, 0.0];
     let uniforms = backend.create_buffer("boundary.material", BufferUsage::Uniform, bytes(&block)).unwrap_or_else(|e| panic!("{e}"));
     let white = backend.create_texture("boundary.white", 1, 1, &[255; 4], TextureOptions { mipmaps: false, ..Default::default() });
     let white = white.unwrap_or_else(|e| panic!("{e}"));
@@ -80,7 +81,7 @@ fn one_frame_through_the_boundary_draws_user_scene_and_text_draws_in_order() {
         index_count: 6,
         material,
     };
-    scene.push(header, (1, 1), Mat4::IDENTITY, Vec4::ONE, 1.0, Vec3::ZERO);
+    scene.push(header, (1, 1), Mat4::IDENTITY, Vec4::new(0.0, 1.0, 0.0, 1.0), 1.0, Vec3::ZERO);
 
     // A text batch: one white-atlas box, linear blue, over the quad (pixels 40..48 × 20..28).
     let atlas = backend.create_atlas_binding("boundary.atlas", &white.handle).unwrap_or_else(|e| panic!("{e}"));

@@ -14,11 +14,10 @@ layout(location = 0) in vec3 v_world;
 layout(location = 1) in vec3 v_normal;
 layout(location = 2) in vec4 v_color;
 layout(location = 3) in vec2 v_uv;
-layout(location = 4) flat in vec4 v_tint; // the instance's colour multiplier, linear
+layout(location = 4) flat in vec4 v_instance_color; // material diffuse × the instance's tint, linear
 
 // Layout mirrors render::material::MaterialUniforms.
 layout(set = 1, binding = 0) uniform MaterialUniforms {
-    vec4 diffuse;  // linear rgb, alpha
     vec4 specular; // linear rgb, w shininess
     vec4 params;   // x alpha cut-off (0: none), y 1 = lit, 0 = unlit
 } material;
@@ -31,16 +30,16 @@ layout(constant_id = 0) const bool HAS_DIFFUSE_MAP = true;
 layout(constant_id = 1) const bool HAS_SPECULAR_MAP = true;
 layout(constant_id = 2) const bool HAS_VERTEX_COLOR = true;
 layout(constant_id = 3) const bool LIT = true;
+layout(constant_id = 10) const bool BACK_FACES = true; // false: culled, never shaded
 
 void main() {
-    vec4 base = material.diffuse;
+    vec4 base = v_instance_color;
     if (HAS_DIFFUSE_MAP) {
         base *= texture(diffuse_map, v_uv);
     }
     if (HAS_VERTEX_COLOR) {
         base *= vec4(srgb_to_linear(v_color.rgb), v_color.a);
     }
-    base *= v_tint;
 #ifdef ALPHA_MASK
     if (base.a < material.params.x) {
         discard;
@@ -52,28 +51,28 @@ void main() {
     }
     vec3 n = normalize(v_normal);
     vec3 v = normalize(frame.camera_position.xyz - v_world);
-    if (!gl_FrontFacing) {
+    if (BACK_FACES && !gl_FrontFacing) {
         n = -n; // two-sided surfaces are lit on the side seen
     }
     vec3 ks = material.specular.rgb;
     if (HAS_SPECULAR_MAP) {
         ks *= texture(specular_map, v_uv).rgb;
     }
-    vec3 color = frame.ambient.rgb * base.rgb;
-    // One branch-free loop per kind of light (see phong.glsl), fixed trip counts unless dynamic.
+    // One loop per kind of light (see phong.glsl), fixed trip counts unless dynamic.
     uint directional = DIRECTIONAL_LIGHTS == LIGHTS_DYNAMIC ? frame.counts.x : DIRECTIONAL_LIGHTS;
     uint points = POINT_LIGHTS == LIGHTS_DYNAMIC ? frame.counts.y : POINT_LIGHTS;
     uint spots = SPOT_LIGHTS == LIGHTS_DYNAMIC ? frame.counts.z : SPOT_LIGHTS;
+    float shininess = material.specular.w;
+    Lighting sum = Lighting(frame.ambient.rgb, vec3(0.0));
     for (uint i = 0u; i < directional; i++) {
-        color += directional_light(light_at(i), n, v, base.rgb, ks, material.specular.w);
+        add_directional_light(sum, light_at(i), n, v, shininess);
     }
     for (uint i = directional; i < directional + points; i++) {
-        vec3 l;
-        float fall;
-        color += point_light(light_at(i), v_world, n, v, base.rgb, ks, material.specular.w, l, fall);
+        add_point_light(sum, light_at(i), v_world, n, v, shininess);
     }
     for (uint i = directional + points; i < directional + points + spots; i++) {
-        color += spot_light(light_at(i), v_world, n, v, base.rgb, ks, material.specular.w);
+        add_spot_light(sum, light_at(i), v_world, n, v, shininess);
     }
+    vec3 color = base.rgb * sum.diffuse + ks * sum.specular;
     out_color = vec4(color, base.a);
 }

@@ -18,7 +18,7 @@ struct Light {
     vec4 direction;   // xyz direction the light travels (directional, spot), unit
     vec4 color;       // rgb linear colour × intensity
     vec4 attenuation; // x constant, y linear, z quadratic, w kind
-    vec4 cone;        // x cos(inner), y cos(outer) (spot); z range (> 0: (1 - d/range)² falloff)
+    vec4 cone;        // x cos(inner), y cos(outer), w 1/(x − y) (spot); z 1/range (0: no window)
 };
 
 // backend::batch::MAX_UNIFORM_LIGHTS.
@@ -57,39 +57,63 @@ Light light_at(uint i) {
     return l;
 }
 
-// Diffuse + specular of light arriving along unit `l` (towards the light) with colour `c`, at a
-// surface with unit normal n, seen along unit v (towards the eye).
-vec3 phong(vec3 l, vec3 c, vec3 n, vec3 v, vec3 kd, vec3 ks, float shininess) {
+layout(constant_id = 8) const bool LIGHTS_WINDOWED = true;  // some light has a range
+layout(constant_id = 9) const bool LIGHTS_INVERSE = true;   // some light has 1/(c + l·d + q·d²)
+
+// What the lights of one fragment add up to, before the material: the material's colours
+// multiply each sum once, not once per light.
+struct Lighting {
+    vec3 diffuse;
+    vec3 specular;
+};
+
+// Adds light of colour `c` arriving along unit `l` (towards the light) at a surface with unit
+// normal n, seen along unit v (towards the eye).
+void add_light(inout Lighting sum, vec3 l, vec3 c, vec3 n, vec3 v, float shininess) {
     float lambert = max(dot(n, l), 0.0);
     vec3 r = reflect(-l, n);
     float spec = lambert > 0.0 ? pow(max(dot(r, v), 0.0), shininess) : 0.0;
-    return (kd * lambert + ks * spec) * c;
+    sum.diffuse += c * lambert;
+    sum.specular += c * spec;
 }
 
-vec3 directional_light(Light light, vec3 n, vec3 v, vec3 kd, vec3 ks, float shininess) {
-    return phong(-light.direction.xyz, light.color.rgb, n, v, kd, ks, shininess);
+void add_directional_light(inout Lighting sum, Light light, vec3 n, vec3 v, float shininess) {
+    add_light(sum, -light.direction.xyz, light.color.rgb, n, v, shininess);
 }
 
-// A point light's direction (towards it) and distance falloff at p.
-vec3 point_light(Light light, vec3 p, vec3 n, vec3 v, vec3 kd, vec3 ks, float shininess, out vec3 l, out float fall) {
+// A point light's unit direction (towards it) from p and its falloff there. Both falloff forms
+// are one formula, the window (1 - d/range)² (1/range in cone.z; 0: none) over the inverse
+// polynomial ((1, 0, 0) for a range light), and specialization constants drop the half no light
+// of the frame uses: a division per light per fragment is a tenth of a lit frame on llvmpipe,
+// and a branch on the form (uniform as it is) costs about as much.
+float falloff(Light light, vec3 p, out vec3 l) {
     vec3 to_light = light.position.xyz - p;
-    float d = length(to_light);
-    l = to_light / max(d, 1e-6);
-    if (light.cone.z > 0.0) {
-        float t = clamp(1.0 - d / light.cone.z, 0.0, 1.0);
-        fall = t * t;
-    } else {
-        fall = 1.0 / (light.attenuation.x + light.attenuation.y * d + light.attenuation.z * d * d);
+    float inv_d = inversesqrt(max(dot(to_light, to_light), 1e-12));
+    float d = dot(to_light, to_light) * inv_d;
+    l = to_light * inv_d;
+    float fall = 1.0;
+    if (LIGHTS_WINDOWED) {
+        float window = clamp(1.0 - d * light.cone.z, 0.0, 1.0);
+        fall = window * window;
     }
-    return phong(l, light.color.rgb, n, v, kd, ks, shininess) * fall;
+    if (LIGHTS_INVERSE) {
+        fall /= light.attenuation.x + light.attenuation.y * d + light.attenuation.z * d * d;
+    }
+    return fall;
 }
 
-vec3 spot_light(Light light, vec3 p, vec3 n, vec3 v, vec3 kd, vec3 ks, float shininess) {
+void add_point_light(inout Lighting sum, Light light, vec3 p, vec3 n, vec3 v, float shininess) {
     vec3 l;
-    float fall;
-    vec3 lit = point_light(light, p, n, v, kd, ks, shininess, l, fall);
-    float c = dot(-l, light.direction.xyz);
-    return lit * clamp((c - light.cone.y) / max(light.cone.x - light.cone.y, 1e-6), 0.0, 1.0);
+    float fall = falloff(light, p, l);
+    add_light(sum, l, light.color.rgb * fall, n, v, shininess);
+}
+
+// cone: x cos(inner), y cos(outer), w 1 / (cos(inner) - cos(outer)).
+void add_spot_light(inout Lighting sum, Light light, vec3 p, vec3 n, vec3 v, float shininess) {
+    vec3 l;
+    float fall = falloff(light, p, l);
+    float cone = clamp((dot(-l, light.direction.xyz) - light.cone.y) * light.cone.w, 0.0, 1.0);
+    add_light(sum, l, light.color.rgb * (fall * cone), n, v, shininess);
 }
 
 #endif

@@ -187,6 +187,7 @@ impl Gfx {
             _textures: vec![diffuse, specular],
             alpha: desc.alpha,
             double_sided: desc.double_sided,
+            diffuse: crate::color::linear_rgb(desc.diffuse.truncate()).extend(desc.diffuse.w),
             maps: (desc.diffuse_map.is_some(), desc.specular_map.is_some()),
             lit: desc.lit,
             id: next_id(),

@@ -44,11 +44,12 @@ impl Attenuation {
         }
     }
 
-    /// The GPU form: `(constant, linear, quadratic)` and the range (0 for the inverse form).
+    /// The GPU form, one formula for both (`phong.glsl`: a branch costs more than the terms):
+    /// `(constant, linear, quadratic)` and 1/range (0: no window).
     fn terms(&self) -> (Vec3, f32) {
         match *self {
             Attenuation::Inverse { constant, linear, quadratic } => (Vec3::new(constant, linear, quadratic), 0.0),
-            Attenuation::Range(range) => (Vec3::new(1.0, 0.0, 0.0), range.max(1e-6)),
+            Attenuation::Range(range) => (Vec3::new(1.0, 0.0, 0.0), 1.0 / range.max(1e-6)),
         }
     }
 }
@@ -179,7 +180,11 @@ impl Light {
                 direction: dir(direction),
                 color: (linear_rgb(color) * intensity).extend(1.0),
                 attenuation: att(&attenuation, 2.0),
-                cone: Vec4::new(inner.cos(), outer.max(inner).cos(), attenuation.terms().1, 0.0),
+                cone: {
+                    let (cos_inner, cos_outer) = (inner.cos(), outer.max(inner).cos());
+                    // The edge's scale, divided once here rather than per fragment.
+                    Vec4::new(cos_inner, cos_outer, attenuation.terms().1, 1.0 / (cos_inner - cos_outer).max(1e-6))
+                },
             },
         }
     }
@@ -207,6 +212,9 @@ mod tests {
         let classic = Attenuation::default();
         assert!((classic.at(10.0) - 1.0 / (1.0 + 0.9 + 3.2)).abs() < 1e-6);
         let gpu = Light::point(Vec3::ZERO).with_attenuation(a).to_gpu();
-        assert_eq!((gpu.attenuation, gpu.cone.z), (Vec4::new(1.0, 0.0, 0.0, 1.0), 4.0), "range in cone.z, kind in attenuation.w");
+        assert_eq!((gpu.attenuation, gpu.cone.z), (Vec4::new(1.0, 0.0, 0.0, 1.0), 0.25), "1/range in cone.z, kind in attenuation.w");
+        let spot = Light::spot(Vec3::ZERO, Vec3::NEG_Y).with_cone(0.2, 0.4).to_gpu();
+        assert!((spot.cone.w - 1.0 / (0.2f32.cos() - 0.4f32.cos())).abs() < 1e-3, "the edge's scale: {}", spot.cone.w);
+        assert_eq!(spot.cone.z, 0.0, "no range: no window");
     }
 }

@@ -76,7 +76,8 @@ impl MaterialDesc {
 #[repr(C)]
 #[derive(Debug, Clone, Copy, Pod, Zeroable)]
 pub(crate) struct MaterialUniforms {
-    pub diffuse: Vec4,
+    // The diffuse colour is not here: it is folded into each instance's colour on the CPU
+    // (`Material::diffuse`), which saves the fragment stage a load and a multiply.
     pub specular: Vec4,
     pub params: Vec4,
 }
@@ -88,7 +89,6 @@ impl MaterialUniforms {
             _ => 0.0,
         };
         MaterialUniforms {
-            diffuse: linear_rgb(desc.diffuse.truncate()).extend(desc.diffuse.w),
             specular: linear_rgb(desc.specular).extend(desc.shininess.max(1.0)),
             params: Vec4::new(cutoff, if desc.lit { 1.0 } else { 0.0 }, 0.0, 0.0),
         }
@@ -105,6 +105,8 @@ pub struct Material {
     pub alpha: AlphaMode,
     /// Back faces drawn.
     pub double_sided: bool,
+    /// The diffuse colour, linear, and alpha (each instance's colour is this × its tint).
+    pub(crate) diffuse: Vec4,
     /// Samples a diffuse map / a specular map; Phong-lit (what its shader variant shades).
     pub(crate) maps: (bool, bool),
     pub(crate) lit: bool,

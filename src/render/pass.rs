@@ -113,7 +113,9 @@ impl<'a> Pass<'a> {
         };
         let point_size = if mesh.topology == Topology::Points { mesh.point_size } else { 1.0 };
         let center = if blend { transform.transform_point3(mesh.bounds.map_or(Vec3::ZERO, |b| b.center())) } else { Vec3::ZERO };
-        self.scene.push(header, (material.id, mesh.id), transform, tint, point_size, center);
+        // Linear here, once per instance, not per vertex or fragment in the shader.
+        let color = crate::color::linear_tint(tint) * material.diffuse;
+        self.scene.push(header, (material.id, mesh.id), transform, color, point_size, center);
     }
 
     /// Draws the collected batches. Called once when the frame's `render` returns.

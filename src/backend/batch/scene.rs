@@ -49,7 +49,8 @@ pub struct GpuLight {
     pub color: Vec4,
     /// constant, linear, quadratic, kind (0 directional, 1 point, 2 spot).
     pub attenuation: Vec4,
-    /// cos(inner), cos(outer) (spot lights), range (> 0: `(1 − d/range)²` falloff).
+    /// cos(inner), cos(outer), 1/range (> 0: a `(1 − d/range)²` window), 1/(cos(inner) −
+    /// cos(outer)) (spot lights).
     pub cone: Vec4,
 }
 
@@ -67,28 +68,40 @@ pub const MAX_FIXED_LIGHTS: u32 = 16;
 const LIGHTS_DYNAMIC: u32 = u32::MAX;
 
 /// How a frame's lights reach the lit shaders: how many of each kind (directional, point,
-/// spot), and whether they are in the storage buffer (more than [`MAX_UNIFORM_LIGHTS`]). Part
-/// of the scene pipelines' cache key: a new layout builds new pipelines at first use.
+/// spot), whether they are in the storage buffer (more than [`MAX_UNIFORM_LIGHTS`]), and which
+/// falloff forms the point and spot lights use. Part of the scene pipelines' cache key: a new
+/// layout builds new pipelines at first use.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
 pub struct LightLayout {
     /// Lights of each kind, `MAX_FIXED_LIGHTS + 1` standing for "more" (read at run time).
     pub counts: [u32; 3],
     /// The lights are in the storage buffer.
     pub storage: bool,
+    /// Some light has a range (a `(1 − d/range)²` window).
+    pub windowed: bool,
+    /// Some light has an inverse-polynomial falloff other than 1 (a division per fragment).
+    pub inverse: bool,
 }
 
 impl LightLayout {
-    /// The lit shaders' light specialization constants (ids 4–7).
-    pub fn specialization(&self) -> [(u32, u32); 4] {
+    /// The lit shaders' light specialization constants (ids 4–9).
+    pub fn specialization(&self) -> [(u32, u32); 6] {
         let count = |n: u32| if n > MAX_FIXED_LIGHTS { LIGHTS_DYNAMIC } else { n };
-        [(4, count(self.counts[0])), (5, count(self.counts[1])), (6, count(self.counts[2])), (7, self.storage as u32)]
+        [
+            (4, count(self.counts[0])),
+            (5, count(self.counts[1])),
+            (6, count(self.counts[2])),
+            (7, self.storage as u32),
+            (8, self.windowed as u32),
+            (9, self.inverse as u32),
+        ]
     }
 }
 
 /// All specialization constants of a scene pipeline: the draw's and the frame's lights'.
-pub fn scene_specialization(key: &PipelineKey, lights: &LightLayout) -> [(u32, u32); 8] {
+pub fn scene_specialization(key: &PipelineKey, lights: &LightLayout) -> [(u32, u32); 11] {
     let (k, l) = (key.specialization(), lights.specialization());
-    [k[0], k[1], k[2], k[3], l[0], l[1], l[2], l[3]]
+    [k[0], k[1], k[2], k[3], k[4], l[0], l[1], l[2], l[3], l[4], l[5]]
 }
 
 /// A light's kind as `shaders/include/phong.glsl` numbers it: 0 directional, 1 point, 2 spot.
@@ -105,8 +118,9 @@ pub const LIGHT_SIZE: u64 = std::mem::size_of::<GpuLight>() as u64;
 pub struct Instance {
     model: Mat4,
     params: Vec4,
-    /// Colour multiplier, sRGB and alpha (linearised per vertex).
-    tint: Vec4,
+    /// The material's diffuse colour × the instance's tint: linear (converted once per
+    /// instance, not per vertex or fragment), and alpha.
+    color: Vec4,
 }
 
 const _: () = assert!(std::mem::size_of::<Instance>() == 96);
@@ -142,17 +156,19 @@ const SPEC_DIFFUSE_MAP: u32 = 0;
 const SPEC_SPECULAR_MAP: u32 = 1;
 const SPEC_VERTEX_COLOR: u32 = 2;
 const SPEC_LIT: u32 = 3;
+const SPEC_BACK_FACES: u32 = 10;
 
 impl PipelineKey {
     /// The lit shaders' specialization constants for this key: only what the draw uses is
     /// shaded (no sampling of absent maps, no linearising of absent vertex colours, no lights
-    /// for unlit materials).
-    pub fn specialization(&self) -> [(u32, u32); 4] {
+    /// for unlit materials, no facing test where back faces are culled).
+    pub fn specialization(&self) -> [(u32, u32); 5] {
         [
             (SPEC_DIFFUSE_MAP, self.diffuse_map as u32),
             (SPEC_SPECULAR_MAP, self.specular_map as u32),
             (SPEC_VERTEX_COLOR, (self.mask & (1 << 2) != 0) as u32),
             (SPEC_LIT, self.lit as u32),
+            (SPEC_BACK_FACES, (self.state().cull == Cull::None) as u32),
         ]
     }
 
@@ -259,11 +275,11 @@ impl Default for SceneBatch {
 }
 
 impl SceneBatch {
-    /// Queues one draw. `ids` are the material's and mesh's ids (what groups draws); `tint`
-    /// multiplies its colour (sRGB, alpha); `center` is the mesh's world-space centre (for
+    /// Queues one draw. `ids` are the material's and mesh's ids (what groups draws); `color`
+    /// is the instance's colour (linear: the material's diffuse colour × its tint); `center` is the mesh's world-space centre (for
     /// sorting blended draws).
-    pub fn push(&mut self, header: DrawHeader, ids: (u64, u64), transform: Mat4, tint: Vec4, point_size: f32, center: Vec3) {
-        let instance = Instance { model: transform, params: Vec4::new(point_size, 0.0, 0.0, 0.0), tint };
+    pub fn push(&mut self, header: DrawHeader, ids: (u64, u64), transform: Mat4, color: Vec4, point_size: f32, center: Vec3) {
+        let instance = Instance { model: transform, params: Vec4::new(point_size, 0.0, 0.0, 0.0), color };
         if header.key.blend {
             let distance = center.distance_squared(self.camera_position);
             self.blended.push((header, instance, distance));
@@ -357,7 +373,13 @@ impl SceneBatch {
     /// How this frame's lights reach the shaders (after [`Self::prepare`]).
     pub fn light_layout(&self) -> LightLayout {
         let counts = self.light_counts().map(|n| n.min(MAX_FIXED_LIGHTS + 1));
-        LightLayout { counts, storage: self.lights.len() > MAX_UNIFORM_LIGHTS }
+        let falloff = self.lights.iter().filter(|l| light_kind(l) != 0);
+        let (mut windowed, mut inverse) = (false, false);
+        for l in falloff {
+            windowed |= l.cone.z > 0.0;
+            inverse |= l.attenuation.truncate() != Vec3::X;
+        }
+        LightLayout { counts, storage: self.lights.len() > MAX_UNIFORM_LIGHTS, windowed, inverse }
     }
 }
 
@@ -399,20 +421,42 @@ mod tests {
         assert_eq!(order, [3.0, 1.0, 4.0, 2.0], "directional, points in the order added, spot");
         assert_eq!(batch.uniforms().counts, UVec4::new(1, 2, 1, 4));
         let layout = batch.light_layout();
-        assert_eq!(layout, LightLayout { counts: [1, 2, 1], storage: false });
-        assert_eq!(layout.specialization(), [(4, 1), (5, 2), (6, 1), (7, 0)]);
+        assert_eq!(layout, LightLayout { counts: [1, 2, 1], storage: false, windowed: false, inverse: false });
+        assert_eq!(layout.specialization(), [(4, 1), (5, 2), (6, 1), (7, 0), (8, 0), (9, 0)]);
         batch.lights = (0..200).map(|i| light(1.0, i as f32)).collect();
         let many = batch.light_layout();
-        assert_eq!(many, LightLayout { counts: [0, MAX_FIXED_LIGHTS + 1, 0], storage: true });
+        assert_eq!(many, LightLayout { counts: [0, MAX_FIXED_LIGHTS + 1, 0], storage: true, windowed: false, inverse: false });
         assert_eq!(many.specialization()[1], (5, u32::MAX), "many point lights: the count is read at run time");
+    }
+
+    #[test]
+    fn the_layout_names_the_falloff_forms_in_use() {
+        use crate::render::{Attenuation, Light};
+        let layout = |lights: &[Light]| {
+            let mut batch = SceneBatch::default();
+            batch.lights.extend(lights.iter().map(Light::to_gpu));
+            batch.prepare(&mut Vec::new());
+            let l = batch.light_layout();
+            (l.windowed, l.inverse)
+        };
+        let sun = Light::directional(Vec3::NEG_Y);
+        let ranged = Light::point(Vec3::ZERO).with_attenuation(Attenuation::range(5.0));
+        let classic = Light::spot(Vec3::ZERO, Vec3::NEG_Y);
+        assert_eq!(layout(&[sun]), (false, false), "a directional light has no falloff");
+        assert_eq!(layout(&[sun, ranged]), (true, false), "range lights need no division");
+        assert_eq!(layout(&[classic]), (false, true));
+        assert_eq!(layout(&[ranged, classic]), (true, true), "mixed: the general formula");
     }
 
     #[test]
     fn specialization_says_what_the_draw_uses() {
         let plain = KEY.specialization();
-        assert_eq!(plain, [(0, 0), (1, 0), (2, 0), (3, 1)], "no maps, no vertex colours, lit");
-        let full = PipelineKey { mask: 0b1111, diffuse_map: true, specular_map: true, lit: false, ..KEY }.specialization();
-        assert_eq!(full, [(0, 1), (1, 1), (2, 1), (3, 0)]);
+        assert_eq!(plain, [(0, 0), (1, 0), (2, 0), (3, 1), (10, 0)], "no maps, no vertex colours, lit, back faces culled");
+        let full =
+            PipelineKey { mask: 0b1111, diffuse_map: true, specular_map: true, lit: false, double_sided: true, ..KEY }.specialization();
+        assert_eq!(full, [(0, 1), (1, 1), (2, 1), (3, 0), (10, 1)]);
+        let lines = PipelineKey { topology: Topology::Lines, ..KEY }.specialization();
+        assert_eq!(lines[4], (10, 1), "lines are never culled");
     }
 
     fn header(blend: bool, material: u64) -> DrawHeader {
@@ -453,7 +497,7 @@ mod tests {
         let mut bytes = vec![0u8; 3 * INSTANCE_SIZE as usize];
         batch.write_instances(&mut bytes);
         let instances: &[Instance] = bytemuck::cast_slice(&bytes);
-        assert_eq!(instances[2].tint, Vec4::new(0.0, 0.0, 1.0, 1.0));
+        assert_eq!(instances[2].color, Vec4::new(0.0, 0.0, 1.0, 1.0));
     }
 
     #[test]
