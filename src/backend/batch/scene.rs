@@ -98,8 +98,11 @@ impl LightLayout {
     }
 }
 
+/// A scene pipeline's specialization constants: `(constant_id, value)`.
+pub type SceneSpecialization = [(u32, u32); 11];
+
 /// All specialization constants of a scene pipeline: the draw's and the frame's lights'.
-pub fn scene_specialization(key: &PipelineKey, lights: &LightLayout) -> [(u32, u32); 11] {
+pub fn scene_specialization(key: &PipelineKey, lights: &LightLayout) -> SceneSpecialization {
     let (k, l) = (key.specialization(), lights.specialization());
     [k[0], k[1], k[2], k[3], k[4], l[0], l[1], l[2], l[3], l[4], l[5]]
 }

@@ -13,7 +13,7 @@ use super::state::{self, bind_texture};
 use super::stream::Stream;
 use crate::backend::batch::{
     ABSENT_COLOR, ABSENT_NORMAL, ABSENT_UV, ATTRIBUTE_SIZES, INSTANCE_SIZE, LIGHT_SIZE, LightLayout, MAX_UNIFORM_LIGHTS, MaterialBinding,
-    PipelineKey, PreparedDraw, SceneBatch, scene_specialization,
+    PipelineKey, PreparedDraw, SceneBatch, SceneSpecialization, scene_specialization,
 };
 use crate::backend::shader::specialize_gl;
 use crate::error::{Error, Result};
@@ -33,7 +33,7 @@ const INSTANCE_BINDING: u32 = 4;
 
 /// What selects a program: the fragment shader and its specialization (the pipeline key's
 /// render state is set per draw instead).
-type ProgramKey = (&'static str, [(u32, u32); 8]);
+type ProgramKey = (&'static str, SceneSpecialization);
 
 pub(crate) struct GlScene {
     /// One linked program per shader variant, made at first use.
