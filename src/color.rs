@@ -13,17 +13,17 @@ pub fn srgb_to_linear(c: f32) -> f32 {
 /// Segments of [`srgb_to_linear_fast`]'s table.
 const TABLE_SEGMENTS: usize = 1024;
 
-/// [`srgb_to_linear`] through a table with linear interpolation, for colours converted per
-/// instance per frame (tints), where three `powf`s would cost more than packing the instance.
-/// Within 1e-6 of the exact function on [0, 1] (the curve's second derivative is at most ~3, so
-/// interpolating over 1/1024 errs by at most 3 / (8 · 1024²)); exact at 0 and 1; values outside
-/// [0, 1] (and NaN) take the exact path.
-pub fn srgb_to_linear_fast(c: f32) -> f32 {
+/// The table of [`srgb_to_linear_fast`]: the exact curve at `TABLE_SEGMENTS + 1` points.
+fn table() -> &'static [f32; TABLE_SEGMENTS + 1] {
     static TABLE: OnceLock<[f32; TABLE_SEGMENTS + 1]> = OnceLock::new();
+    TABLE.get_or_init(|| std::array::from_fn(|i| srgb_to_linear(i as f32 / TABLE_SEGMENTS as f32)))
+}
+
+/// One channel through `table`; outside [0, 1] (and NaN) the exact function.
+fn from_table(table: &[f32; TABLE_SEGMENTS + 1], c: f32) -> f32 {
     if !(0.0..=1.0).contains(&c) {
         return srgb_to_linear(c);
     }
-    let table = TABLE.get_or_init(|| std::array::from_fn(|i| srgb_to_linear(i as f32 / TABLE_SEGMENTS as f32)));
     let x = c * TABLE_SEGMENTS as f32;
     let i = (x as usize).min(TABLE_SEGMENTS - 1);
     let f = x - i as f32;
@@ -31,12 +31,22 @@ pub fn srgb_to_linear_fast(c: f32) -> f32 {
     table[i] * (1.0 - f) + table[i + 1] * f
 }
 
+/// [`srgb_to_linear`] through a table with linear interpolation, for colours converted per
+/// instance per frame (tints), where three `powf`s would cost more than packing the instance.
+/// Within 1e-6 of the exact function on [0, 1] (the curve's second derivative is at most ~3, so
+/// interpolating over 1/1024 errs by at most 3 / (8 · 1024²)); exact at 0 and 1; values outside
+/// [0, 1] (and NaN) take the exact path.
+pub fn srgb_to_linear_fast(c: f32) -> f32 {
+    from_table(table(), c)
+}
+
 /// An instance tint (sRGB, alpha) as the linear value the shaders multiply by; white is free.
 pub fn linear_tint(tint: Vec4) -> Vec4 {
     if tint == Vec4::ONE {
         return tint;
     }
-    Vec4::new(srgb_to_linear_fast(tint.x), srgb_to_linear_fast(tint.y), srgb_to_linear_fast(tint.z), tint.w)
+    let table = table();
+    Vec4::new(from_table(table, tint.x), from_table(table, tint.y), from_table(table, tint.z), tint.w)
 }
 
 /// The sRGB transfer function (IEC 61966-2-1): a linear channel to sRGB.

@@ -14,7 +14,7 @@ use super::mesh::Mesh;
 use super::mesh_data::Topology;
 use super::resources::{Buffer, Pipeline};
 use super::text::{Font, TextStyle};
-use crate::backend::batch::{DrawHeader, PipelineKey, SceneBatch, TextBatch};
+use crate::backend::batch::{DrawHeader, Instance, PipelineKey, SceneBatch, TextBatch};
 use crate::backend::{CustomDraw, MAX_VERTEX_BUFFERS};
 
 /// Records draws into the current frame. Obtained through the app layer's `Frame`.
@@ -91,20 +91,27 @@ impl<'a> Pass<'a> {
     /// [`Pass::draw_mesh`] with this instance's colour multiplied by `tint` (sRGB, alpha): so
     /// many copies of one mesh and material in many colours are still one instanced draw.
     pub fn draw_mesh_tinted(&mut self, mesh: &Mesh, material: &Material, transform: Mat4, tint: Vec4) {
+        // Linear here, once per instance, not per vertex or fragment in the shader.
+        self.draw_mesh_linear(mesh, material, transform, crate::color::linear_tint(tint));
+    }
+
+    /// [`Pass::draw_mesh_tinted`] with the tint already linear.
+    pub(crate) fn draw_mesh_linear(&mut self, mesh: &Mesh, material: &Material, transform: Mat4, linear_tint: Vec4) {
         let blend = material.alpha == AlphaMode::Blend;
-        let key = PipelineKey {
-            mask: mesh.attribute_mask(),
-            topology: mesh.topology,
-            blend,
-            cutout: matches!(material.alpha, AlphaMode::Mask(_)),
-            double_sided: material.double_sided,
-            wireframe: self.scene.wireframe,
-            diffuse_map: material.maps.0,
-            specular_map: material.maps.1,
-            lit: material.lit,
-        };
-        let header = DrawHeader {
-            key,
+        let wireframe = self.scene.wireframe;
+        // Only a draw that starts a group (or is blended) needs its header.
+        let header = || DrawHeader {
+            key: PipelineKey {
+                mask: mesh.attribute_mask(),
+                topology: mesh.topology,
+                blend,
+                cutout: matches!(material.alpha, AlphaMode::Mask(_)),
+                double_sided: material.double_sided,
+                wireframe,
+                diffuse_map: material.maps.0,
+                specular_map: material.maps.1,
+                lit: material.lit,
+            },
             vertex_buffer: mesh.vertices.raw_handle(),
             offsets: mesh.offsets,
             index_buffer: mesh.indices.raw_handle(),
@@ -113,9 +120,8 @@ impl<'a> Pass<'a> {
         };
         let point_size = if mesh.topology == Topology::Points { mesh.point_size } else { 1.0 };
         let center = if blend { transform.transform_point3(mesh.bounds.map_or(Vec3::ZERO, |b| b.center())) } else { Vec3::ZERO };
-        // Linear here, once per instance, not per vertex or fragment in the shader.
-        let color = crate::color::linear_tint(tint) * material.diffuse;
-        self.scene.push(header, (material.id, mesh.id), transform, color, point_size, center);
+        let instance = Instance::new(transform, linear_tint * material.diffuse, point_size);
+        self.scene.push_lazy((material.id, mesh.id), blend, header, instance, center);
     }
 
     /// Draws the collected batches. Called once when the frame's `render` returns.

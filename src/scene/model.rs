@@ -83,9 +83,14 @@ impl Model {
     /// [`Model::draw`] in a colour of its own: `tint` (sRGB, alpha) multiplies every material's
     /// colour for this copy only; copies in different tints are still one instanced draw.
     pub fn draw_tinted(&self, pass: &mut Pass<'_>, transform: Mat4, tint: Vec4) {
+        self.draw_linear(pass, transform, crate::color::linear_tint(tint));
+    }
+
+    /// [`Model::draw_tinted`] with the tint already linear.
+    fn draw_linear(&self, pass: &mut Pass<'_>, transform: Mat4, linear_tint: Vec4) {
         for (mesh, material) in &self.meshes {
             if let Some(material) = self.materials.get(*material) {
-                pass.draw_mesh_tinted(mesh, material, transform, tint);
+                pass.draw_mesh_linear(mesh, material, transform, linear_tint);
             }
         }
     }
@@ -99,23 +104,37 @@ pub struct Entity {
     /// Where.
     pub transform: Transform,
     /// Multiplies the model's colours (sRGB, alpha); white leaves them as they are.
-    pub tint: Vec4,
+    tint: Vec4,
+    /// `tint` as the shaders take it, converted when it is set rather than every frame.
+    linear_tint: Vec4,
 }
 
 impl Entity {
     /// `model` at `transform`, untinted.
     pub fn new(model: Arc<Model>, transform: Transform) -> Self {
-        Entity { model, transform, tint: Vec4::ONE }
+        Entity { model, transform, tint: Vec4::ONE, linear_tint: Vec4::ONE }
     }
 
     /// The same entity tinted `tint` (sRGB, alpha).
-    pub fn with_tint(self, tint: Vec4) -> Self {
-        Entity { tint, ..self }
+    pub fn with_tint(mut self, tint: Vec4) -> Self {
+        self.set_tint(tint);
+        self
+    }
+
+    /// The tint (sRGB, alpha) that multiplies the model's colours; white leaves them as they are.
+    pub fn tint(&self) -> Vec4 {
+        self.tint
+    }
+
+    /// Sets the tint (sRGB, alpha).
+    pub fn set_tint(&mut self, tint: Vec4) {
+        self.tint = tint;
+        self.linear_tint = crate::color::linear_tint(tint);
     }
 
     /// Queues the entity's draws.
     pub fn draw(&self, pass: &mut Pass<'_>) {
-        self.model.draw_tinted(pass, self.transform.matrix(), self.tint);
+        self.model.draw_linear(pass, self.transform.matrix(), self.linear_tint);
     }
 }
 

@@ -128,6 +128,13 @@ pub struct Instance {
 
 const _: () = assert!(std::mem::size_of::<Instance>() == 96);
 
+impl Instance {
+    /// One copy at `model`, in `color` (linear), with points `point_size` pixels wide.
+    pub fn new(model: Mat4, color: Vec4, point_size: f32) -> Self {
+        Instance { model, params: Vec4::new(point_size, 0.0, 0.0, 0.0), color }
+    }
+}
+
 /// Bytes of one [`Instance`].
 pub const INSTANCE_SIZE: u64 = std::mem::size_of::<Instance>() as u64;
 
@@ -237,8 +244,8 @@ struct Group {
     instances: Vec<Instance>,
 }
 
-/// (pipeline key, material id, mesh id): what makes draws mergeable.
-type GroupId = (PipelineKey, u64, u64);
+/// (material id, mesh id, wireframe): what makes draws mergeable (their pipeline key follows).
+type GroupId = (u64, u64, bool);
 
 /// The scene state of one frame, filled by the pass. Opaque and cut-out draws are grouped as
 /// they arrive (no sort, one copy of each matrix); blended ones are kept apart for sorting.
@@ -249,6 +256,9 @@ pub struct SceneBatch {
     group_index: HashMap<GroupId, usize>,
     last: Option<(GroupId, usize)>,
     blended: Vec<(DrawHeader, Instance, f32)>,
+    /// Instance lists of last frame's groups, emptied, for this frame's: without them every
+    /// frame would grow each list from nothing (a third of the CPU time of 10,000 entities).
+    spare: Vec<Vec<Instance>>,
     /// This frame's lights.
     pub lights: Vec<GpuLight>,
     /// The camera's view-projection matrix.
@@ -268,6 +278,7 @@ impl Default for SceneBatch {
             group_index: HashMap::new(),
             last: None,
             blended: Vec::new(),
+            spare: Vec::new(),
             lights: Vec::new(),
             view_projection: Mat4::IDENTITY,
             camera_position: Vec3::ZERO,
@@ -279,23 +290,30 @@ impl Default for SceneBatch {
 
 impl SceneBatch {
     /// Queues one draw. `ids` are the material's and mesh's ids (what groups draws); `color`
-    /// is the instance's colour (linear: the material's diffuse colour × its tint); `center` is the mesh's world-space centre (for
-    /// sorting blended draws).
+    /// is the instance's colour (linear: the material's diffuse colour × its tint); `center` is
+    /// the mesh's world-space centre (for sorting blended draws).
     pub fn push(&mut self, header: DrawHeader, ids: (u64, u64), transform: Mat4, color: Vec4, point_size: f32, center: Vec3) {
-        let instance = Instance { model: transform, params: Vec4::new(point_size, 0.0, 0.0, 0.0), color };
-        if header.key.blend {
+        let blend = header.key.blend;
+        self.push_lazy(ids, blend, || header, Instance::new(transform, color, point_size), center);
+    }
+
+    /// [`Self::push`] for the hot path: the header is made only when the draw starts a group (or
+    /// is blended), since the ids and this frame's wireframe switch already say which group it
+    /// joins — a draw's key follows from its mesh, its material and the switch.
+    pub fn push_lazy(&mut self, ids: (u64, u64), blend: bool, header: impl FnOnce() -> DrawHeader, instance: Instance, center: Vec3) {
+        if blend {
             let distance = center.distance_squared(self.camera_position);
-            self.blended.push((header, instance, distance));
+            self.blended.push((header(), instance, distance));
             return;
         }
-        let id = (header.key, ids.0, ids.1);
+        let id = (ids.0, ids.1, self.wireframe);
         let index = match self.last {
             Some((last, i)) if last == id => i,
             _ => {
                 let next = self.groups.len();
                 let i = *self.group_index.entry(id).or_insert(next);
                 if i == next {
-                    self.groups.push(Group { header, instances: Vec::new() });
+                    self.groups.push(Group { header: header(), instances: self.spare.pop().unwrap_or_default() });
                 }
                 self.last = Some((id, i));
                 i
@@ -306,7 +324,10 @@ impl SceneBatch {
 
     /// Empties the batch for reuse, keeping its allocations.
     pub fn clear(&mut self) {
-        self.groups.clear();
+        for mut group in self.groups.drain(..) {
+            group.instances.clear();
+            self.spare.push(group.instances);
+        }
         self.group_index.clear();
         self.last = None;
         self.blended.clear();
@@ -486,6 +507,25 @@ mod tests {
         assert_eq!(instances[2].model.w_axis.z, -5.0, "the farther blended draw comes first");
         batch.clear();
         assert!(batch.is_empty() && batch.lights.is_empty());
+    }
+
+    #[test]
+    fn the_wireframe_switch_splits_a_group_and_only_a_new_group_makes_a_header() {
+        let mut batch = SceneBatch::default();
+        let mut headers = 0;
+        for wireframe in [false, false, true, true, false] {
+            batch.wireframe = wireframe;
+            let make = || {
+                headers += 1;
+                DrawHeader { key: PipelineKey { wireframe, ..KEY }, ..header(false, 7) }
+            };
+            batch.push_lazy((7, 1), false, make, Instance::new(Mat4::IDENTITY, Vec4::ONE, 1.0), Vec3::ZERO);
+        }
+        let mut draws = Vec::new();
+        assert_eq!(batch.prepare(&mut draws), 5);
+        let shape: Vec<(bool, u32)> = draws.iter().map(|(h, _, n)| (h.key.wireframe, *n)).collect();
+        assert_eq!(shape, [(false, 3), (true, 2)]);
+        assert_eq!(headers, 2, "one header per group");
     }
 
     #[test]
