@@ -85,6 +85,7 @@ bench: deps
 	$(CARGO) run --release --features opengl --example bench -- --scene cubes-10k --frames 60
 	$(CARGO) run --release --example bench -- --scene model --frames 300
 	$(CARGO) run --release --features opengl --example bench -- --scene terrain-256 --frames 60
+	$(CARGO) run --release --features opengl --example bench -- --scene sphere-100k --frames 120
 	$(CARGO) run --release --example bench -- --scene obj-load
 	$(CARGO) run --release --example bench -- --scene noise
 	$(CARGO) run --release --example bench -- --scene procedural

@@ -40,13 +40,14 @@ pub fn srgb_to_linear_fast(c: f32) -> f32 {
     from_table(table(), c)
 }
 
-/// An instance tint (sRGB, alpha) as the linear value the shaders multiply by; white is free.
-pub fn linear_tint(tint: Vec4) -> Vec4 {
-    if tint == Vec4::ONE {
-        return tint;
+/// An sRGB colour with linear alpha (a tint, a vertex colour) as the linear value the shaders
+/// multiply by, through the table of [`srgb_to_linear_fast`]; white is free.
+pub fn linear_rgba(c: Vec4) -> Vec4 {
+    if c == Vec4::ONE {
+        return c;
     }
     let table = table();
-    Vec4::new(from_table(table, tint.x), from_table(table, tint.y), from_table(table, tint.z), tint.w)
+    Vec4::new(from_table(table, c.x), from_table(table, c.y), from_table(table, c.z), c.w)
 }
 
 /// The sRGB transfer function (IEC 61966-2-1): a linear channel to sRGB.
@@ -93,6 +94,6 @@ mod tests {
         assert_eq!((srgb_to_linear_fast(0.0), srgb_to_linear_fast(1.0)), (0.0, 1.0));
         assert_eq!(srgb_to_linear_fast(2.0), srgb_to_linear(2.0), "out of range: exact");
         assert!(srgb_to_linear_fast(f32::NAN).is_nan());
-        assert_eq!(linear_tint(Vec4::new(1.0, 0.5, 0.0, 0.25)).w, 0.25, "alpha stays linear");
+        assert_eq!(linear_rgba(Vec4::new(1.0, 0.5, 0.0, 0.25)).w, 0.25, "alpha stays linear");
     }
 }

@@ -3,16 +3,17 @@
 // keeps lavapipe (and many GPUs) from rejecting hidden fragments before shading them.
 //
 // Specialization constants (backend::batch::PipelineKey::specialization) remove what a draw
-// does not use: sampling absent maps (a 1×1 white texture would multiply by exactly 1), the
-// per-fragment linearisation of absent vertex colours (white: exactly 1), and lighting for
-// unlit materials. The driver folds them, so each variant pays only for what it shades.
-#include "color.glsl"
+// does not use: sampling absent maps (a 1×1 white texture would multiply by exactly 1), absent
+// vertex colours (white: exactly 1), lighting for unlit materials, the facing test where back
+// faces are culled. The driver folds them, so each variant pays only for what it shades.
+// Colours arrive linear: the material's diffuse colour × the tint per instance, vertex colours
+// per vertex (both converted on the CPU, once).
 #include "frame.glsl"
 #include "phong.glsl"
 
 layout(location = 0) in vec3 v_world;
 layout(location = 1) in vec3 v_normal;
-layout(location = 2) in vec4 v_color;
+layout(location = 2) in vec4 v_color; // linear since upload (render::mesh::vertex_streams) × instance colour
 layout(location = 3) in vec2 v_uv;
 layout(location = 4) flat in vec4 v_instance_color; // material diffuse × the instance's tint, linear
 
@@ -33,12 +34,10 @@ layout(constant_id = 3) const bool LIT = true;
 layout(constant_id = 10) const bool BACK_FACES = true; // false: culled, never shaded
 
 void main() {
-    vec4 base = v_instance_color;
+    // The instance's colour, times the vertex colour (multiplied per vertex) where there is one.
+    vec4 base = HAS_VERTEX_COLOR ? v_color : v_instance_color;
     if (HAS_DIFFUSE_MAP) {
         base *= texture(diffuse_map, v_uv);
-    }
-    if (HAS_VERTEX_COLOR) {
-        base *= vec4(srgb_to_linear(v_color.rgb), v_color.a);
     }
 #ifdef ALPHA_MASK
     if (base.a < material.params.x) {

@@ -65,7 +65,10 @@ pub(crate) fn vertex_streams(data: &MeshData) -> (Vec<u8>, [Option<u64>; 4]) {
         push(1, bytemuck::cast_slice::<Vec3, u8>(n));
     }
     if let Some(c) = &data.colors {
-        push(2, bytemuck::cast_slice::<Vec4, u8>(c));
+        // Linear from here on: converted once per vertex at upload instead of per fragment, and
+        // interpolated across triangles in linear space (as GPUs and glTF interpolate colours).
+        let linear: Vec<Vec4> = c.iter().map(|&c| crate::color::linear_rgba(c)).collect();
+        push(2, bytemuck::cast_slice::<Vec4, u8>(&linear));
     }
     if let Some(uv) = &data.uvs {
         push(3, bytemuck::cast_slice::<Vec2, u8>(uv));

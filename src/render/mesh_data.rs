@@ -42,7 +42,7 @@ pub struct MeshData {
     pub positions: Vec<Vec3>,
     /// Unit normals, one per vertex.
     pub normals: Option<Vec<Vec3>>,
-    /// Vertex colours, sRGB + alpha.
+    /// Vertex colours, sRGB + alpha (interpolated in linear space).
     pub colors: Option<Vec<Vec4>>,
     /// Texture coordinates (u right, v down, as OBJ after its v flip).
     pub uvs: Option<Vec<Vec2>>,

@@ -92,7 +92,7 @@ impl<'a> Pass<'a> {
     /// many copies of one mesh and material in many colours are still one instanced draw.
     pub fn draw_mesh_tinted(&mut self, mesh: &Mesh, material: &Material, transform: Mat4, tint: Vec4) {
         // Linear here, once per instance, not per vertex or fragment in the shader.
-        self.draw_mesh_linear(mesh, material, transform, crate::color::linear_tint(tint));
+        self.draw_mesh_linear(mesh, material, transform, crate::color::linear_rgba(tint));
     }
 
     /// [`Pass::draw_mesh_tinted`] with the tint already linear.

@@ -83,7 +83,7 @@ impl Model {
     /// [`Model::draw`] in a colour of its own: `tint` (sRGB, alpha) multiplies every material's
     /// colour for this copy only; copies in different tints are still one instanced draw.
     pub fn draw_tinted(&self, pass: &mut Pass<'_>, transform: Mat4, tint: Vec4) {
-        self.draw_linear(pass, transform, crate::color::linear_tint(tint));
+        self.draw_linear(pass, transform, crate::color::linear_rgba(tint));
     }
 
     /// [`Model::draw_tinted`] with the tint already linear.
@@ -129,7 +129,7 @@ impl Entity {
     /// Sets the tint (sRGB, alpha).
     pub fn set_tint(&mut self, tint: Vec4) {
         self.tint = tint;
-        self.linear_tint = crate::color::linear_tint(tint);
+        self.linear_tint = crate::color::linear_rgba(tint);
     }
 
     /// Queues the entity's draws.

@@ -196,6 +196,11 @@ impl PipelineKey {
         }
     }
 
+    /// The built-in vertex shader this key uses.
+    pub fn vertex_shader(&self) -> &'static str {
+        if self.topology == Topology::Points { "lit_points.vert" } else { "lit.vert" }
+    }
+
     /// The built-in fragment shader this key uses.
     pub fn fragment_shader(&self) -> &'static str {
         if self.cutout { "lit_mask.frag" } else { "lit.frag" }
@@ -481,6 +486,8 @@ mod tests {
         assert_eq!(full, [(0, 1), (1, 1), (2, 1), (3, 0), (10, 1)]);
         let lines = PipelineKey { topology: Topology::Lines, ..KEY }.specialization();
         assert_eq!(lines[4], (10, 1), "lines are never culled");
+        assert_eq!(PipelineKey { topology: Topology::Points, ..KEY }.vertex_shader(), "lit_points.vert", "only points write a size");
+        assert_eq!(KEY.vertex_shader(), "lit.vert");
     }
 
     fn header(blend: bool, material: u64) -> DrawHeader {

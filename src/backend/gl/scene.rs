@@ -33,7 +33,7 @@ const INSTANCE_BINDING: u32 = 4;
 
 /// What selects a program: the fragment shader and its specialization (the pipeline key's
 /// render state is set per draw instead).
-type ProgramKey = (&'static str, SceneSpecialization);
+type ProgramKey = ((&'static str, &'static str), SceneSpecialization);
 
 pub(crate) struct GlScene {
     /// One linked program per shader variant, made at first use.
@@ -156,14 +156,15 @@ impl GlScene {
     /// # Safety
     /// `gl` is current on this thread.
     unsafe fn program(&mut self, gl: &glow::Context, key: &PipelineKey, lights: &LightLayout) -> Result<glow::Program> {
-        let id = (key.fragment_shader(), scene_specialization(key, lights));
+        let shaders = (key.vertex_shader(), key.fragment_shader());
+        let id = (shaders, scene_specialization(key, lights));
         if let Some(&program) = self.programs.get(&id) {
             return Ok(program);
         }
-        let vertex = specialize_gl(builtin_gl("lit.vert")?, &id.1);
-        let fragment = specialize_gl(builtin_gl(id.0)?, &id.1);
+        let vertex = specialize_gl(builtin_gl(shaders.0)?, &id.1);
+        let fragment = specialize_gl(builtin_gl(shaders.1)?, &id.1);
         // SAFETY: the caller guarantees a current context.
-        let program = unsafe { program::link(gl, &key.name(), ("lit.vert", &vertex), (id.0, &fragment))? };
+        let program = unsafe { program::link(gl, &key.name(), (shaders.0, &vertex), (shaders.1, &fragment))? };
         self.programs.insert(id, program);
         Ok(program)
     }

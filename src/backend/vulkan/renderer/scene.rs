@@ -203,7 +203,7 @@ impl SceneRenderer {
         let specialization = scene_specialization(&key, &lights);
         self.device.create_graphics_pipeline(&GraphicsPipelineDesc {
             name: &name,
-            vertex_spirv: builtin("lit.vert")?,
+            vertex_spirv: builtin(key.vertex_shader())?,
             fragment_spirv: builtin(key.fragment_shader())?,
             vertex_layout,
             state: key.state(),
