@@ -217,4 +217,23 @@ mod tests {
         assert!((spot.cone.w - 1.0 / (0.2f32.cos() - 0.4f32.cos())).abs() < 1e-3, "the edge's scale: {}", spot.cone.w);
         assert_eq!(spot.cone.z, 0.0, "no range: no window");
     }
+
+    #[test]
+    fn the_layout_names_the_falloff_forms_in_use() {
+        use crate::backend::batch::SceneBatch;
+        let layout = |lights: &[Light]| {
+            let mut batch = SceneBatch::default();
+            batch.lights.extend(lights.iter().map(Light::to_gpu));
+            batch.prepare(&mut Vec::new());
+            let l = batch.light_layout();
+            (l.windowed, l.inverse)
+        };
+        let sun = Light::directional(Vec3::NEG_Y);
+        let ranged = Light::point(Vec3::ZERO).with_attenuation(Attenuation::range(5.0));
+        let classic = Light::spot(Vec3::ZERO, Vec3::NEG_Y);
+        assert_eq!(layout(&[sun]), (false, false), "a directional light has no falloff");
+        assert_eq!(layout(&[sun, ranged]), (true, false), "range lights need no division");
+        assert_eq!(layout(&[classic]), (false, true));
+        assert_eq!(layout(&[ranged, classic]), (true, true), "mixed: the general formula");
+    }
 }

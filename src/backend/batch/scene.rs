@@ -459,25 +459,6 @@ mod tests {
     }
 
     #[test]
-    fn the_layout_names_the_falloff_forms_in_use() {
-        use crate::render::{Attenuation, Light};
-        let layout = |lights: &[Light]| {
-            let mut batch = SceneBatch::default();
-            batch.lights.extend(lights.iter().map(Light::to_gpu));
-            batch.prepare(&mut Vec::new());
-            let l = batch.light_layout();
-            (l.windowed, l.inverse)
-        };
-        let sun = Light::directional(Vec3::NEG_Y);
-        let ranged = Light::point(Vec3::ZERO).with_attenuation(Attenuation::range(5.0));
-        let classic = Light::spot(Vec3::ZERO, Vec3::NEG_Y);
-        assert_eq!(layout(&[sun]), (false, false), "a directional light has no falloff");
-        assert_eq!(layout(&[sun, ranged]), (true, false), "range lights need no division");
-        assert_eq!(layout(&[classic]), (false, true));
-        assert_eq!(layout(&[ranged, classic]), (true, true), "mixed: the general formula");
-    }
-
-    #[test]
     fn specialization_says_what_the_draw_uses() {
         let plain = KEY.specialization();
         assert_eq!(plain, [(0, 0), (1, 0), (2, 0), (3, 1), (10, 0)], "no maps, no vertex colours, lit, back faces culled");
