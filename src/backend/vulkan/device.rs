@@ -14,6 +14,7 @@ use super::command::OneShot;
 use super::descriptor::{DescriptorAllocator, PooledSet};
 use super::garbage::{Garbage, GarbageQueue};
 use super::instance::Instance;
+use super::pipeline_cache::DiskPipelineCache;
 use crate::backend::validation::ValidationCounts;
 use crate::error::{Error, Result, VkResultExt};
 
@@ -98,6 +99,7 @@ pub struct Device {
     one_shot: Mutex<OneShot>,
     descriptors: Mutex<DescriptorAllocator>,
     garbage: GarbageQueue,
+    pipeline_cache: DiskPipelineCache,
     /// The instance; dropped last.
     pub instance: ManuallyDrop<Instance>,
 }
@@ -212,6 +214,16 @@ impl Device {
         Ok(layout)
     }
 
+    /// The pipeline cache every pipeline is created through (kept on disk between runs).
+    pub fn pipeline_cache(&self) -> vk::PipelineCache {
+        self.pipeline_cache.handle
+    }
+
+    /// The file the pipeline cache is saved to when the device goes, if it has one.
+    pub fn pipeline_cache_path(&self) -> Option<&std::path::Path> {
+        self.pipeline_cache.path()
+    }
+
     /// Waits until the device is idle.
     pub fn wait_idle(&self) -> Result<()> {
         // SAFETY: plain wait.
@@ -228,6 +240,7 @@ impl Drop for Device {
             self.collect_garbage(u64::MAX);
             self.one_shot.get_mut().unwrap_or_else(|e| e.into_inner()).destroy(&self.raw);
             self.descriptors.get_mut().unwrap_or_else(|e| e.into_inner()).destroy(&self.raw);
+            self.pipeline_cache.save_and_destroy(&self.raw);
             ManuallyDrop::drop(&mut self.allocator);
             self.raw.destroy_device(None);
             ManuallyDrop::drop(&mut self.instance);
@@ -247,6 +260,7 @@ struct Parts {
     allocator: Allocator,
     debug_utils: Option<debug_utils::Device>,
     one_shot: OneShot,
+    pipeline_cache: DiskPipelineCache,
 }
 
 impl Parts {
@@ -309,8 +323,33 @@ impl Parts {
                 return Err(e);
             }
         };
+        let pipeline_cache = match DiskPipelineCache::new(&raw, &properties) {
+            Ok(c) => c,
+            Err(e) => {
+                // SAFETY: nothing of the one-shot pool or the allocator is in use.
+                unsafe {
+                    let mut one_shot = one_shot;
+                    one_shot.destroy(&raw);
+                    drop(allocator);
+                    raw.destroy_device(None);
+                }
+                return Err(e);
+            }
+        };
         log::info!("lucerna: using {name} ({:?})", properties.device_type);
-        Ok(Parts { raw, physical, properties, features, queue, queue_family, swapchain_fn, allocator, debug_utils, one_shot })
+        Ok(Parts {
+            raw,
+            physical,
+            properties,
+            features,
+            queue,
+            queue_family,
+            swapchain_fn,
+            allocator,
+            debug_utils,
+            one_shot,
+            pipeline_cache,
+        })
     }
 
     fn into_device(self, instance: Instance) -> Device {
@@ -327,6 +366,7 @@ impl Parts {
             one_shot: Mutex::new(self.one_shot),
             descriptors: Mutex::new(Default::default()),
             garbage: GarbageQueue::default(),
+            pipeline_cache: self.pipeline_cache,
             instance: ManuallyDrop::new(instance),
         };
         device.set_name(device.queue, "graphics queue");

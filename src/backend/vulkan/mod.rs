@@ -29,6 +29,7 @@ pub mod image;
 pub mod instance;
 pub mod owned;
 pub mod pipeline;
+pub mod pipeline_cache;
 pub mod renderer;
 pub mod shader;
 pub mod suppressions;

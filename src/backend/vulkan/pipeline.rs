@@ -235,7 +235,7 @@ impl Device {
             .layout(layout)
             .push_next(&mut rendering);
         // SAFETY: every pointer in `info` outlives the call.
-        match unsafe { self.raw.create_graphics_pipelines(vk::PipelineCache::null(), &[info], None) } {
+        match unsafe { self.raw.create_graphics_pipelines(self.pipeline_cache(), &[info], None) } {
             Ok(pipelines) => {
                 self.set_name(pipelines[0], desc.name);
                 Ok(RawPipeline { handle: pipelines[0], layout, push_constant_size: desc.push_constant_size, name: desc.name.to_string() })
