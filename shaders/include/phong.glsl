@@ -67,18 +67,20 @@ struct Lighting {
     vec3 specular;
 };
 
-// Adds light of colour `c` arriving along unit `l` (towards the light) at a surface with unit
-// normal n, seen along unit v (towards the eye).
-void add_light(inout Lighting sum, vec3 l, vec3 c, vec3 n, vec3 v, float shininess) {
+// Adds light of colour `c` scaled by `fall` (its falloff), arriving along unit `l` (towards the
+// light) at a surface with unit normal n, seen along unit v (towards the eye). The scalars are
+// multiplied first: one vector multiply-add per sum instead of scaling the colour too.
+void add_light(inout Lighting sum, vec3 l, vec3 c, float fall, vec3 n, vec3 v, float shininess) {
     float lambert = max(dot(n, l), 0.0);
-    vec3 r = reflect(-l, n);
+    // reflect(-l, n), reusing dot(n, l): where it is negative, lambert (0) zeroes the highlight.
+    vec3 r = (2.0 * lambert) * n - l;
     float spec = lambert > 0.0 ? pow(max(dot(r, v), 0.0), shininess) : 0.0;
-    sum.diffuse += c * lambert;
-    sum.specular += c * spec;
+    sum.diffuse += c * (fall * lambert);
+    sum.specular += c * (fall * spec);
 }
 
 void add_directional_light(inout Lighting sum, Light light, vec3 n, vec3 v, float shininess) {
-    add_light(sum, -light.direction.xyz, light.color.rgb, n, v, shininess);
+    add_light(sum, -light.direction.xyz, light.color.rgb, 1.0, n, v, shininess);
 }
 
 // A point light's unit direction (towards it) from p and its falloff there. Both falloff forms
@@ -88,9 +90,8 @@ void add_directional_light(inout Lighting sum, Light light, vec3 n, vec3 v, floa
 // and a branch on the form (uniform as it is) costs about as much.
 float falloff(Light light, vec3 p, out vec3 l) {
     vec3 to_light = light.position.xyz - p;
-    float inv_d = inversesqrt(max(dot(to_light, to_light), 1e-12));
-    float d = dot(to_light, to_light) * inv_d;
-    l = to_light * inv_d;
+    float d = max(length(to_light), 1e-6);
+    l = to_light / d;
     float fall = 1.0;
     if (LIGHTS_WINDOWED) {
         float window = clamp(1.0 - d * light.cone.z, 0.0, 1.0);
@@ -105,7 +106,7 @@ float falloff(Light light, vec3 p, out vec3 l) {
 void add_point_light(inout Lighting sum, Light light, vec3 p, vec3 n, vec3 v, float shininess) {
     vec3 l;
     float fall = falloff(light, p, l);
-    add_light(sum, l, light.color.rgb * fall, n, v, shininess);
+    add_light(sum, l, light.color.rgb, fall, n, v, shininess);
 }
 
 // cone: x cos(inner), y cos(outer), w 1 / (cos(inner) - cos(outer)).
@@ -113,7 +114,7 @@ void add_spot_light(inout Lighting sum, Light light, vec3 p, vec3 n, vec3 v, flo
     vec3 l;
     float fall = falloff(light, p, l);
     float cone = clamp((dot(-l, light.direction.xyz) - light.cone.y) * light.cone.w, 0.0, 1.0);
-    add_light(sum, l, light.color.rgb * (fall * cone), n, v, shininess);
+    add_light(sum, l, light.color.rgb, fall * cone, n, v, shininess);
 }
 
 #endif
