@@ -39,9 +39,16 @@ void main() {
     mat3 m = mat3(model);
     mat3 cofactor = mat3(cross(m[1], m[2]), cross(m[2], m[0]), cross(m[0], m[1]));
     v_normal = cofactor * in_normal * sign(dot(m[0], cofactor[0]));
-    if (HAS_VERTEX_COLOR) v_color = in_vertex_color * in_color;
-    if (HAS_DIFFUSE_MAP || HAS_SPECULAR_MAP) v_uv = in_uv;
-    v_instance_color = in_color;
+    // Each colour output is written only where the fragment stage reads it (the other is left
+    // undefined and unread).
+    if (HAS_VERTEX_COLOR) {
+        v_color = in_vertex_color * in_color;
+    } else {
+        v_instance_color = in_color;
+    }
+    if (HAS_DIFFUSE_MAP || HAS_SPECULAR_MAP) {
+        v_uv = in_uv;
+    }
 #ifdef POINTS
     gl_PointSize = in_params.x; // only point pipelines declare it: an output costs even unwritten
 #endif
