@@ -17,7 +17,10 @@
 //! The anchor scenes (`cubes-1k`, `cubes-10k`, `terrain-256`, `sphere-100k`: the definitions of
 //! `../shared/bench/scenes`, in `support/anchor.rs`) compare `examples/anchor.rs` — the scene as a
 //! user writes it with the public API — with `support/raw_anchor.rs`, the cheapest correct raw
-//! renderer of it (the limit); medians of the three rounds, and `cpu_ns_per_entity`.
+//! renderer of it (the limit); medians of the three rounds, and `cpu_ns_per_entity`. Their
+//! `ratio` is the median of the rounds' own engine/raw ratios (a round's two runs are seconds
+//! apart, so drift of the machine's speed between rounds cancels), then `rounds=` lists them;
+//! `gl_vs_vulkan_paired` is the same for GL.
 
 #[allow(dead_code)]
 #[path = "triangle.rs"]
@@ -225,6 +228,23 @@ fn median(mut runs: Vec<Figures>) -> Option<Figures> {
     runs.get(runs.len() / 2).copied()
 }
 
+/// `a[k].fps / b[k].fps` for each round both have.
+fn paired_ratios(a: &[Figures], b: &[Figures]) -> Vec<f64> {
+    a.iter().zip(b).map(|(a, b)| a.fps / b.fps).collect()
+}
+
+/// The median of some figures (0 for none).
+fn median_of(values: &[f64]) -> f64 {
+    let mut sorted = values.to_vec();
+    sorted.sort_by(f64::total_cmp);
+    sorted.get(sorted.len() / 2).copied().unwrap_or(0.0)
+}
+
+/// `0.981,1.002,0.990`.
+fn list(values: &[f64]) -> String {
+    values.iter().map(|v| format!("{v:.3}")).collect::<Vec<_>>().join(",")
+}
+
 /// An anchor scene: the public-API app of `examples/anchor.rs` against the limit renderer of
 /// `support/raw_anchor.rs` (and GL when compiled in), alternated `ROUNDS` times; medians.
 fn anchor_bench(scene: &str, frames: u32) -> lucerna::Result<()> {
@@ -238,13 +258,20 @@ fn anchor_bench(scene: &str, frames: u32) -> lucerna::Result<()> {
         side.round(&settings, |gfx| anchor_scenes::AnchorScene::new(gfx, scene))?;
         gl.extend(side.0);
     }
+    // Ratios pair the runs of one round (seconds apart), so drift of the machine's speed between
+    // rounds cancels; the figure is their median, the rounds' ratios follow it.
+    let ratios = paired_ratios(&eng, &raw);
+    let gl_ratios = paired_ratios(&gl, &eng);
     let (Some(raw), Some(eng)) = (median(raw), median(eng)) else { return Ok(()) };
     println!("{}", eng.line(scene, "engine"));
     println!("{}", raw.line(scene, "raw"));
-    println!("scene={scene} ratio={:.3}", eng.fps / raw.fps);
+    println!("scene={scene} ratio={:.3} rounds={}", median_of(&ratios), list(&ratios));
     let entities = if scene.starts_with("cubes") { scene.trim_start_matches("cubes-").replace('k', "000").parse().unwrap_or(1) } else { 1 };
     println!("scene={scene} entities={entities} cpu_ns_per_entity={:.0}", eng.cpu_ms_per_frame * 1e6 / f64::from(entities));
     GlSide(median(gl)).report(scene, &eng);
+    if !gl_ratios.is_empty() {
+        println!("scene={scene} gl_vs_vulkan_paired={:.3} rounds={}", median_of(&gl_ratios), list(&gl_ratios));
+    }
     let first = process_start_to_first_frame(Some(scene))?;
     println!("scene={scene} process_start_to_first_frame_ms={:.1}", first.as_secs_f64() * 1000.0);
     Ok(())
