@@ -71,7 +71,23 @@ impl AnchorScene {
         }
         let c = scene.camera;
         let camera = Camera { position: c.eye, forward: (c.target - c.eye).normalize(), fov_y: anchor::FOVY, near: c.near, far: c.far };
-        Ok(AnchorScene { entities, camera, lights, ambient: srgb(Vec3::splat(l.ambient)) })
+        let scene = AnchorScene { entities, camera, lights, ambient: srgb(Vec3::splat(l.ambient)) };
+        // The pipelines are known now (the draws and the lights of every frame): build them
+        // before the first frame, not in it.
+        gfx.warm_up(|pass| scene.record(pass))?;
+        Ok(scene)
+    }
+
+    /// A frame's draws: camera, ambient light, lights, every entity.
+    fn record(&self, pass: &mut Pass<'_>) {
+        self.camera.apply(pass);
+        pass.set_ambient(self.ambient);
+        for light in &self.lights {
+            pass.add_light(*light);
+        }
+        for entity in &self.entities {
+            entity.draw(pass);
+        }
     }
 }
 
@@ -83,14 +99,7 @@ fn mesh(g: &anchor::Geometry) -> MeshData {
 
 impl App for AnchorScene {
     fn render(&mut self, frame: &mut Frame<'_>) -> lucerna::Result<()> {
-        self.camera.apply(frame);
-        frame.set_ambient(self.ambient);
-        for light in &self.lights {
-            frame.add_light(*light);
-        }
-        for entity in &self.entities {
-            entity.draw(frame);
-        }
+        self.record(frame);
         Ok(())
     }
 }

@@ -17,7 +17,8 @@
 //! The anchor scenes (`cubes-1k`, `cubes-10k`, `terrain-256`, `sphere-100k`: the definitions of
 //! `../shared/bench/scenes`, in `support/anchor.rs`) compare `examples/anchor.rs` — the scene as a
 //! user writes it with the public API — with `support/raw_anchor.rs`, the cheapest correct raw
-//! renderer of it (the limit); medians of the three rounds, and `cpu_ns_per_entity`. Their
+//! renderer of it (the limit), 150 frames per run by default; medians of nine rounds (which path
+//! runs first alternates), and `cpu_ns_per_entity`. Their
 //! `ratio` is the median of the rounds' own engine/raw ratios (a round's two runs are seconds
 //! apart, so drift of the machine's speed between rounds cancels), then `rounds=` lists them;
 //! `gl_vs_vulkan_paired` is the same for GL.
@@ -60,6 +61,16 @@ const SCENES: &str = "triangle, text-10k, showcase, cubes-1k, cubes-10k, terrain
 
 /// Interleaved runs per path; the fastest of each is reported.
 const ROUNDS: usize = 3;
+
+/// Rounds of an anchor scene: their paired ratios' median is its figure. Nine short rounds,
+/// not three long ones: consecutive runs of the same program differ by up to 25 % on this
+/// machine kind (other tenants), a burst lands on one side of a round, and only a median of
+/// many rounds stays put.
+const ANCHOR_ROUNDS: usize = 9;
+
+/// Frames per run of an anchor scene unless `--frames` says otherwise (nine rounds of two or
+/// three runs each keep `terrain-256` under ten minutes on lavapipe).
+const ANCHOR_FRAMES: u32 = 150;
 
 /// One path's figures.
 #[derive(Clone, Copy)]
@@ -142,12 +153,13 @@ impl GlSide {
 fn run() -> lucerna::Result<()> {
     let args = Args::parse_with(std::env::args().skip(1), &["scene", "path"])?;
     if args.help {
-        println!("bench: --scene {{{SCENES}}} --frames N (default 1000) --size WxH (default 800x600)");
+        println!("bench: --scene {{{SCENES}}} --frames N (default 1000; anchor scenes {ANCHOR_FRAMES}) --size WxH (default 800x600)");
         println!("       anchor scenes: --path engine|raw runs one path once (for profilers)");
         return Ok(());
     }
     let scene = args.extra("scene").unwrap_or("triangle").to_string();
-    let frames = args.frames.unwrap_or(1000);
+    let anchor = matches!(scene.as_str(), "cubes-1k" | "cubes-10k" | "terrain-256" | "sphere-100k");
+    let frames = args.frames.unwrap_or(if anchor { ANCHOR_FRAMES } else { 1000 });
     let (width, height) = args.size.unwrap_or((800, 600));
     let base = Settings { width, height, frames, headless: true, validation: ValidationMode::Off, ..Settings::default() };
     match scene.as_str() {
@@ -246,14 +258,24 @@ fn list(values: &[f64]) -> String {
 }
 
 /// An anchor scene: the public-API app of `examples/anchor.rs` against the limit renderer of
-/// `support/raw_anchor.rs` (and GL when compiled in), alternated `ROUNDS` times; medians.
+/// `support/raw_anchor.rs` (and GL when compiled in), alternated `ANCHOR_ROUNDS` times; medians.
 fn anchor_bench(scene: &str, frames: u32) -> lucerna::Result<()> {
     let settings = Settings { frames, headless: true, validation: ValidationMode::Off, ..anchor_scenes::settings() };
     let (mut raw, mut eng, mut gl) = (Vec::new(), Vec::new(), Vec::new());
-    for _ in 0..ROUNDS {
+    let raw_run = || -> lucerna::Result<Figures> {
         let r = raw_anchor::render(scene, frames, ValidationMode::Off)?;
-        raw.push(Figures::new(r.frames, r.steady, r.steady_cpu, r.first_frame));
-        eng.push(engine(&settings, |gfx| anchor_scenes::AnchorScene::new(gfx, scene))?);
+        Ok(Figures::new(r.frames, r.steady, r.steady_cpu, r.first_frame))
+    };
+    for round in 0..ANCHOR_ROUNDS {
+        // Which path runs first alternates, so a bias of the order (a warmer cache, a clock
+        // that ramps) falls on both sides alike.
+        if round % 2 == 0 {
+            raw.push(raw_run()?);
+            eng.push(engine(&settings, |gfx| anchor_scenes::AnchorScene::new(gfx, scene))?);
+        } else {
+            eng.push(engine(&settings, |gfx| anchor_scenes::AnchorScene::new(gfx, scene))?);
+            raw.push(raw_run()?);
+        }
         let mut side = GlSide::default();
         side.round(&settings, |gfx| anchor_scenes::AnchorScene::new(gfx, scene))?;
         gl.extend(side.0);

@@ -58,7 +58,9 @@ pub mod prelude {
     pub use crate::app::{App, Context, Frame, Settings};
     pub use crate::backend::{Blend, Cull, Msaa, PipelineDesc, PresentMode, Topology, VertexFormat, VertexLayout};
     pub use crate::input::{Input, Key, MouseButton};
-    pub use crate::render::{AlphaMode, Buffer, Gfx, Light, Material, MaterialDesc, Mesh, MeshData, Pipeline, Texture, TextureOptions};
+    pub use crate::render::{
+        AlphaMode, Buffer, Gfx, Light, Material, MaterialDesc, Mesh, MeshData, Pass, Pipeline, Texture, TextureOptions,
+    };
     pub use crate::scene::{Camera, Entity, FpsCamera, Model, OrbitCamera, Transform};
     pub use glam::{Mat4, Quat, Vec2, Vec3, Vec4};
 }

@@ -4,6 +4,8 @@
 //! Tolerance: ±3 of 255 per channel after sRGB encoding (interpolated positions and normals,
 //! and the GPU's own sRGB rounding, differ slightly from the CPU's).
 
+use std::sync::{Arc, Mutex};
+
 use lucerna::glam::{Mat4, Vec2, Vec3};
 use lucerna::prelude::*;
 use lucerna::render::light::linear_rgb;
@@ -45,15 +47,22 @@ impl Quad {
     }
 }
 
+impl Quad {
+    /// The frame's draws (also what `Gfx::warm_up` is given).
+    fn record(&self, pass: &mut Pass<'_>) {
+        let projection = Mat4::orthographic_rh(-1.0, 1.0, -1.0, 1.0, 0.1, 10.0);
+        pass.set_camera(projection * Mat4::look_at_rh(EYE, Vec3::ZERO, Vec3::Y), EYE);
+        pass.set_ambient(AMBIENT);
+        for light in &self.lights {
+            pass.add_light(*light);
+        }
+        pass.draw_mesh(&self.mesh, &self.material, Mat4::IDENTITY);
+    }
+}
+
 impl App for Quad {
     fn render(&mut self, frame: &mut Frame<'_>) -> lucerna::Result<()> {
-        let projection = Mat4::orthographic_rh(-1.0, 1.0, -1.0, 1.0, 0.1, 10.0);
-        frame.set_camera(projection * Mat4::look_at_rh(EYE, Vec3::ZERO, Vec3::Y), EYE);
-        frame.set_ambient(AMBIENT);
-        for light in &self.lights {
-            frame.add_light(*light);
-        }
-        frame.draw_mesh(&self.mesh, &self.material, Mat4::IDENTITY);
+        self.record(frame);
         Ok(())
     }
 }
@@ -234,4 +243,53 @@ fn range_falloff_matches_the_cpu_phong_and_ends_at_its_range() {
                 .with_attenuation(Attenuation::range(2.0)),
         ],
     );
+}
+
+/// The quad, optionally warmed up in init; `counts` gets the scene pipelines that existed at
+/// the start of each frame's `render`.
+struct Counted {
+    quad: Quad,
+    counts: Arc<Mutex<Vec<usize>>>,
+}
+
+impl App for Counted {
+    fn render(&mut self, frame: &mut Frame<'_>) -> lucerna::Result<()> {
+        self.counts.lock().expect("counts").push(frame.gfx().scene_pipeline_count());
+        self.quad.record(frame);
+        Ok(())
+    }
+}
+
+#[test]
+fn warm_up_builds_before_the_first_frame_every_pipeline_it_needs() {
+    let settings = Settings { width: SIZE, height: SIZE, frames: 3, ..Default::default() };
+    let lights = vec![Light::directional(Vec3::new(-1.0, -1.0, -2.0)), Light::point(Vec3::new(0.5, 0.5, 1.0))];
+    let run = |warm: bool| {
+        let counts = Arc::new(Mutex::new(Vec::new()));
+        let mut warmed = Vec::new();
+        let report = render_scene(&settings, |gfx| {
+            let quad = Quad::with_lights(gfx, lights.clone())?;
+            if warm {
+                warmed.push(gfx.warm_up(|pass| quad.record(pass))?);
+                // The same draws again need nothing new; another light layout needs its own variant.
+                warmed.push(gfx.warm_up(|pass| quad.record(pass))?);
+                let spot = Light::spot(Vec3::new(0.0, 0.0, 2.0), Vec3::NEG_Z);
+                warmed.push(gfx.warm_up(|pass| {
+                    pass.add_light(spot);
+                    quad.record(pass);
+                })?);
+            }
+            Ok(Counted { quad, counts: counts.clone() })
+        })
+        .unwrap_or_else(|e| panic!("warm up: {e}"));
+        assert_eq!(report.validation.errors + report.validation.warnings, 0, "validation: {}", report.validation);
+        let counts = counts.lock().expect("counts").clone();
+        (report.image, warmed, counts)
+    };
+    let (cold_image, _, cold) = run(false);
+    assert_eq!(cold, [0, 1, 1], "without a warm-up, the first frame builds the quad's one pipeline");
+    let (warm_image, warmed, counts) = run(true);
+    assert_eq!(warmed, [1, 0, 1], "one pipeline for the scene, none for its repeat, one for another light layout");
+    assert_eq!(counts, [2, 2, 2], "the frames build nothing the warm-up did not");
+    assert!(warm_image == cold_image, "a warm-up changes no pixel");
 }

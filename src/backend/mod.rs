@@ -102,6 +102,14 @@ pub trait Backend {
     /// Draws the frame's scene batch (after the user draws).
     fn draw_scene(&self, batch: &mut SceneBatch) -> Result<()>;
 
+    /// Builds the pipelines (GL: programs) the draws of `batch` need, without drawing or
+    /// needing a frame; returns how many were new. The frame that then draws the same batch
+    /// finds them built.
+    fn warm_scene(&self, batch: &mut SceneBatch) -> Result<usize>;
+
+    /// The scene pipelines (GL: programs) built so far: one per shader variant and render state.
+    fn scene_pipeline_count(&self) -> usize;
+
     /// Draws the frame's text batch over everything; returns the draw calls it took.
     fn draw_text(&self, batch: &TextBatch) -> Result<u32>;
 

@@ -13,6 +13,7 @@ use raw_window_handle::{HasDisplayHandle, HasWindowHandle};
 use super::material::{Material, MaterialDesc, MaterialUniforms};
 use super::mesh::{Mesh, next_id, vertex_streams};
 use super::mesh_data::MeshData;
+use super::pass::Pass;
 use super::resources::{Buffer, Pipeline};
 use super::text::{ATLAS_OPTIONS, BUILTIN_LAYOUT, BUILTIN_REPLACEMENT, Font, GridLayout, builtin_atlas};
 use super::texture::{Texture, TextureAlpha, TextureOptions, check_rgba};
@@ -232,6 +233,32 @@ impl Gfx {
     /// Draw calls the text of the last frame took.
     pub fn text_draw_calls(&self) -> u32 {
         self.text_draws.get()
+    }
+
+    /// Builds now, before any frame, the pipelines that the scene draws `record` makes will need,
+    /// so the first frame that draws them does not stop to build them. `record` is given a pass
+    /// that draws nothing: call in it what `render` will call (lights, models, entities; the
+    /// camera does not matter). Lights count as well as draws: the lit shaders are specialized
+    /// for how many lights of each kind a frame has. Returns how many pipelines were new.
+    ///
+    /// On drivers that compile at pipeline creation (most GPUs) this moves the compile out of
+    /// the first frame. Lavapipe compiles a pipeline's shaders at its first draw instead, so
+    /// there it saves only the (small) creation itself.
+    pub fn warm_up(&self, record: impl FnOnce(&mut Pass<'_>)) -> Result<usize> {
+        let mut pass = Pass::new(self, self.size());
+        record(&mut pass);
+        pass.warm()
+    }
+
+    /// Scene pipelines built so far (GL: linked programs), one per shader variant and render
+    /// state in use: what [`Gfx::warm_up`] and the frames so far have needed.
+    pub fn scene_pipeline_count(&self) -> usize {
+        self.backend.scene_pipeline_count()
+    }
+
+    /// Builds the pipelines a pass's scene batch needs, drawing nothing ([`Gfx::warm_up`]).
+    pub(crate) fn warm_batch(&self, scene: &mut SceneBatch) -> Result<usize> {
+        self.backend.warm_scene(scene)
     }
 
     /// Draws a finished pass's batches: the scene, then the text over it.

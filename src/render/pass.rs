@@ -139,6 +139,16 @@ impl<'a> Pass<'a> {
         }
     }
 
+    /// Builds the pipelines of the draws collected so far, drawing nothing ([`Gfx::warm_up`]).
+    pub(crate) fn warm(mut self) -> crate::Result<usize> {
+        let built = self.gfx.warm_batch(&mut self.scene);
+        self.gfx.recycle_batches(std::mem::take(&mut self.scene), std::mem::take(&mut self.text));
+        match self.error.take() {
+            Some(e) => Err(e),
+            None => built,
+        }
+    }
+
     /// The graphics context (create resources mid-frame).
     pub fn gfx(&self) -> &Gfx {
         self.gfx

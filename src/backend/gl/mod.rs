@@ -265,6 +265,15 @@ impl Backend for GlGfx {
         unsafe { self.scene.borrow_mut().record(self.gl(), batch) }
     }
 
+    fn warm_scene(&self, batch: &mut SceneBatch) -> Result<usize> {
+        // SAFETY: the context is current on this thread.
+        unsafe { self.scene.borrow_mut().warm(self.gl(), batch) }
+    }
+
+    fn scene_pipeline_count(&self) -> usize {
+        self.scene.borrow().program_count()
+    }
+
     fn draw_text(&self, batch: &TextBatch) -> Result<u32> {
         let (w, h) = self.target_size();
         // SAFETY: as draw_scene.

@@ -155,6 +155,28 @@ impl GlScene {
     ///
     /// # Safety
     /// `gl` is current on this thread.
+    /// Links, without drawing, the program of every draw in `frame` (`Backend::warm_scene`);
+    /// returns how many were new.
+    ///
+    /// # Safety
+    /// `gl` is current on this thread.
+    pub unsafe fn warm(&mut self, gl: &glow::Context, frame: &mut SceneBatch) -> Result<usize> {
+        frame.prepare(&mut self.draws);
+        let lights = frame.light_layout();
+        let before = self.programs.len();
+        for i in 0..self.draws.len() {
+            let key = self.draws[i].0.key;
+            // SAFETY: the caller guarantees a current context.
+            unsafe { self.program(gl, &key, &lights)? };
+        }
+        Ok(self.programs.len() - before)
+    }
+
+    /// Programs linked so far.
+    pub fn program_count(&self) -> usize {
+        self.programs.len()
+    }
+
     unsafe fn program(&mut self, gl: &glow::Context, key: &PipelineKey, lights: &LightLayout) -> Result<glow::Program> {
         let shaders = (key.vertex_shader(), key.fragment_shader());
         let id = (shaders, scene_specialization(key, lights));

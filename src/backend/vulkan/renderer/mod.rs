@@ -338,6 +338,14 @@ impl Backend for VulkanGfx {
         self.scene.borrow_mut().record(cmd, self.frames.index(), batch)
     }
 
+    fn warm_scene(&self, batch: &mut SceneBatch) -> Result<usize> {
+        self.scene.borrow_mut().warm(batch)
+    }
+
+    fn scene_pipeline_count(&self) -> usize {
+        self.scene.borrow().pipeline_count()
+    }
+
     fn draw_text(&self, batch: &TextBatch) -> Result<u32> {
         let cmd = self.cmd("text")?;
         let extent = self.recording.as_ref().map(|r| r.target.extent).unwrap_or_default();

@@ -216,6 +216,23 @@ impl SceneRenderer {
         })
     }
 
+    /// Creates, without recording anything, the pipeline of every draw in `batch`
+    /// (`Backend::warm_scene`); returns how many were new.
+    pub fn warm(&mut self, batch: &mut SceneBatch) -> Result<usize> {
+        let mut draws = std::mem::take(&mut self.draws);
+        batch.prepare(&mut draws);
+        let lights = batch.light_layout();
+        let before = self.pipelines.len();
+        let built = draws.iter().try_for_each(|&(item, _, _)| self.pipeline(item.key, lights).map(drop));
+        self.draws = draws;
+        built.map(|()| self.pipelines.len() - before)
+    }
+
+    /// Pipelines created so far.
+    pub fn pipeline_count(&self) -> usize {
+        self.pipelines.len()
+    }
+
     /// Records the frame's scene draws into `cmd` (inside rendering). `slot_index` is the frame-in-flight index.
     pub fn record(&mut self, cmd: vk::CommandBuffer, slot_index: usize, batch: &mut SceneBatch) -> Result<()> {
         if batch.is_empty() {
