@@ -151,10 +151,6 @@ impl GlScene {
         Ok(())
     }
 
-    /// The program of `key`'s shader variant, linked at first use.
-    ///
-    /// # Safety
-    /// `gl` is current on this thread.
     /// Links, without drawing, the program of every draw in `frame` (`Backend::warm_scene`);
     /// returns how many were new.
     ///
@@ -177,6 +173,10 @@ impl GlScene {
         self.programs.len()
     }
 
+    /// The program of `key`'s shader variant, linked at first use.
+    ///
+    /// # Safety
+    /// `gl` is current on this thread.
     unsafe fn program(&mut self, gl: &glow::Context, key: &PipelineKey, lights: &LightLayout) -> Result<glow::Program> {
         let shaders = (key.vertex_shader(), key.fragment_shader());
         let id = (shaders, scene_specialization(key, lights));
