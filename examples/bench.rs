@@ -158,7 +158,7 @@ fn run() -> lucerna::Result<()> {
         return Ok(());
     }
     let scene = args.extra("scene").unwrap_or("triangle").to_string();
-    let anchor = matches!(scene.as_str(), "cubes-1k" | "cubes-10k" | "terrain-256" | "sphere-100k");
+    let anchor = anchor_scenes::SCENES.contains(&scene.as_str());
     let frames = args.frames.unwrap_or(if anchor { ANCHOR_FRAMES } else { 1000 });
     let (width, height) = args.size.unwrap_or((800, 600));
     let base = Settings { width, height, frames, headless: true, validation: ValidationMode::Off, ..Settings::default() };
@@ -186,7 +186,7 @@ fn run() -> lucerna::Result<()> {
             let second = engine(&settings, showcase::Showcase::new)?;
             println!("{}", best(Some(first), second).line(&scene, "engine"));
         }
-        "cubes-1k" | "cubes-10k" | "terrain-256" | "sphere-100k" => match args.extra("path") {
+        _ if anchor => match args.extra("path") {
             Some(_) => anchor_path(&scene, args.choice("path", &["engine", "raw"])?, frames)?,
             None => anchor_bench(&scene, frames)?,
         },
@@ -266,14 +266,15 @@ fn anchor_bench(scene: &str, frames: u32) -> lucerna::Result<()> {
         let r = raw_anchor::render(scene, frames, ValidationMode::Off)?;
         Ok(Figures::new(r.frames, r.steady, r.steady_cpu, r.first_frame))
     };
+    let engine_run = || engine(&settings, |gfx| anchor_scenes::AnchorScene::new(gfx, scene));
     for round in 0..ANCHOR_ROUNDS {
         // Which path runs first alternates, so a bias of the order (a warmer cache, a clock
         // that ramps) falls on both sides alike.
         if round % 2 == 0 {
             raw.push(raw_run()?);
-            eng.push(engine(&settings, |gfx| anchor_scenes::AnchorScene::new(gfx, scene))?);
+            eng.push(engine_run()?);
         } else {
-            eng.push(engine(&settings, |gfx| anchor_scenes::AnchorScene::new(gfx, scene))?);
+            eng.push(engine_run()?);
             raw.push(raw_run()?);
         }
         let mut side = GlSide::default();
