@@ -1,3 +1,3 @@
 #version 450
-// Opaque and blended materials.
+// Opaque and blended materials on meshes without vertex colours.
 #include "lit_frag.glsl"

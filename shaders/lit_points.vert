@@ -1,4 +1,4 @@
 #version 450
-// Point meshes: the scene vertex stage with a point size.
+// Point meshes without vertex colours: the scene vertex stage with a point size.
 #define POINTS
 #include "lit_vert.glsl"

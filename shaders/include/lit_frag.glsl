@@ -1,21 +1,27 @@
-// The body of lit.frag and lit_mask.frag: Phong (or unlit) shading of a material, colour ×
-// map × vertex colour. Only the ALPHA_MASK variant may discard: a shader that can discard
-// keeps lavapipe (and many GPUs) from rejecting hidden fragments before shading them.
+// The body of lit.frag, lit_mask.frag and their _colored variants: Phong (or unlit) shading of
+// a material, colour × map × vertex colour. Only the ALPHA_MASK variants may discard: a shader
+// that can discard keeps lavapipe (and many GPUs) from rejecting hidden fragments before
+// shading them. The VERTEX_COLOR (_colored) variants interpolate the colour; the others take it
+// flat, per instance.
 //
 // Specialization constants (backend::batch::PipelineKey::specialization) remove what a draw
-// does not use: sampling absent maps (a 1×1 white texture would multiply by exactly 1), absent
-// vertex colours (white: exactly 1), lighting for unlit materials, the facing test where back
-// faces are culled. The driver folds them, so each variant pays only for what it shades.
+// does not use: sampling absent maps (a 1×1 white texture would multiply by exactly 1),
+// lighting for unlit materials, the facing test where back faces are culled. The driver folds
+// them, so each variant pays only for what it shades.
 // Colours arrive linear: the material's diffuse colour × the tint per instance, vertex colours
 // per vertex (both converted on the CPU, once).
 #include "frame.glsl"
 #include "phong.glsl"
 
-layout(location = 0) in vec3 v_world;
-layout(location = 1) in vec3 v_normal;
-layout(location = 2) in vec4 v_color; // linear since upload (render::mesh::vertex_streams) × instance colour
-layout(location = 3) in vec2 v_uv;
-layout(location = 4) flat in vec4 v_instance_color; // material diffuse × the instance's tint, linear
+// The vertex stage's three outputs (lit_vert.glsl says why the uv is packed in them).
+layout(location = 0) in vec4 v_world;  // xyz world position, w u
+layout(location = 1) in vec4 v_normal; // xyz world normal, w v
+// Linear: material diffuse × the instance's tint (× the vertex colour: VERTEX_COLOR variants).
+#ifdef VERTEX_COLOR
+layout(location = 2) in vec4 v_color;
+#else
+layout(location = 2) flat in vec4 v_color;
+#endif
 
 // Layout mirrors render::material::MaterialUniforms.
 layout(set = 1, binding = 0) uniform MaterialUniforms {
@@ -29,15 +35,14 @@ layout(location = 0) out vec4 out_color;
 
 layout(constant_id = 0) const bool HAS_DIFFUSE_MAP = true;
 layout(constant_id = 1) const bool HAS_SPECULAR_MAP = true;
-layout(constant_id = 2) const bool HAS_VERTEX_COLOR = true;
 layout(constant_id = 3) const bool LIT = true;
 layout(constant_id = 10) const bool BACK_FACES = true; // false: culled, never shaded
 
 void main() {
-    // The instance's colour, times the vertex colour (multiplied per vertex) where there is one.
-    vec4 base = HAS_VERTEX_COLOR ? v_color : v_instance_color;
+    vec4 base = v_color;
+    vec2 uv = vec2(v_world.w, v_normal.w);
     if (HAS_DIFFUSE_MAP) {
-        base *= texture(diffuse_map, v_uv);
+        base *= texture(diffuse_map, uv);
     }
 #ifdef ALPHA_MASK
     if (base.a < material.params.x) {
@@ -48,14 +53,14 @@ void main() {
         out_color = base;
         return;
     }
-    vec3 n = normalize(v_normal);
-    vec3 v = normalize(frame.camera_position.xyz - v_world);
+    vec3 n = normalize(v_normal.xyz);
+    vec3 v = normalize(frame.camera_position.xyz - v_world.xyz);
     if (BACK_FACES && !gl_FrontFacing) {
         n = -n; // two-sided surfaces are lit on the side seen
     }
     vec3 ks = material.specular.rgb;
     if (HAS_SPECULAR_MAP) {
-        ks *= texture(specular_map, v_uv).rgb;
+        ks *= texture(specular_map, uv).rgb;
     }
     // One loop per kind of light (see phong.glsl), fixed trip counts unless dynamic.
     uint directional = DIRECTIONAL_LIGHTS == LIGHTS_DYNAMIC ? frame.counts.x : DIRECTIONAL_LIGHTS;
@@ -67,10 +72,10 @@ void main() {
         add_directional_light(sum, light_at(i), n, v, shininess);
     }
     for (uint i = directional; i < directional + points; i++) {
-        add_point_light(sum, light_at(i), v_world, n, v, shininess);
+        add_point_light(sum, light_at(i), v_world.xyz, n, v, shininess);
     }
     for (uint i = directional + points; i < directional + points + spots; i++) {
-        add_spot_light(sum, light_at(i), v_world, n, v, shininess);
+        add_spot_light(sum, light_at(i), v_world.xyz, n, v, shininess);
     }
     vec3 color = base.rgb * sum.diffuse + ks * sum.specular;
     out_color = vec4(color, base.a);

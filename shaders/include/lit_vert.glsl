@@ -1,5 +1,5 @@
-// The body of lit.vert and lit_points.vert, the vertex stage of every mesh the scene renderer
-// draws: per-vertex attributes (absent ones come from a
+// The body of lit.vert, lit_points.vert and their _colored variants (VERTEX_COLOR), the vertex
+// stage of every mesh the scene renderer draws: per-vertex attributes (absent ones come from a
 // stride-0 default binding) and per-instance model matrices (vertex-only, so per-draw data never
 // reaches the fragment stage, which is costly on lavapipe).
 #include "frame.glsl"
@@ -15,39 +15,43 @@ layout(location = 7) in vec4 in_model3;
 layout(location = 8) in vec4 in_params; // x: point size in pixels
 layout(location = 9) in vec4 in_color;  // material diffuse × tint: linear, alpha (per instance)
 
-layout(location = 0) out vec3 v_world;
-layout(location = 1) out vec3 v_normal;
+// Three outputs, each written by every variant: llvmpipe stores and sets up every declared
+// output per vertex and per triangle, written or not (two unwritten ones cost a fifth more
+// first-level cache misses per frame on the sphere), so the uv rides in the w components.
+layout(location = 0) out vec4 v_world;  // xyz world position, w u (textured variants)
+layout(location = 1) out vec4 v_normal; // xyz world normal, w v (textured variants)
+// Linear: the instance's colour, × the vertex colour in the VERTEX_COLOR variants (the only
+// ones that interpolate it: flat costs llvmpipe nothing per fragment).
+#ifdef VERTEX_COLOR
 layout(location = 2) out vec4 v_color;
-layout(location = 3) out vec2 v_uv;
-layout(location = 4) flat out vec4 v_instance_color;
+#else
+layout(location = 2) flat out vec4 v_color;
+#endif
 
-// The constants of lit_frag.glsl (backend::batch::PipelineKey::specialization), so outputs no
-// fragment reads are not written (each costs llvmpipe per vertex and per triangle); with vertex
-// colours the instance's colour is multiplied in here, and the fragment reads one colour.
+// The constants of lit_frag.glsl (backend::batch::PipelineKey::specialization): the uv is
+// written only where a map reads it.
 layout(constant_id = 0) const bool HAS_DIFFUSE_MAP = true;
 layout(constant_id = 1) const bool HAS_SPECULAR_MAP = true;
-layout(constant_id = 2) const bool HAS_VERTEX_COLOR = true;
 
 void main() {
     mat4 model = mat4(in_model0, in_model1, in_model2, in_model3);
     vec4 world = model * vec4(in_position, 1.0);
-    v_world = world.xyz;
+    v_world.xyz = world.xyz;
     // The normal matrix is the inverse transpose of the model's 3×3, which is its cofactor matrix
     // over the determinant; the determinant's size does not matter (the fragment stage
     // normalises), only its sign (mirroring transforms). Three cross products instead of a
     // general inverse: the vertex stage is a third of the lit frame on llvmpipe.
     mat3 m = mat3(model);
     mat3 cofactor = mat3(cross(m[1], m[2]), cross(m[2], m[0]), cross(m[0], m[1]));
-    v_normal = cofactor * in_normal * sign(dot(m[0], cofactor[0]));
-    // Each colour output is written only where the fragment stage reads it (the other is left
-    // undefined and unread).
-    if (HAS_VERTEX_COLOR) {
-        v_color = in_vertex_color * in_color;
-    } else {
-        v_instance_color = in_color;
-    }
+    v_normal.xyz = cofactor * in_normal * sign(dot(m[0], cofactor[0]));
+#ifdef VERTEX_COLOR
+    v_color = in_vertex_color * in_color;
+#else
+    v_color = in_color;
+#endif
     if (HAS_DIFFUSE_MAP || HAS_SPECULAR_MAP) {
-        v_uv = in_uv;
+        v_world.w = in_uv.x;
+        v_normal.w = in_uv.y;
     }
 #ifdef POINTS
     gl_PointSize = in_params.x; // only point pipelines declare it: an output costs even unwritten

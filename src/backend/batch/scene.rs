@@ -99,12 +99,12 @@ impl LightLayout {
 }
 
 /// A scene pipeline's specialization constants: `(constant_id, value)`.
-pub type SceneSpecialization = [(u32, u32); 11];
+pub type SceneSpecialization = [(u32, u32); 10];
 
 /// All specialization constants of a scene pipeline: the draw's and the frame's lights'.
 pub fn scene_specialization(key: &PipelineKey, lights: &LightLayout) -> SceneSpecialization {
     let (k, l) = (key.specialization(), lights.specialization());
-    [k[0], k[1], k[2], k[3], k[4], l[0], l[1], l[2], l[3], l[4], l[5]]
+    [k[0], k[1], k[2], k[3], l[0], l[1], l[2], l[3], l[4], l[5]]
 }
 
 /// A light's kind as `shaders/include/phong.glsl` numbers it: 0 directional, 1 point, 2 spot.
@@ -164,19 +164,18 @@ pub struct PipelineKey {
 /// The lit fragment shader's specialization constants (`shaders/include/lit_frag.glsl`).
 const SPEC_DIFFUSE_MAP: u32 = 0;
 const SPEC_SPECULAR_MAP: u32 = 1;
-const SPEC_VERTEX_COLOR: u32 = 2;
 const SPEC_LIT: u32 = 3;
 const SPEC_BACK_FACES: u32 = 10;
 
 impl PipelineKey {
     /// The lit shaders' specialization constants for this key: only what the draw uses is
-    /// shaded (no sampling of absent maps, no linearising of absent vertex colours, no lights
-    /// for unlit materials, no facing test where back faces are culled).
-    pub fn specialization(&self) -> [(u32, u32); 5] {
+    /// shaded (no sampling of absent maps, no lights for unlit materials, no facing test where
+    /// back faces are culled). Vertex colours select the shader files instead
+    /// ([`Self::vertex_shader`]): they change the stages' interface.
+    pub fn specialization(&self) -> [(u32, u32); 4] {
         [
             (SPEC_DIFFUSE_MAP, self.diffuse_map as u32),
             (SPEC_SPECULAR_MAP, self.specular_map as u32),
-            (SPEC_VERTEX_COLOR, (self.mask & (1 << 2) != 0) as u32),
             (SPEC_LIT, self.lit as u32),
             (SPEC_BACK_FACES, (self.state().cull == Cull::None) as u32),
         ]
@@ -196,14 +195,31 @@ impl PipelineKey {
         }
     }
 
-    /// The built-in vertex shader this key uses.
-    pub fn vertex_shader(&self) -> &'static str {
-        if self.topology == Topology::Points { "lit_points.vert" } else { "lit.vert" }
+    /// The mesh has vertex colours (attribute stream 2).
+    pub fn vertex_colors(&self) -> bool {
+        self.mask & (1 << 2) != 0
     }
 
-    /// The built-in fragment shader this key uses.
+    /// The built-in vertex shader this key uses: with a point size for points, the colour
+    /// interpolated (`_colored`) for meshes with vertex colours, else flat per instance (a
+    /// varying written or not costs llvmpipe per vertex, so each variant declares only its own).
+    pub fn vertex_shader(&self) -> &'static str {
+        match (self.topology == Topology::Points, self.vertex_colors()) {
+            (false, false) => "lit.vert",
+            (false, true) => "lit_colored.vert",
+            (true, false) => "lit_points.vert",
+            (true, true) => "lit_points_colored.vert",
+        }
+    }
+
+    /// The built-in fragment shader this key uses (matching [`Self::vertex_shader`]'s colour).
     pub fn fragment_shader(&self) -> &'static str {
-        if self.cutout { "lit_mask.frag" } else { "lit.frag" }
+        match (self.cutout, self.vertex_colors()) {
+            (false, false) => "lit.frag",
+            (false, true) => "lit_colored.frag",
+            (true, false) => "lit_mask.frag",
+            (true, true) => "lit_mask_colored.frag",
+        }
     }
 
     /// A debug name for the pipeline.
@@ -461,14 +477,18 @@ mod tests {
     #[test]
     fn specialization_says_what_the_draw_uses() {
         let plain = KEY.specialization();
-        assert_eq!(plain, [(0, 0), (1, 0), (2, 0), (3, 1), (10, 0)], "no maps, no vertex colours, lit, back faces culled");
+        assert_eq!(plain, [(0, 0), (1, 0), (3, 1), (10, 0)], "no maps, lit, back faces culled");
         let full =
             PipelineKey { mask: 0b1111, diffuse_map: true, specular_map: true, lit: false, double_sided: true, ..KEY }.specialization();
-        assert_eq!(full, [(0, 1), (1, 1), (2, 1), (3, 0), (10, 1)]);
+        assert_eq!(full, [(0, 1), (1, 1), (3, 0), (10, 1)]);
         let lines = PipelineKey { topology: Topology::Lines, ..KEY }.specialization();
-        assert_eq!(lines[4], (10, 1), "lines are never culled");
+        assert_eq!(lines[3], (10, 1), "lines are never culled");
         assert_eq!(PipelineKey { topology: Topology::Points, ..KEY }.vertex_shader(), "lit_points.vert", "only points write a size");
         assert_eq!(KEY.vertex_shader(), "lit.vert");
+        let colored = PipelineKey { mask: 0b0111, ..KEY };
+        assert_eq!((colored.vertex_shader(), colored.fragment_shader()), ("lit_colored.vert", "lit_colored.frag"), "interpolated colour");
+        let points = PipelineKey { topology: Topology::Points, cutout: true, ..colored };
+        assert_eq!((points.vertex_shader(), points.fragment_shader()), ("lit_points_colored.vert", "lit_mask_colored.frag"));
     }
 
     fn header(blend: bool, material: u64) -> DrawHeader {

@@ -1,4 +1,4 @@
-//! The scene batch on GL: the same shaders (`lit.vert`, `lit.frag`, `lit_mask.frag` in their
+//! The scene batch on GL: the same shaders (`lit.vert`, `lit.frag` and their variants in their
 //! GL form), the same batch as Vulkan ([`SceneBatch`]), the same instanced draws. Absent vertex
 //! attributes read a constant generic value (what Vulkan's stride-0 default binding gives);
 //! render state is set per draw from the same `PipelineKey::state`.
