@@ -15,9 +15,10 @@ layout(location = 7) in vec4 in_model3;
 layout(location = 8) in vec4 in_params; // x: point size in pixels
 layout(location = 9) in vec4 in_color;  // material diffuse × tint: linear, alpha (per instance)
 
-// Three outputs, each written by every variant: llvmpipe stores and sets up every declared
-// output per vertex and per triangle, written or not (two unwritten ones cost a fifth more
-// first-level cache misses per frame on the sphere), so the uv rides in the w components.
+// Three outputs, none left unwritten: llvmpipe stores and sets up every declared output per
+// vertex and per triangle, written or not (two unwritten ones cost a fifth more first-level
+// cache misses per frame on the sphere), so the uv rides in the w components, written only
+// where a map reads it.
 layout(location = 0) out vec4 v_world;  // xyz world position, w u (textured variants)
 layout(location = 1) out vec4 v_normal; // xyz world normal, w v (textured variants)
 // Linear: the instance's colour, × the vertex colour in the VERTEX_COLOR variants (the only
@@ -28,8 +29,7 @@ layout(location = 2) out vec4 v_color;
 layout(location = 2) flat out vec4 v_color;
 #endif
 
-// The constants of lit_frag.glsl (backend::batch::PipelineKey::specialization): the uv is
-// written only where a map reads it.
+// The constants of lit_frag.glsl (backend::batch::PipelineKey::specialization).
 layout(constant_id = 0) const bool HAS_DIFFUSE_MAP = true;
 layout(constant_id = 1) const bool HAS_SPECULAR_MAP = true;
 
