@@ -80,8 +80,9 @@ fn one_frame_through_the_boundary_draws_user_scene_and_text_draws_in_order() {
         index_buffer: indices.handle,
         index_count: 6,
         material,
+        point_size: 1.0,
     };
-    scene.push(header, (1, 1), Mat4::IDENTITY, Vec4::new(0.0, 1.0, 0.0, 1.0), 1.0, Vec3::ZERO);
+    scene.push(header, (1, 1), Mat4::IDENTITY, Vec4::new(0.0, 1.0, 0.0, 1.0), Vec3::ZERO);
 
     // A text batch: one white-atlas box, linear blue, over the quad (pixels 40..48 × 20..28).
     let atlas = backend.create_atlas_binding("boundary.atlas", &white.handle).unwrap_or_else(|e| panic!("{e}"));

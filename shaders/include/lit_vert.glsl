@@ -12,8 +12,10 @@ layout(location = 4) in vec4 in_model0;
 layout(location = 5) in vec4 in_model1;
 layout(location = 6) in vec4 in_model2;
 layout(location = 7) in vec4 in_model3;
-layout(location = 8) in vec4 in_params; // x: point size in pixels
-layout(location = 9) in vec4 in_color;  // material diffuse × tint: linear, alpha (per instance)
+layout(location = 8) in vec4 in_color; // material diffuse × tint: linear, alpha (per instance)
+#ifdef POINTS
+layout(location = 9) in float in_point_size; // pixels, one value per draw
+#endif
 
 // Three outputs, none left unwritten: llvmpipe stores and sets up every declared output per
 // vertex and per triangle, written or not (two unwritten ones cost a fifth more first-level
@@ -54,7 +56,7 @@ void main() {
         v_normal.w = in_uv.y;
     }
 #ifdef POINTS
-    gl_PointSize = in_params.x; // only point pipelines declare it: an output costs even unwritten
+    gl_PointSize = in_point_size; // only point pipelines declare it: an output costs even unwritten
 #endif
     gl_Position = frame.view_projection * world;
 }

@@ -11,7 +11,6 @@ use super::gfx::Gfx;
 use super::light::Light;
 use super::material::{AlphaMode, Material};
 use super::mesh::Mesh;
-use super::mesh_data::Topology;
 use super::resources::{Buffer, Pipeline};
 use super::text::{Font, TextStyle};
 use crate::backend::batch::{DrawHeader, Instance, PipelineKey, SceneBatch, TextBatch};
@@ -117,10 +116,10 @@ impl<'a> Pass<'a> {
             index_buffer: mesh.indices.raw_handle(),
             index_count: mesh.index_count,
             material: material.binding,
+            point_size: mesh.point_size,
         };
-        let point_size = if mesh.topology == Topology::Points { mesh.point_size } else { 1.0 };
         let center = if blend { transform.transform_point3(mesh.bounds.map_or(Vec3::ZERO, |b| b.center())) } else { Vec3::ZERO };
-        let instance = Instance::new(transform, linear_tint * material.diffuse, point_size);
+        let instance = Instance::new(transform, linear_tint * material.diffuse);
         self.scene.push_lazy((material.id, mesh.id), blend, header, instance, center);
     }
 

@@ -115,23 +115,24 @@ fn light_kind(light: &GpuLight) -> u32 {
 /// Bytes of one [`GpuLight`].
 pub const LIGHT_SIZE: u64 = std::mem::size_of::<GpuLight>() as u64;
 
-/// Per-instance data (`shaders/lit.vert`, locations 4–9): 96 bytes.
+/// Per-instance data (`shaders/include/lit_vert.glsl`, locations 4–8): 80 bytes, the matrix
+/// and colour only. What is the same for every instance of a draw (a point mesh's size) is in
+/// its [`DrawHeader`] instead: each byte here is written, copied and fetched per instance.
 #[repr(C)]
 #[derive(Debug, Clone, Copy, Pod, Zeroable)]
 pub struct Instance {
     model: Mat4,
-    params: Vec4,
     /// The material's diffuse colour × the instance's tint: linear (converted once per
     /// instance, not per vertex or fragment), and alpha.
     color: Vec4,
 }
 
-const _: () = assert!(std::mem::size_of::<Instance>() == 96);
+const _: () = assert!(std::mem::size_of::<Instance>() == 80);
 
 impl Instance {
-    /// One copy at `model`, in `color` (linear), with points `point_size` pixels wide.
-    pub fn new(model: Mat4, color: Vec4, point_size: f32) -> Self {
-        Instance { model, params: Vec4::new(point_size, 0.0, 0.0, 0.0), color }
+    /// One copy at `model`, in `color` (linear).
+    pub fn new(model: Mat4, color: Vec4) -> Self {
+        Instance { model, color }
     }
 }
 
@@ -253,6 +254,9 @@ pub struct DrawHeader {
     pub index_count: u32,
     /// The material.
     pub material: MaterialBinding,
+    /// Diameter of points in pixels (point meshes; the points vertex stage reads it at
+    /// location 9 as one value for the whole draw).
+    pub point_size: f32,
 }
 
 /// One instanced draw of a frame: its header, first instance and instance count.
@@ -313,9 +317,9 @@ impl SceneBatch {
     /// Queues one draw. `ids` are the material's and mesh's ids (what groups draws); `color`
     /// is the instance's colour (linear: the material's diffuse colour × its tint); `center` is
     /// the mesh's world-space centre (for sorting blended draws).
-    pub fn push(&mut self, header: DrawHeader, ids: (u64, u64), transform: Mat4, color: Vec4, point_size: f32, center: Vec3) {
+    pub fn push(&mut self, header: DrawHeader, ids: (u64, u64), transform: Mat4, color: Vec4, center: Vec3) {
         let blend = header.key.blend;
-        self.push_lazy(ids, blend, || header, Instance::new(transform, color, point_size), center);
+        self.push_lazy(ids, blend, || header, Instance::new(transform, color), center);
     }
 
     /// [`Self::push`] for the hot path: the header is made only when the draw starts a group (or
@@ -494,17 +498,25 @@ mod tests {
     fn header(blend: bool, material: u64) -> DrawHeader {
         let key = PipelineKey { blend, ..KEY };
         let material = MaterialBinding { set: material, ..Default::default() };
-        DrawHeader { key, vertex_buffer: 1, offsets: [Some(0), None, None, None], index_buffer: 2, index_count: 3, material }
+        DrawHeader {
+            key,
+            vertex_buffer: 1,
+            offsets: [Some(0), None, None, None],
+            index_buffer: 2,
+            index_count: 3,
+            material,
+            point_size: 1.0,
+        }
     }
 
     #[test]
     fn draws_of_one_mesh_and_material_group_and_blended_ones_sort_back_to_front() {
         let mut batch = SceneBatch::default();
         let at = |z: f32| Mat4::from_translation(Vec3::new(0.0, 0.0, z));
-        batch.push(header(false, 7), (7, 1), at(0.0), Vec4::ONE, 1.0, Vec3::ZERO);
-        batch.push(header(true, 8), (8, 1), at(-1.0), Vec4::ONE, 1.0, Vec3::new(0.0, 0.0, -1.0));
-        batch.push(header(false, 7), (7, 1), at(1.0), Vec4::ONE, 1.0, Vec3::ZERO);
-        batch.push(header(true, 8), (8, 1), at(-5.0), Vec4::ONE, 1.0, Vec3::new(0.0, 0.0, -5.0));
+        batch.push(header(false, 7), (7, 1), at(0.0), Vec4::ONE, Vec3::ZERO);
+        batch.push(header(true, 8), (8, 1), at(-1.0), Vec4::ONE, Vec3::new(0.0, 0.0, -1.0));
+        batch.push(header(false, 7), (7, 1), at(1.0), Vec4::ONE, Vec3::ZERO);
+        batch.push(header(true, 8), (8, 1), at(-5.0), Vec4::ONE, Vec3::new(0.0, 0.0, -5.0));
         let mut draws = Vec::new();
         assert_eq!(batch.prepare(&mut draws), 4);
         let ranges: Vec<(u64, u32, u32)> = draws.iter().map(|(h, first, n)| (h.material.set, *first, *n)).collect();
@@ -527,7 +539,7 @@ mod tests {
                 headers += 1;
                 DrawHeader { key: PipelineKey { wireframe, ..KEY }, ..header(false, 7) }
             };
-            batch.push_lazy((7, 1), false, make, Instance::new(Mat4::IDENTITY, Vec4::ONE, 1.0), Vec3::ZERO);
+            batch.push_lazy((7, 1), false, make, Instance::new(Mat4::IDENTITY, Vec4::ONE), Vec3::ZERO);
         }
         let mut draws = Vec::new();
         assert_eq!(batch.prepare(&mut draws), 5);
@@ -540,7 +552,7 @@ mod tests {
     fn tints_do_not_split_a_group() {
         let mut batch = SceneBatch::default();
         for (i, tint) in [Vec4::X, Vec4::Y, Vec4::Z].into_iter().enumerate() {
-            batch.push(header(false, 7), (7, 1), Mat4::from_translation(Vec3::X * i as f32), tint.with_w(1.0), 1.0, Vec3::ZERO);
+            batch.push(header(false, 7), (7, 1), Mat4::from_translation(Vec3::X * i as f32), tint.with_w(1.0), Vec3::ZERO);
         }
         let mut draws = Vec::new();
         assert_eq!(batch.prepare(&mut draws), 3);

@@ -15,6 +15,7 @@ use crate::backend::batch::{
     ABSENT_COLOR, ABSENT_NORMAL, ABSENT_UV, ATTRIBUTE_SIZES, INSTANCE_SIZE, LIGHT_SIZE, LightLayout, MAX_UNIFORM_LIGHTS, MaterialBinding,
     PipelineKey, PreparedDraw, SceneBatch, SceneSpecialization, scene_specialization,
 };
+use crate::backend::desc::Topology;
 use crate::backend::shader::specialize_gl;
 use crate::error::{Error, Result};
 use crate::shaders::builtin_gl;
@@ -28,8 +29,10 @@ const DIFFUSE_UNIT: u32 = 9;
 const SPECULAR_UNIT: u32 = 10;
 /// Bytes of the lit shaders' uniform light block.
 const UNIFORM_LIGHTS_SIZE: usize = MAX_UNIFORM_LIGHTS * LIGHT_SIZE as usize;
-/// The vertex-buffer binding of the instance stream (locations 4–9).
+/// The vertex-buffer binding of the instance stream (locations 4–8).
 const INSTANCE_BINDING: u32 = 4;
+/// The points vertex stage's size attribute: a constant generic value per draw.
+const POINT_SIZE_LOCATION: u32 = 9;
 
 /// What selects a program: the fragment shader and its specialization (the pipeline key's
 /// render state is set per draw instead).
@@ -59,8 +62,8 @@ impl GlScene {
                 gl.vertex_attrib_format_f32(location, components, glow::FLOAT, false, 0);
                 gl.vertex_attrib_binding(location, location);
             }
-            // The instance: four matrix columns, params, tint (locations 4–9).
-            for column in 0..6u32 {
+            // The instance: four matrix columns and the colour (locations 4–8).
+            for column in 0..5u32 {
                 gl.enable_vertex_attrib_array(4 + column);
                 gl.vertex_attrib_format_f32(4 + column, 4, glow::FLOAT, false, column * 16);
                 gl.vertex_attrib_binding(4 + column, INSTANCE_BINDING);
@@ -142,6 +145,9 @@ impl GlScene {
                 let instance_offset = i32::try_from(u64::from(first_instance) * INSTANCE_SIZE)
                     .map_err(|_| Error::InvalidArgument("more than 2 GiB of instances in one frame".into()))?;
                 gl.bind_vertex_buffer(INSTANCE_BINDING, Some(self.instances.buffer), instance_offset, INSTANCE_SIZE as i32);
+                if item.key.topology == Topology::Points {
+                    gl.vertex_attrib_1_f32(POINT_SIZE_LOCATION, item.point_size);
+                }
                 gl.bind_buffer(glow::ELEMENT_ARRAY_BUFFER, state::buffer(item.index_buffer));
                 gl.draw_elements_instanced(state::mode(item.key.topology), item.index_count as i32, glow::UNSIGNED_INT, 0, count as i32);
             }

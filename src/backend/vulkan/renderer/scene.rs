@@ -14,7 +14,7 @@ use crate::backend::batch::{
     ABSENT_COLOR, ABSENT_NORMAL, ABSENT_UV, ATTRIBUTE_SIZES, FRAME_UNIFORMS_SIZE, INSTANCE_SIZE, LIGHT_SIZE, LightLayout,
     MAX_UNIFORM_LIGHTS, MaterialBinding, PipelineKey, PreparedDraw, SceneBatch, scene_specialization,
 };
-use crate::backend::desc::{VertexAttribute, VertexFormat, VertexLayout};
+use crate::backend::desc::{Topology, VertexAttribute, VertexFormat, VertexLayout};
 use crate::backend::vulkan::descriptor::PooledSet;
 use crate::backend::vulkan::{BufferDesc, Device, FRAMES_IN_FLIGHT, GraphicsPipelineDesc, MemoryIntent, Owned, RawBuffer, RawPipeline};
 use crate::error::{Error, Result};
@@ -33,6 +33,10 @@ struct Slot {
 
 /// Bytes of the lit shaders' uniform light block (all of it is bound, whatever the frame uses).
 const UNIFORM_LIGHTS_SIZE: u64 = MAX_UNIFORM_LIGHTS as u64 * LIGHT_SIZE;
+
+/// The vertex binding of a point draw's size: one `f32` read by every vertex (stride 0),
+/// written after the frame's instances.
+const POINT_SIZE_BINDING: u32 = 5;
 
 /// Where each absent attribute's default sits in the defaults buffer (normal +Y, white, uv 0).
 const DEFAULT_OFFSETS: [u64; 4] = [0, 0, 12, 28];
@@ -189,15 +193,16 @@ impl SceneRenderer {
             attr(2, VertexFormat::Float32x4),
             attr(3, VertexFormat::Float32x2),
         ];
-        // The instance: four matrix columns, params, tint (locations 4–9).
-        for column in 0..6u32 {
+        // The instance: four matrix columns and the colour (locations 4–8).
+        for column in 0..5u32 {
             attributes.push(VertexAttribute { location: 4 + column, binding: 4, format: VertexFormat::Float32x4, offset: column * 16 });
         }
-        let vertex_layout = VertexLayout {
-            strides: vec![ATTRIBUTE_SIZES[0], stride(1), stride(2), stride(3), INSTANCE_SIZE as u32],
-            instance_bindings: vec![4],
-            attributes,
-        };
+        let mut strides = vec![ATTRIBUTE_SIZES[0], stride(1), stride(2), stride(3), INSTANCE_SIZE as u32];
+        if key.topology == Topology::Points {
+            attributes.push(VertexAttribute { location: 9, binding: POINT_SIZE_BINDING, format: VertexFormat::Float32, offset: 0 });
+            strides.push(0);
+        }
+        let vertex_layout = VertexLayout { strides, instance_bindings: vec![4], attributes };
         let name = key.name();
         let layouts = [self.frame_layout, self.material_layout];
         let specialization = scene_specialization(&key, &lights);
@@ -241,13 +246,14 @@ impl SceneRenderer {
         let mut draws = std::mem::take(&mut self.draws);
         let total = batch.prepare(&mut draws);
         let lights = batch.light_layout();
-        self.upload_frame_data(slot_index, batch, total)?;
+        self.upload_frame_data(slot_index, batch, &draws, total)?;
 
         let device = self.device.clone();
         let raw = &device.raw;
         let frame_set = self.slots[slot_index].set.set;
         let instance_buffer = self.slots[slot_index].instances.handle;
         let defaults = self.defaults.handle;
+        let mut point_size_offset = total as u64 * INSTANCE_SIZE;
         let (mut bound_pipeline, mut bound_material) = (vk::Pipeline::null(), vk::DescriptorSet::null());
         for &(item, first_instance, count) in &draws {
             let pipeline = self.pipeline(item.key, lights)?;
@@ -264,8 +270,8 @@ impl SceneRenderer {
                     raw.cmd_bind_descriptor_sets(cmd, vk::PipelineBindPoint::GRAPHICS, layout, 1, &[material_set], &[]);
                     bound_material = material_set;
                 }
-                let mut buffers = [defaults; 5];
-                let mut offsets = [0u64; 5];
+                let mut buffers = [defaults; 6];
+                let mut offsets = [0u64; 6];
                 for a in 0..4 {
                     match item.offsets[a] {
                         Some(o) => {
@@ -276,6 +282,12 @@ impl SceneRenderer {
                     }
                 }
                 buffers[4] = instance_buffer;
+                if item.key.topology == Topology::Points {
+                    // Where `upload_frame_data` wrote this draw's size, in the same order.
+                    buffers[5] = instance_buffer;
+                    offsets[5] = point_size_offset;
+                    point_size_offset += 4;
+                }
                 raw.cmd_bind_vertex_buffers(cmd, 0, &buffers, &offsets);
                 raw.cmd_bind_index_buffer(cmd, vk::Buffer::from_raw(item.index_buffer), 0, vk::IndexType::UINT32);
                 raw.cmd_draw_indexed(cmd, item.index_count, count, 0, 0, first_instance);
@@ -285,10 +297,14 @@ impl SceneRenderer {
         Ok(())
     }
 
-    fn upload_frame_data(&mut self, slot_index: usize, batch: &SceneBatch, instance_count: usize) -> Result<()> {
+    /// Writes the frame's uniforms, lights, instances and, after the instances, the size of
+    /// each point draw in draw order.
+    fn upload_frame_data(&mut self, slot_index: usize, batch: &SceneBatch, draws: &[PreparedDraw], instance_count: usize) -> Result<()> {
         let many = batch.lights.len() > MAX_UNIFORM_LIGHTS;
         let need_lights = if many { batch.lights.len() as u64 } else { 1 };
-        let need_instances = (instance_count as u64).max(1);
+        let point_sizes = draws.iter().filter(|(h, _, _)| h.key.topology == Topology::Points).map(|(h, _, _)| h.point_size);
+        let instance_bytes = instance_count as u64 * INSTANCE_SIZE;
+        let need_instances = (instance_bytes + point_sizes.clone().count() as u64 * 4).div_ceil(INSTANCE_SIZE).max(1);
         let slot = &self.slots[slot_index];
         if need_lights > slot.storage_capacity || need_instances > slot.instance_capacity {
             let lights = need_lights.max(slot.storage_capacity).next_power_of_two();
@@ -302,7 +318,13 @@ impl SceneRenderer {
         write(lights, bytemuck::cast_slice(&batch.lights))?;
         // Instances straight into the mapped buffer: groups in order, then blended back to front.
         match slot.instances.mapped_mut() {
-            Some(mapped) => batch.write_instances(mapped),
+            Some(mapped) => {
+                batch.write_instances(mapped);
+                let sizes = mapped[instance_bytes as usize..].chunks_exact_mut(4);
+                for (out, size) in sizes.zip(point_sizes) {
+                    out.copy_from_slice(&size.to_ne_bytes());
+                }
+            }
             None => return Err(Error::InvalidArgument(format!("{}: not host-visible", slot.instances.name))),
         }
         Ok(())
