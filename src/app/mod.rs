@@ -139,7 +139,7 @@ pub(crate) fn step<A: App>(
         return Ok(None); // minimized: nothing to draw into
     };
     let rendered = {
-        let mut pass = Pass::new(gfx, size);
+        let mut pass = Pass::new(gfx, size, true);
         pass.overlay_on = ctx.overlay || ctx.debug_mode;
         if ctx.debug_mode {
             pass.set_wireframe(true);

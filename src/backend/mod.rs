@@ -99,6 +99,13 @@ pub trait Backend {
     /// Records one user-pipeline draw now.
     fn draw(&self, draw: &CustomDraw<'_>) -> Result<()>;
 
+    /// This frame's instance stream, for the scene batch to write into as draws arrive (see
+    /// [`batch::InstanceArena`]); `None` outside a frame, or where the backend has no mapped
+    /// stream to offer (GL), and the batch copies its instances at `draw_scene` instead.
+    fn instance_arena(&self) -> Option<batch::InstanceArena> {
+        None
+    }
+
     /// Draws the frame's scene batch (after the user draws).
     fn draw_scene(&self, batch: &mut SceneBatch) -> Result<()>;
 

@@ -245,7 +245,7 @@ impl Gfx {
     /// the first frame. Lavapipe compiles a pipeline's shaders at its first draw instead, so
     /// there it saves only the (small) creation itself.
     pub fn warm_up(&self, record: impl FnOnce(&mut Pass<'_>)) -> Result<usize> {
-        let mut pass = Pass::new(self, self.size());
+        let mut pass = Pass::new(self, self.size(), false);
         record(&mut pass);
         pass.warm()
     }
@@ -269,9 +269,12 @@ impl Gfx {
         drawn.and(draws.map(drop))
     }
 
-    /// The batches a pass fills (last frame's, emptied: their allocations are reused).
-    pub(crate) fn take_batches(&self) -> (SceneBatch, TextBatch) {
-        let scene = std::mem::take(&mut *self.spare_scene.borrow_mut());
+    /// The batches a pass fills (last frame's, emptied: their allocations are reused). A
+    /// frame's pass (`drawn`) has its scene batch write instances straight into the frame's
+    /// stream; a warm-up pass draws nothing and writes nowhere.
+    pub(crate) fn take_batches(&self, drawn: bool) -> (SceneBatch, TextBatch) {
+        let mut scene = std::mem::take(&mut *self.spare_scene.borrow_mut());
+        scene.set_arena(if drawn { self.backend.instance_arena() } else { None });
         let mut text = std::mem::take(&mut *self.spare_text.borrow_mut());
         text.boxes_atlas = self.builtin_font.binding;
         (scene, text)

@@ -29,8 +29,9 @@ pub struct Pass<'a> {
 }
 
 impl<'a> Pass<'a> {
-    pub(crate) fn new(gfx: &'a Gfx, size: (u32, u32)) -> Self {
-        let (scene, text) = gfx.take_batches();
+    /// A pass of the frame being recorded (`drawn`), or one that only warms pipelines.
+    pub(crate) fn new(gfx: &'a Gfx, size: (u32, u32), drawn: bool) -> Self {
+        let (scene, text) = gfx.take_batches(drawn);
         Pass { gfx, size, scene, text, overlay: Vec::new(), overlay_on: false, error: None }
     }
 

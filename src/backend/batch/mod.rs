@@ -5,9 +5,11 @@
 //! Batches hold plain copies of backend handles (numbers), never borrows: the resources they
 //! name outlive the frame through the backends' deferred destruction.
 
+pub mod arena;
 pub mod scene;
 pub mod text;
 
+pub use arena::InstanceArena;
 pub use scene::{
     ABSENT_COLOR, ABSENT_NORMAL, ABSENT_UV, ATTRIBUTE_SIZES, DrawHeader, FRAME_UNIFORMS_SIZE, FrameUniforms, GpuLight, INSTANCE_SIZE,
     Instance, LIGHT_SIZE, LightLayout, MAX_FIXED_LIGHTS, MAX_UNIFORM_LIGHTS, PipelineKey, PreparedDraw, SceneBatch, SceneSpecialization,

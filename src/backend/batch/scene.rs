@@ -11,6 +11,7 @@ use bytemuck::{Pod, Zeroable};
 use glam::{Mat4, UVec4, Vec2, Vec3, Vec4};
 
 use super::MaterialBinding;
+use super::arena::InstanceArena;
 use crate::backend::desc::{Blend, Cull, RenderState, Topology};
 
 /// Bytes per vertex of each attribute stream of a mesh: position, normal, colour, uv.
@@ -262,10 +263,14 @@ pub struct DrawHeader {
 /// One instanced draw of a frame: its header, first instance and instance count.
 pub type PreparedDraw = (DrawHeader, u32, u32);
 
-/// Draws of one mesh with one material under one pipeline: one instanced draw.
-#[derive(Debug, Clone)]
+/// Draws of one mesh with one material under one pipeline: one instanced draw, or two when
+/// some of its instances arrived after another group's had been written to the arena.
+#[derive(Debug)]
 struct Group {
     header: DrawHeader,
+    /// Its instances in the arena: `run.0..run.0 + run.1`.
+    run: (u32, u32),
+    /// The rest, copied into the stream after the arena's.
     instances: Vec<Instance>,
 }
 
@@ -275,11 +280,15 @@ type GroupId = (u64, u64, bool);
 /// The scene state of one frame, filled by the pass. Opaque and cut-out draws are grouped as
 /// they arrive (no sort, one copy of each matrix); blended ones are kept apart for sorting.
 /// Its allocations are reused frame after frame.
-#[derive(Debug, Clone)]
+#[derive(Debug)]
 pub struct SceneBatch {
     groups: Vec<Group>,
     group_index: HashMap<GroupId, usize>,
     last: Option<(GroupId, usize)>,
+    /// This frame's instance stream, where the backend maps one ([`InstanceArena`]).
+    arena: Option<InstanceArena>,
+    /// The group whose run ends at the arena's end (the only one that can grow it).
+    tail: Option<usize>,
     blended: Vec<(DrawHeader, Instance, f32)>,
     /// Instance lists of last frame's groups, emptied, for this frame's: without them every
     /// frame would grow each list from nothing (a third of the CPU time of 10,000 entities).
@@ -302,6 +311,8 @@ impl Default for SceneBatch {
             groups: Vec::new(),
             group_index: HashMap::new(),
             last: None,
+            arena: None,
+            tail: None,
             blended: Vec::new(),
             spare: Vec::new(),
             lights: Vec::new(),
@@ -338,13 +349,38 @@ impl SceneBatch {
                 let next = self.groups.len();
                 let i = *self.group_index.entry(id).or_insert(next);
                 if i == next {
-                    self.groups.push(Group { header: header(), instances: self.spare.pop().unwrap_or_default() });
+                    self.groups.push(Group { header: header(), run: (0, 0), instances: self.spare.pop().unwrap_or_default() });
                 }
                 self.last = Some((id, i));
                 i
             }
         };
-        self.groups[index].instances.push(instance);
+        let group = &mut self.groups[index];
+        // Straight into the stream if this group's run can grow there (it is the last one
+        // written, or new), else into its list.
+        if let Some(arena) = &mut self.arena {
+            let fresh = group.run.1 == 0 && group.instances.is_empty();
+            if (self.tail == Some(index) || fresh) && arena.push(instance) {
+                if fresh {
+                    group.run.0 = arena.len() as u32 - 1;
+                    self.tail = Some(index);
+                }
+                group.run.1 += 1;
+                return;
+            }
+        }
+        group.instances.push(instance);
+    }
+
+    /// Lets the batch write instances straight into `arena` (from the backend, for this frame).
+    pub fn set_arena(&mut self, arena: Option<InstanceArena>) {
+        self.arena = arena;
+    }
+
+    /// The arena, handed back to the backend: the first [`InstanceArena::len`] instances of the
+    /// stream are already in it, and [`Self::write_instances`] writes the rest after them.
+    pub fn arena(&self) -> Option<&InstanceArena> {
+        self.arena.as_ref()
     }
 
     /// Empties the batch for reuse, keeping its allocations.
@@ -355,6 +391,9 @@ impl SceneBatch {
         }
         self.group_index.clear();
         self.last = None;
+        // The memory was this frame's only: the next one gets its own.
+        self.arena = None;
+        self.tail = None;
         self.blended.clear();
         self.lights.clear();
         let defaults = SceneBatch::default();
@@ -368,15 +407,19 @@ impl SceneBatch {
     }
 
     /// Sorts blended draws back to front and lists the frame's draws: opaque groups in arrival
-    /// order, then blended ones, with their ranges in the instance stream ([`Self::write_instances`]).
-    /// Groups the lights by kind — directional, point, spot, each kind in the order added — as
-    /// the lit shaders read them (one branch-free loop per kind). Returns the number of instances.
+    /// order (first their runs in the arena, then what is in their lists), then blended ones,
+    /// with their ranges in the instance stream ([`Self::write_instances`]). Groups the lights
+    /// by kind — directional, point, spot, each kind in the order added — as the lit shaders
+    /// read them (one branch-free loop per kind). Returns the number of instances.
     pub fn prepare(&mut self, draws: &mut Vec<PreparedDraw>) -> usize {
         self.blended.sort_by(|a, b| b.2.total_cmp(&a.2));
         self.lights.sort_by_key(light_kind);
         draws.clear();
-        let mut first = 0u32;
-        for g in &self.groups {
+        for g in self.groups.iter().filter(|g| g.run.1 > 0) {
+            draws.push((g.header, g.run.0, g.run.1));
+        }
+        let mut first = self.arena.as_ref().map_or(0, InstanceArena::len) as u32;
+        for g in self.groups.iter().filter(|g| !g.instances.is_empty()) {
             draws.push((g.header, first, g.instances.len() as u32));
             first += g.instances.len() as u32;
         }
@@ -387,9 +430,10 @@ impl SceneBatch {
         first as usize
     }
 
-    /// Writes every instance, in [`Self::prepare`] order, into `out` (at least `count × INSTANCE_SIZE` bytes).
+    /// Writes every instance not already in the arena, in [`Self::prepare`] order, into `out`
+    /// (the whole stream: at least `count × INSTANCE_SIZE` bytes), after the arena's.
     pub fn write_instances(&self, out: &mut [u8]) {
-        let mut offset = 0;
+        let mut offset = self.arena.as_ref().map_or(0, InstanceArena::len) * INSTANCE_SIZE as usize;
         let mut put = |bytes: &[u8]| {
             out[offset..offset + bytes.len()].copy_from_slice(bytes);
             offset += bytes.len();
@@ -546,6 +590,34 @@ mod tests {
         let shape: Vec<(bool, u32)> = draws.iter().map(|(h, _, n)| (h.key.wireframe, *n)).collect();
         assert_eq!(shape, [(false, 3), (true, 2)]);
         assert_eq!(headers, 2, "one header per group");
+    }
+
+    #[test]
+    fn instances_go_straight_into_the_arena_while_their_group_is_at_its_end() {
+        let mut memory = vec![Instance::new(Mat4::ZERO, Vec4::ZERO); 4];
+        let mut batch = SceneBatch::default();
+        // SAFETY: `memory` outlives the batch's use of it and is read only after `clear`.
+        batch.set_arena(unsafe { InstanceArena::new(memory.as_mut_ptr().cast(), 4 * INSTANCE_SIZE as usize) });
+        let at = |x: f32| Mat4::from_translation(Vec3::X * x);
+        // Materials 7 and 9 interleaved, then 9 runs on past the arena's end.
+        for (material, x) in [(7, 0.0), (9, 1.0), (7, 2.0), (9, 3.0), (9, 4.0), (9, 5.0)] {
+            batch.push(header(false, material), (material, 1), at(x), Vec4::ONE, Vec3::ZERO);
+        }
+        let mut draws = Vec::new();
+        assert_eq!(batch.prepare(&mut draws), 6);
+        let ranges: Vec<(u64, u32, u32)> = draws.iter().map(|(h, first, n)| (h.material.set, *first, *n)).collect();
+        // In the arena: 7's first, then 9's run (it stays at the end); 7's second came after 9's
+        // run had started, and 9's last after the arena was full: both in their lists, after it.
+        assert_eq!(ranges, vec![(7, 0, 1), (9, 1, 3), (7, 4, 1), (9, 5, 1)]);
+        let mut stream = vec![0u8; 6 * INSTANCE_SIZE as usize];
+        batch.write_instances(&mut stream);
+        let listed: &[Instance] = bytemuck::cast_slice(&stream);
+        assert_eq!((listed[4].model.w_axis.x, listed[5].model.w_axis.x), (2.0, 5.0), "the lists go after the arena");
+        assert_eq!(listed[0].model, Mat4::ZERO, "what is in the arena is not written again");
+        batch.clear();
+        assert!(batch.arena().is_none(), "an arena is one frame's");
+        let arena: Vec<f32> = memory.iter().map(|i| i.model.w_axis.x).collect();
+        assert_eq!(arena, [0.0, 1.0, 3.0, 4.0]);
     }
 
     #[test]

@@ -24,7 +24,7 @@ use super::{
     Acquire, Attachments, COLOR_FORMAT, Device, FrameRing, FrameTarget, GraphicsPipelineDesc, Instance, InstanceDesc, OffscreenTarget,
     Owned, RawImage, RawPipeline, Readback, Surface, Swapchain,
 };
-use crate::backend::batch::{MaterialBinding, SceneBatch, TextBatch, TextureHandle};
+use crate::backend::batch::{InstanceArena, MaterialBinding, SceneBatch, TextBatch, TextureHandle};
 use crate::backend::desc::{BufferUsage, GfxDesc, PipelineDesc, TextureOptions, check_size};
 use crate::backend::object::{GpuBinding, GpuBuffer, GpuPipeline, GpuTexture};
 use crate::backend::validation::ValidationCounter;
@@ -64,6 +64,8 @@ pub struct VulkanGfx {
     recording: Option<Recording>,
     /// The user pipeline bound last in this frame (user draws skip rebinding it).
     bound: Cell<vk::Pipeline>,
+    /// This frame's instance arena has been handed out.
+    arena_given: Cell<bool>,
     device: Arc<Device>,
 }
 
@@ -134,6 +136,7 @@ impl VulkanGfx {
             frames_submitted: 0,
             recording: None,
             bound: Cell::new(vk::Pipeline::null()),
+            arena_given: Cell::new(false),
             device,
         })
     }
@@ -290,6 +293,7 @@ impl Backend for VulkanGfx {
         // SAFETY: cmd is recording; `from` is the state the image was left in.
         unsafe { begin_rendering(&device, cmd, &frame_target, attachments, from, self.clear) };
         self.bound.set(vk::Pipeline::null());
+        self.arena_given.set(false);
         let size = (frame_target.extent.width, frame_target.extent.height);
         self.recording = Some(Recording { cmd, target: frame_target, image_index });
         Ok(Some(size))
@@ -330,6 +334,15 @@ impl Backend for VulkanGfx {
             }
         }
         Ok(())
+    }
+
+    fn instance_arena(&self) -> Option<InstanceArena> {
+        // Only inside a frame (its slot's fence has been waited: the GPU is done with the
+        // memory), and once: a second arena would write over the first's instances.
+        if self.recording.is_none() || self.arena_given.replace(true) {
+            return None;
+        }
+        self.scene.borrow_mut().instance_arena(self.frames.index())
     }
 
     fn draw_scene(&self, batch: &mut SceneBatch) -> Result<()> {

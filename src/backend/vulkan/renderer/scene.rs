@@ -11,7 +11,7 @@ use ash::vk::Handle;
 
 use super::map::TargetFormat;
 use crate::backend::batch::{
-    ABSENT_COLOR, ABSENT_NORMAL, ABSENT_UV, ATTRIBUTE_SIZES, FRAME_UNIFORMS_SIZE, INSTANCE_SIZE, LIGHT_SIZE, LightLayout,
+    ABSENT_COLOR, ABSENT_NORMAL, ABSENT_UV, ATTRIBUTE_SIZES, FRAME_UNIFORMS_SIZE, INSTANCE_SIZE, InstanceArena, LIGHT_SIZE, LightLayout,
     MAX_UNIFORM_LIGHTS, MaterialBinding, PipelineKey, PreparedDraw, SceneBatch, scene_specialization,
 };
 use crate::backend::desc::{Topology, VertexAttribute, VertexFormat, VertexLayout};
@@ -297,20 +297,42 @@ impl SceneRenderer {
         Ok(())
     }
 
-    /// Writes the frame's uniforms, lights, instances and, after the instances, the size of
-    /// each point draw in draw order.
+    /// The instance stream of frame slot `slot_index` as an arena for the frame's scene batch.
+    /// The caller is inside that slot's frame: its fence has been waited.
+    pub fn instance_arena(&mut self, slot_index: usize) -> Option<InstanceArena> {
+        let mapped = self.slots.get_mut(slot_index)?.instances.mapped_mut()?;
+        // SAFETY: the GPU is done with the slot (its fence was waited) and it is handed out once
+        // per frame; the buffer stays mapped until this frame's `upload_frame_data`, which
+        // takes the arena's instances over before it replaces the buffer.
+        unsafe { InstanceArena::new(mapped.as_mut_ptr(), mapped.len()) }
+    }
+
+    /// Writes the frame's uniforms, lights, instances (after those the batch wrote into the
+    /// arena) and, after the instances, the size of each point draw in draw order.
     fn upload_frame_data(&mut self, slot_index: usize, batch: &SceneBatch, draws: &[PreparedDraw], instance_count: usize) -> Result<()> {
         let many = batch.lights.len() > MAX_UNIFORM_LIGHTS;
         let need_lights = if many { batch.lights.len() as u64 } else { 1 };
         let point_sizes = draws.iter().filter(|(h, _, _)| h.key.topology == Topology::Points).map(|(h, _, _)| h.point_size);
         let instance_bytes = instance_count as u64 * INSTANCE_SIZE;
         let need_instances = (instance_bytes + point_sizes.clone().count() as u64 * 4).div_ceil(INSTANCE_SIZE).max(1);
-        let slot = &self.slots[slot_index];
+        let slot = &mut self.slots[slot_index];
+        let in_arena = match batch.arena() {
+            Some(arena) if slot.instances.mapped_mut().map(|m| m.as_ptr()) != Some(arena.base()) => {
+                return Err(Error::InvalidArgument(format!("{}: the scene batch wrote into another frame's stream", slot.instances.name)));
+            }
+            Some(arena) => arena.len() * INSTANCE_SIZE as usize,
+            None => 0,
+        };
         if need_lights > slot.storage_capacity || need_instances > slot.instance_capacity {
             let lights = need_lights.max(slot.storage_capacity).next_power_of_two();
             let inst = need_instances.max(slot.instance_capacity).next_power_of_two();
+            let fresh = self.create_slot(slot_index, lights, inst)?;
             // The old slot's buffers and set are deferred: the frame before may still read them.
-            self.slots[slot_index] = self.create_slot(slot_index, lights, inst)?;
+            let mut old = std::mem::replace(&mut self.slots[slot_index], fresh);
+            // What the batch wrote into the old stream moves with it.
+            if let (Some(from), Some(to)) = (old.instances.mapped_mut(), self.slots[slot_index].instances.mapped_mut()) {
+                to[..in_arena].copy_from_slice(&from[..in_arena]);
+            }
         }
         let slot = &mut self.slots[slot_index];
         write(&mut slot.uniforms, bytemuck::bytes_of(&batch.uniforms()))?;
