@@ -15,10 +15,16 @@ use lucerna::render::{GridLayout, Light, MaterialDesc, TextStyle};
 use lucerna::scene::{Camera, Model};
 use lucerna::testing::{Tolerance, assert_scene, render_scene};
 
+/// Every pixel within 1 of its reference, none beyond: a glyph pixel drawn, missed or moved
+/// differs from the background by far more than 1. The 1 is colour rounding (blending and the
+/// sRGB store), which llvmpipe computes differently on different CPUs: the references pass
+/// exactly on the machines they were made on and within 1 on an AMD EPYC.
+const GLYPHS_EXACT: Tolerance = Tolerance { channel: 1, max_bad_fraction: 0.0 };
+
 #[test]
 fn the_text_sample_matches_its_reference_exactly() {
-    // Nearest sampling at whole-number scales: every glyph pixel is exact.
-    assert_scene("text", &text::settings(), text::Text::new, Tolerance::EXACT);
+    // Nearest sampling at whole-number scales: every glyph pixel is where it should be.
+    assert_scene("text", &text::settings(), text::Text::new, GLYPHS_EXACT);
 }
 
 #[test]
@@ -32,7 +38,7 @@ fn the_overlay_over_a_scene_matches_its_reference() {
             Ok(())
         }
     }
-    assert_scene("triangle_overlay", &settings, |gfx| triangle::Triangle::new(gfx).map(WithLine), Tolerance::EXACT);
+    assert_scene("triangle_overlay", &settings, |gfx| triangle::Triangle::new(gfx).map(WithLine), GLYPHS_EXACT);
 }
 
 #[test]
