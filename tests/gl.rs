@@ -49,11 +49,14 @@ fn the_setting_selects_gl_which_has_no_vulkan_escape_hatch() {
 }
 
 #[test]
-fn the_triangle_on_gl_matches_the_vulkan_reference_exactly() {
+fn the_triangle_on_gl_matches_the_vulkan_reference() {
     require_gl();
     let report =
         render_scene(&Settings { width: 160, height: 120, ..gl_settings() }, triangle::Triangle::new).unwrap_or_else(|e| panic!("{e}"));
-    assert_reference("triangle", &report.image, Tolerance::EXACT);
+    // Every pixel within 1 of Vulkan's, none beyond: the same coverage, and colours rounded
+    // alike up to the last bit. On some CPUs llvmpipe's GL and Vulkan drivers interpolate the
+    // vertex colours of a few pixels 1 apart (44 of 19,200 on an AMD EPYC; none elsewhere).
+    assert_reference("triangle", &report.image, Tolerance { channel: 1, max_bad_fraction: 0.0 });
 }
 
 #[test]
