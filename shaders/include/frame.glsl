@@ -7,6 +7,8 @@ layout(set = 0, binding = 0) uniform FrameUniforms {
     vec4 camera_position; // xyz world position
     vec4 ambient;         // rgb linear ambient light
     uvec4 counts;         // lights: x directional, y point, z spot, w all (grouped in that order)
+    vec4 fog_color;       // rgb linear (fog.glsl)
+    vec4 fog;             // x end, y 1/(end - start) (linear); z density (exponential forms)
 } frame;
 
 #endif

@@ -8,10 +8,12 @@
 // does not use: sampling absent maps (a 1×1 white texture would multiply by exactly 1),
 // lighting for unlit materials, the facing test where back faces are culled. The driver folds
 // them, so each variant pays only for what it shades.
+// Distance fog (fog.glsl) applies to lit and unlit materials alike.
 // Colours arrive linear: the material's diffuse colour × the tint per instance, vertex colours
 // per vertex (both converted on the CPU, once).
 #include "frame.glsl"
 #include "phong.glsl"
+#include "fog.glsl"
 
 // The vertex stage's three outputs (lit_vert.glsl says why the uv is packed in them).
 layout(location = 0) in vec4 v_world;  // xyz world position, w u
@@ -50,7 +52,7 @@ void main() {
     }
 #endif
     if (!LIT) {
-        out_color = base;
+        out_color = vec4(apply_fog(base.rgb, v_world.xyz), base.a);
         return;
     }
     vec3 n = normalize(v_normal.xyz);
@@ -78,5 +80,5 @@ void main() {
         add_spot_light(sum, light_at(i), v_world.xyz, n, v, shininess);
     }
     vec3 color = base.rgb * sum.diffuse + ks * sum.specular;
-    out_color = vec4(color, base.a);
+    out_color = vec4(apply_fog(color, v_world.xyz), base.a);
 }

@@ -7,6 +7,7 @@ use std::ops::Range;
 use bytemuck::Pod;
 use glam::{Mat4, Vec3, Vec4};
 
+use super::fog::Fog;
 use super::gfx::Gfx;
 use super::light::Light;
 use super::material::{AlphaMode, Material};
@@ -70,6 +71,17 @@ impl<'a> Pass<'a> {
     /// Ambient light (sRGB) for this frame; default 0.1 grey.
     pub fn set_ambient(&mut self, color: Vec3) {
         self.scene.ambient = color;
+    }
+
+    /// Distance fog for this frame's scene draws (default: none). A fog with bad parameters
+    /// (see [`Fog::check`]) draws none and fails the frame with the reason.
+    pub fn set_fog(&mut self, fog: Fog) {
+        match fog.check() {
+            Ok(()) => self.scene.fog = fog.to_gpu(),
+            Err(e) => {
+                self.error.get_or_insert(e);
+            }
+        }
     }
 
     /// Adds a light for this frame (any number).

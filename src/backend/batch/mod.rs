@@ -11,9 +11,9 @@ pub mod text;
 
 pub use arena::InstanceArena;
 pub use scene::{
-    ABSENT_COLOR, ABSENT_NORMAL, ABSENT_UV, ATTRIBUTE_SIZES, DrawHeader, FRAME_UNIFORMS_SIZE, FrameUniforms, GpuLight, INSTANCE_SIZE,
-    Instance, LIGHT_SIZE, LightLayout, MAX_FIXED_LIGHTS, MAX_UNIFORM_LIGHTS, PipelineKey, PreparedDraw, SceneBatch, SceneSpecialization,
-    scene_specialization,
+    ABSENT_COLOR, ABSENT_NORMAL, ABSENT_UV, ATTRIBUTE_SIZES, DrawHeader, FRAME_UNIFORMS_SIZE, FrameUniforms, GpuFog, GpuLight,
+    INSTANCE_SIZE, Instance, LIGHT_SIZE, LightLayout, MAX_FIXED_LIGHTS, MAX_UNIFORM_LIGHTS, PipelineKey, PreparedDraw, SceneBatch,
+    SceneSpecialization, scene_specialization,
 };
 pub use text::{TEXT_STATE, TEXT_VERTEX_SIZE, TextBatch, TextDraw, TextVertex};
 

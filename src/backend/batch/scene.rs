@@ -33,6 +33,32 @@ pub struct FrameUniforms {
     camera_position: Vec4,
     ambient: Vec4,
     counts: UVec4,
+    fog_color: Vec4,
+    fog: Vec4,
+}
+
+/// A frame's distance fog as the lit shaders read it (`shaders/include/frame.glsl`): its form
+/// (a specialization constant, [`LightLayout::fog`]), linear colour and parameters.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct GpuFog {
+    /// [`GpuFog::NONE`], [`GpuFog::LINEAR`], [`GpuFog::EXPONENTIAL`] or
+    /// [`GpuFog::EXPONENTIAL_SQUARED`].
+    pub mode: u32,
+    /// rgb linear colour.
+    pub color: Vec4,
+    /// x end, y 1/(end − start) (linear); z density (exponential forms).
+    pub params: Vec4,
+}
+
+impl GpuFog {
+    /// No fog: the shaders skip it entirely.
+    pub const NONE: u32 = 0;
+    /// Linear from start to end.
+    pub const LINEAR: u32 = 1;
+    /// `e^(−density·d)`.
+    pub const EXPONENTIAL: u32 = 2;
+    /// `e^(−(density·d)²)`.
+    pub const EXPONENTIAL_SQUARED: u32 = 3;
 }
 
 /// Size of [`FrameUniforms`] in bytes.
@@ -69,9 +95,10 @@ pub const MAX_FIXED_LIGHTS: u32 = 16;
 const LIGHTS_DYNAMIC: u32 = u32::MAX;
 
 /// How a frame's lights reach the lit shaders: how many of each kind (directional, point,
-/// spot), whether they are in the storage buffer (more than [`MAX_UNIFORM_LIGHTS`]), and which
-/// falloff forms the point and spot lights use. Part of the scene pipelines' cache key: a new
-/// layout builds new pipelines at first use.
+/// spot), whether they are in the storage buffer (more than [`MAX_UNIFORM_LIGHTS`]), which
+/// falloff forms the point and spot lights use — and the frame's fog form, the other per-frame
+/// choice the shaders fold. Part of the scene pipelines' cache key: a new layout builds new
+/// pipelines at first use.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
 pub struct LightLayout {
     /// Lights of each kind, `MAX_FIXED_LIGHTS + 1` standing for "more" (read at run time).
@@ -82,11 +109,13 @@ pub struct LightLayout {
     pub windowed: bool,
     /// Some light has an inverse-polynomial falloff other than 1 (a division per fragment).
     pub inverse: bool,
+    /// The fog's form ([`GpuFog::mode`]); [`GpuFog::NONE`] costs nothing per fragment.
+    pub fog: u32,
 }
 
 impl LightLayout {
-    /// The lit shaders' light specialization constants (ids 4–9).
-    pub fn specialization(&self) -> [(u32, u32); 6] {
+    /// The lit shaders' light and fog specialization constants (ids 4–9, 11).
+    pub fn specialization(&self) -> [(u32, u32); 7] {
         let count = |n: u32| if n > MAX_FIXED_LIGHTS { LIGHTS_DYNAMIC } else { n };
         [
             (4, count(self.counts[0])),
@@ -95,17 +124,18 @@ impl LightLayout {
             (7, self.storage as u32),
             (8, self.windowed as u32),
             (9, self.inverse as u32),
+            (11, self.fog),
         ]
     }
 }
 
 /// A scene pipeline's specialization constants: `(constant_id, value)`.
-pub type SceneSpecialization = [(u32, u32); 10];
+pub type SceneSpecialization = [(u32, u32); 11];
 
 /// All specialization constants of a scene pipeline: the draw's and the frame's lights'.
 pub fn scene_specialization(key: &PipelineKey, lights: &LightLayout) -> SceneSpecialization {
     let (k, l) = (key.specialization(), lights.specialization());
-    [k[0], k[1], k[2], k[3], l[0], l[1], l[2], l[3], l[4], l[5]]
+    [k[0], k[1], k[2], k[3], l[0], l[1], l[2], l[3], l[4], l[5], l[6]]
 }
 
 /// A light's kind as `shaders/include/phong.glsl` numbers it: 0 directional, 1 point, 2 spot.
@@ -303,6 +333,8 @@ pub struct SceneBatch {
     pub ambient: Vec3,
     /// Debug wireframe for this frame's draws.
     pub wireframe: bool,
+    /// This frame's distance fog (mode [`GpuFog::NONE`]: none).
+    pub fog: GpuFog,
 }
 
 impl Default for SceneBatch {
@@ -320,6 +352,7 @@ impl Default for SceneBatch {
             camera_position: Vec3::ZERO,
             ambient: Vec3::splat(0.1),
             wireframe: false,
+            fog: GpuFog::default(),
         }
     }
 }
@@ -397,8 +430,8 @@ impl SceneBatch {
         self.blended.clear();
         self.lights.clear();
         let defaults = SceneBatch::default();
-        (self.view_projection, self.camera_position, self.ambient, self.wireframe) =
-            (defaults.view_projection, defaults.camera_position, defaults.ambient, defaults.wireframe);
+        (self.view_projection, self.camera_position, self.ambient, self.wireframe, self.fog) =
+            (defaults.view_projection, defaults.camera_position, defaults.ambient, defaults.wireframe, defaults.fog);
     }
 
     /// No draws queued.
@@ -460,6 +493,8 @@ impl SceneBatch {
             camera_position: self.camera_position.extend(1.0),
             ambient: crate::color::linear_rgb(self.ambient).extend(1.0),
             counts: UVec4::new(d, p, s, self.lights.len() as u32),
+            fog_color: self.fog.color,
+            fog: self.fog.params,
         }
     }
 
@@ -472,7 +507,7 @@ impl SceneBatch {
             windowed |= l.cone.z > 0.0;
             inverse |= l.attenuation.truncate() != Vec3::X;
         }
-        LightLayout { counts, storage: self.lights.len() > MAX_UNIFORM_LIGHTS, windowed, inverse }
+        LightLayout { counts, storage: self.lights.len() > MAX_UNIFORM_LIGHTS, windowed, inverse, fog: self.fog.mode }
     }
 }
 
@@ -514,11 +549,11 @@ mod tests {
         assert_eq!(order, [3.0, 1.0, 4.0, 2.0], "directional, points in the order added, spot");
         assert_eq!(batch.uniforms().counts, UVec4::new(1, 2, 1, 4));
         let layout = batch.light_layout();
-        assert_eq!(layout, LightLayout { counts: [1, 2, 1], storage: false, windowed: false, inverse: false });
-        assert_eq!(layout.specialization(), [(4, 1), (5, 2), (6, 1), (7, 0), (8, 0), (9, 0)]);
+        assert_eq!(layout, LightLayout { counts: [1, 2, 1], storage: false, windowed: false, inverse: false, fog: 0 });
+        assert_eq!(layout.specialization(), [(4, 1), (5, 2), (6, 1), (7, 0), (8, 0), (9, 0), (11, 0)]);
         batch.lights = (0..200).map(|i| light(1.0, i as f32)).collect();
         let many = batch.light_layout();
-        assert_eq!(many, LightLayout { counts: [0, MAX_FIXED_LIGHTS + 1, 0], storage: true, windowed: false, inverse: false });
+        assert_eq!(many, LightLayout { counts: [0, MAX_FIXED_LIGHTS + 1, 0], storage: true, windowed: false, inverse: false, fog: 0 });
         assert_eq!(many.specialization()[1], (5, u32::MAX), "many point lights: the count is read at run time");
     }
 
