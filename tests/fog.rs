@@ -1,6 +1,7 @@
 //! Distance fog against its formula: unlit white quads at known distances from the camera,
 //! each pixel compared with `mix(fog, white, visibility(d))` (linear, then sRGB) computed on
-//! the CPU from that pixel's world position; lit surfaces fog the same way.
+//! the CPU from that pixel's world position; lit surfaces fog the same way; and a reference
+//! image of lit cubes receding into fog (the same on Vulkan and GL, default tolerance).
 
 use lucerna::color::{linear_rgb, linear_to_srgb};
 use lucerna::glam::{Mat4, Vec3, Vec4};
@@ -141,4 +142,36 @@ fn a_fog_that_cannot_be_drawn_fails_the_frame_with_the_reason() {
     let error = render(Some(Fog::linear(FOG_COLOR, 40.0, 10.0)), false).expect_err("a fog ending before it starts is refused");
     let message = error.to_string();
     assert!(message.contains("fog") && message.contains("start < end (got start 40, end 10)"), "{message}");
+}
+
+/// Cubes receding into fog of the clear colour, lit by the sun: the reference image of fog.
+struct Receding {
+    cube: std::sync::Arc<lucerna::scene::Model>,
+}
+
+impl App for Receding {
+    fn render(&mut self, frame: &mut Frame<'_>) -> lucerna::Result<()> {
+        Camera::look_at(Vec3::new(0.0, 1.5, 3.0), Vec3::new(0.0, 0.0, -6.0)).apply(frame);
+        frame.add_light(Light::directional(Vec3::new(-0.4, -1.0, -0.5)));
+        frame.set_fog(Fog::exponential_squared(Vec3::new(0.7, 0.75, 0.8), 0.06));
+        for k in 0..6 {
+            let at = Vec3::new(if k % 2 == 0 { -1.0 } else { 1.0 }, 0.0, -2.5 * k as f32);
+            self.cube.draw(frame, Mat4::from_translation(at) * Mat4::from_rotation_y(0.5 * k as f32));
+        }
+        Ok(())
+    }
+}
+
+#[test]
+fn cubes_receding_into_fog_match_their_reference() {
+    let settings = Settings { width: 160, height: 120, clear_color: [0.7, 0.75, 0.8, 1.0], ..Default::default() };
+    lucerna::testing::assert_scene(
+        "fog_receding_cubes",
+        &settings,
+        |gfx| {
+            let stone = MaterialDesc { diffuse: Vec4::new(0.8, 0.5, 0.3, 1.0), ..Default::default() };
+            Ok(Receding { cube: lucerna::scene::Model::from_mesh(gfx, "cube", &MeshData::cube(1.0), &stone)? })
+        },
+        lucerna::testing::Tolerance::default(),
+    );
 }
