@@ -1,13 +1,16 @@
 //! The thesis' third exploratory test: natural terrain from fractal Perlin noise on a
 //! triangle-strip plane (150 × 150 vertices by default; `--grid N` for N × N), vertex-coloured
-//! by height, lit by a sun (L toggles Phong lighting off and on), FPS camera; F3 shows the
-//! strip geometry as wireframe.
+//! by height, lit by a sun (L toggles Phong lighting off and on), fading into the sky with
+//! distance (linear fog), FPS camera; F3 shows the strip geometry as wireframe.
 
 use std::process::ExitCode;
 use std::sync::Arc;
 
 use lucerna::prelude::*;
 use lucerna::procedural::{TerrainDesc, terrain, thesis_heights};
+
+/// The sky's colour (sRGB): the clear colour, and the fog's, so the far terrain fades into it.
+const SKY: [f32; 4] = [0.55, 0.72, 0.9, 1.0];
 
 /// The terrain scene.
 pub struct Terrain {
@@ -57,6 +60,8 @@ impl App for Terrain {
             frame.set_wireframe(true); // F3 (the engine's debug mode) turns it on too
         }
         frame.set_ambient(Vec3::splat(0.35));
+        // Aerial perspective: the far edge (about 185 units away) keeps half its colour.
+        frame.set_fog(Fog::linear(Vec4::from(SKY).truncate(), 110.0, 280.0));
         frame.add_light(Light::directional(Vec3::new(-0.5, -0.7, -0.4)).with_color(Vec3::new(1.0, 0.96, 0.88)).with_intensity(0.9));
         let (mesh, _) = &self.lit.meshes[0];
         let material = if self.lighting { &self.lit.materials[0] } else { &self.unlit.materials[0] };
@@ -67,7 +72,7 @@ impl App for Terrain {
 
 /// The window: the thesis' 800 × 600, sky blue, cursor captured for mouse look.
 pub fn settings() -> Settings {
-    Settings { title: "lucerna: terrain".into(), hide_cursor: true, clear_color: [0.55, 0.72, 0.9, 1.0], ..Default::default() }
+    Settings { title: "lucerna: terrain".into(), hide_cursor: true, clear_color: SKY, ..Default::default() }
 }
 
 #[allow(dead_code)] // unused when tests include this file as a module
