@@ -61,7 +61,14 @@ fn one_frame_through_the_boundary_draws_user_scene_and_text_draws_in_order() {
     let material_object = backend.create_material_binding("boundary.material", &material).unwrap_or_else(|e| panic!("{e}"));
     material.set = material_object.handle;
     let mut scene = SceneBatch::default(); // identity view-projection: positions are clip space
-    scene.lights.push(GpuLight { position: Vec4::ZERO, direction: Vec4::NEG_Y, color: Vec4::ONE, attenuation: Vec4::X, cone: Vec4::ZERO });
+    scene.lights.push(GpuLight {
+        position: Vec4::ZERO,
+        direction: Vec4::NEG_Y,
+        color: Vec4::ONE,
+        attenuation: Vec4::X,
+        cone: Vec4::ZERO,
+        shadow: GpuLight::NO_SHADOW,
+    });
     let key = PipelineKey {
         mask: 1,
         topology: Topology::Triangles,

@@ -8,12 +8,14 @@
 // does not use: sampling absent maps (a 1×1 white texture would multiply by exactly 1),
 // lighting for unlit materials, the facing test where back faces are culled. The driver folds
 // them, so each variant pays only for what it shades.
-// Distance fog (fog.glsl) applies to lit and unlit materials alike.
+// Distance fog (fog.glsl) applies to lit and unlit materials alike; shadows (shadow.glsl) dim
+// the lights that cast them.
 // Colours arrive linear: the material's diffuse colour × the tint per instance, vertex colours
 // per vertex (both converted on the CPU, once).
 #include "frame.glsl"
 #include "phong.glsl"
 #include "fog.glsl"
+#include "shadow.glsl"
 
 // The vertex stage's three outputs (lit_vert.glsl says why the uv is packed in them).
 layout(location = 0) in vec4 v_world;  // xyz world position, w u
@@ -71,13 +73,25 @@ void main() {
     float shininess = material.specular.w;
     Lighting sum = Lighting(frame.ambient.rgb, vec3(0.0));
     for (uint i = 0u; i < directional; i++) {
-        add_directional_light(sum, light_at(i), n, v, shininess);
+        Light light = light_at(i);
+        if (SHADOWS && light.shadow.x >= 0.0) {
+            light.color.rgb *= directional_visibility(light, v_world.xyz, n);
+        }
+        add_directional_light(sum, light, n, v, shininess);
     }
     for (uint i = directional; i < directional + points; i++) {
-        add_point_light(sum, light_at(i), v_world.xyz, n, v, shininess);
+        Light light = light_at(i);
+        if (SHADOWS && light.shadow.x >= 0.0) {
+            light.color.rgb *= point_visibility(light, v_world.xyz, n);
+        }
+        add_point_light(sum, light, v_world.xyz, n, v, shininess);
     }
     for (uint i = directional + points; i < directional + points + spots; i++) {
-        add_spot_light(sum, light_at(i), v_world.xyz, n, v, shininess);
+        Light light = light_at(i);
+        if (SHADOWS && light.shadow.x >= 0.0) {
+            light.color.rgb *= spot_visibility(light, v_world.xyz, n);
+        }
+        add_spot_light(sum, light, v_world.xyz, n, v, shininess);
     }
     vec3 color = base.rgb * sum.diffuse + ks * sum.specular;
     out_color = vec4(apply_fog(color, v_world.xyz), base.a);

@@ -1,5 +1,5 @@
 // Phong lighting in linear space. Light layout mirrors backend::batch::GpuLight (std140 = std430
-// here: five vec4s).
+// here: six vec4s).
 //
 // Lights come grouped by kind (directional, point, spot) and are read from a uniform block —
 // uniform access the compiler can see, which llvmpipe turns into scalar loads instead of
@@ -19,6 +19,7 @@ struct Light {
     vec4 color;       // rgb linear colour × intensity
     vec4 attenuation; // x constant, y linear, z quadratic, w kind
     vec4 cone;        // x cos(inner), y cos(outer), w 1/(x − y) (spot); z 1/range (0: no window)
+    vec4 shadow;      // x first shadow view (< 0: none), y views (shadow.glsl)
 };
 
 // backend::batch::MAX_UNIFORM_LIGHTS.
@@ -47,12 +48,14 @@ Light light_at(uint i) {
         l.color = storage_lights[i].color;
         l.attenuation = storage_lights[i].attenuation;
         l.cone = storage_lights[i].cone;
+        l.shadow = storage_lights[i].shadow;
     } else {
         l.position = uniform_lights[i].position;
         l.direction = uniform_lights[i].direction;
         l.color = uniform_lights[i].color;
         l.attenuation = uniform_lights[i].attenuation;
         l.cone = uniform_lights[i].cone;
+        l.shadow = uniform_lights[i].shadow;
     }
     return l;
 }

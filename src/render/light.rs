@@ -167,6 +167,7 @@ impl Light {
                 color: (linear_rgb(color) * intensity).extend(1.0),
                 attenuation: Vec4::new(1.0, 0.0, 0.0, 0.0),
                 cone: Vec4::ZERO,
+                shadow: GpuLight::NO_SHADOW,
             },
             Light::Point { position, color, intensity, attenuation } => GpuLight {
                 position: position.extend(1.0),
@@ -174,6 +175,7 @@ impl Light {
                 color: (linear_rgb(color) * intensity).extend(1.0),
                 attenuation: att(&attenuation, 1.0),
                 cone: Vec4::new(0.0, 0.0, attenuation.terms().1, 0.0),
+                shadow: GpuLight::NO_SHADOW,
             },
             Light::Spot { position, direction, inner, outer, color, intensity, attenuation } => GpuLight {
                 position: position.extend(1.0),
@@ -185,6 +187,7 @@ impl Light {
                     // The edge's scale, divided once here rather than per fragment.
                     Vec4::new(cos_inner, cos_outer, attenuation.terms().1, 1.0 / (cos_inner - cos_outer).max(1e-6))
                 },
+                shadow: GpuLight::NO_SHADOW,
             },
         }
     }

@@ -16,6 +16,7 @@ pub mod pass;
 pub mod raw_gl;
 pub mod raw_vulkan;
 pub mod resources;
+pub mod shadow;
 pub mod text;
 pub mod texture;
 
@@ -31,5 +32,6 @@ pub use mesh_data::{Bounds, MeshData, RESTART_INDEX, Topology};
 pub use pass::Pass;
 pub use raw_vulkan::RawFrame;
 pub use resources::{Buffer, Pipeline};
+pub use shadow::ShadowSettings;
 pub use text::{Font, GridLayout, TextStyle};
 pub use texture::{Texture, TextureOptions, Wrap};

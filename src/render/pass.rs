@@ -13,6 +13,7 @@ use super::light::Light;
 use super::material::{AlphaMode, Material};
 use super::mesh::Mesh;
 use super::resources::{Buffer, Pipeline};
+use super::shadow::{self, ShadowSettings, ShadowedLight};
 use super::text::{Font, TextStyle};
 use crate::backend::batch::{DrawHeader, Instance, PipelineKey, SceneBatch, TextBatch};
 use crate::backend::{CustomDraw, MAX_VERTEX_BUFFERS};
@@ -24,6 +25,9 @@ pub struct Pass<'a> {
     scene: SceneBatch,
     text: TextBatch,
     overlay: Vec<String>,
+    /// Lights added with shadows this frame, planned when the pass finishes (the camera may
+    /// be set after them).
+    shadowed: Vec<ShadowedLight>,
     pub(crate) overlay_on: bool,
     /// The first error of a draw that could not be recorded, returned when the pass finishes.
     error: Option<crate::Error>,
@@ -33,7 +37,7 @@ impl<'a> Pass<'a> {
     /// A pass of the frame being recorded (`drawn`), or one that only warms pipelines.
     pub(crate) fn new(gfx: &'a Gfx, size: (u32, u32), drawn: bool) -> Self {
         let (scene, text) = gfx.take_batches(drawn);
-        Pass { gfx, size, scene, text, overlay: Vec::new(), overlay_on: false, error: None }
+        Pass { gfx, size, scene, text, overlay: Vec::new(), shadowed: Vec::new(), overlay_on: false, error: None }
     }
 
     /// Draws `text` with the built-in font at pixel `(x, y)` from the top-left (`\n` starts a
@@ -87,6 +91,21 @@ impl<'a> Pass<'a> {
     /// Adds a light for this frame (any number).
     pub fn add_light(&mut self, light: Light) {
         self.scene.lights.push(light.to_gpu());
+    }
+
+    /// Adds a light that casts shadows, made as `settings` say (see [`crate::render::shadow`]:
+    /// at most [`MAX_SHADOWED_LIGHTS`](crate::backend::batch::MAX_SHADOWED_LIGHTS) per frame,
+    /// the first ones added). Settings out of range add the light without shadows and fail
+    /// the frame with the reason.
+    pub fn add_shadowed_light(&mut self, light: Light, settings: ShadowSettings) {
+        let index = self.scene.lights.len();
+        self.scene.lights.push(light.to_gpu());
+        match settings.check() {
+            Ok(()) => self.shadowed.push(ShadowedLight { index, light, settings }),
+            Err(e) => {
+                self.error.get_or_insert(e);
+            }
+        }
     }
 
     /// Draws every triangle as lines (debug mode), this frame.
@@ -143,6 +162,7 @@ impl<'a> Pass<'a> {
             let style = TextStyle { scale: 1, color: glam::Vec4::ONE, background: Some(glam::Vec4::new(0.0, 0.0, 0.0, 0.6)), padding: 3 };
             self.draw_text(&lines, 6.0, 6.0, &style);
         }
+        shadow::plan(&mut self.scene, &self.shadowed);
         let drawn = self.gfx.draw_batches(&mut self.scene, &self.text);
         self.gfx.recycle_batches(std::mem::take(&mut self.scene), std::mem::take(&mut self.text));
         match self.error.take() {
@@ -153,6 +173,7 @@ impl<'a> Pass<'a> {
 
     /// Builds the pipelines of the draws collected so far, drawing nothing ([`Gfx::warm_up`]).
     pub(crate) fn warm(mut self) -> crate::Result<usize> {
+        shadow::plan(&mut self.scene, &self.shadowed);
         let built = self.gfx.warm_batch(&mut self.scene);
         self.gfx.recycle_batches(std::mem::take(&mut self.scene), std::mem::take(&mut self.text));
         match self.error.take() {

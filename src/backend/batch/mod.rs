@@ -7,6 +7,7 @@
 
 pub mod arena;
 pub mod scene;
+pub mod shadow;
 pub mod text;
 
 pub use arena::InstanceArena;
@@ -15,6 +16,7 @@ pub use scene::{
     INSTANCE_SIZE, Instance, LIGHT_SIZE, LightLayout, MAX_FIXED_LIGHTS, MAX_UNIFORM_LIGHTS, PipelineKey, PreparedDraw, SceneBatch,
     SceneSpecialization, scene_specialization,
 };
+pub use shadow::{GpuShadowView, MAX_SHADOW_VIEWS, MAX_SHADOWED_LIGHTS, SHADOW_VIEWS_SIZE, ShadowView};
 pub use text::{TEXT_STATE, TEXT_VERTEX_SIZE, TextBatch, TextDraw, TextVertex};
 
 /// A sampled texture as raw handles: Vulkan's image view and sampler, or GL's texture and

@@ -12,6 +12,7 @@ use glam::{Mat4, UVec4, Vec2, Vec3, Vec4};
 
 use super::MaterialBinding;
 use super::arena::InstanceArena;
+use super::shadow::ShadowView;
 use crate::backend::desc::{Blend, Cull, RenderState, Topology};
 
 /// Bytes per vertex of each attribute stream of a mesh: position, normal, colour, uv.
@@ -64,7 +65,7 @@ impl GpuFog {
 /// Size of [`FrameUniforms`] in bytes.
 pub const FRAME_UNIFORMS_SIZE: u64 = std::mem::size_of::<FrameUniforms>() as u64;
 
-/// One light as the fragment shader reads it (std430, 80 bytes).
+/// One light as the fragment shader reads it (std430, 96 bytes).
 #[repr(C)]
 #[derive(Debug, Clone, Copy, Pod, Zeroable)]
 pub struct GpuLight {
@@ -79,9 +80,16 @@ pub struct GpuLight {
     /// cos(inner), cos(outer), 1/range (> 0: a `(1 − d/range)²` window), 1/(cos(inner) −
     /// cos(outer)) (spot lights).
     pub cone: Vec4,
+    /// x its first shadow view (< 0: casts none), y how many (cascades; 6 cube faces; 1).
+    pub shadow: Vec4,
 }
 
-const _: () = assert!(std::mem::size_of::<GpuLight>() == 80);
+const _: () = assert!(std::mem::size_of::<GpuLight>() == 96);
+
+impl GpuLight {
+    /// What [`GpuLight::shadow`] holds for a light without shadows.
+    pub const NO_SHADOW: Vec4 = Vec4::new(-1.0, 0.0, 0.0, 0.0);
+}
 
 /// Lights the lit shaders' uniform block holds (`MAX_UNIFORM_LIGHTS` in
 /// `shaders/include/phong.glsl`); a frame with more reads them from a storage buffer.
@@ -111,11 +119,13 @@ pub struct LightLayout {
     pub inverse: bool,
     /// The fog's form ([`GpuFog::mode`]); [`GpuFog::NONE`] costs nothing per fragment.
     pub fog: u32,
+    /// Some light casts shadows (the shadow lookups exist only then).
+    pub shadows: bool,
 }
 
 impl LightLayout {
-    /// The lit shaders' light and fog specialization constants (ids 4–9, 11).
-    pub fn specialization(&self) -> [(u32, u32); 7] {
+    /// The lit shaders' light, fog and shadow specialization constants (ids 4–9, 11, 12).
+    pub fn specialization(&self) -> [(u32, u32); 8] {
         let count = |n: u32| if n > MAX_FIXED_LIGHTS { LIGHTS_DYNAMIC } else { n };
         [
             (4, count(self.counts[0])),
@@ -125,17 +135,18 @@ impl LightLayout {
             (8, self.windowed as u32),
             (9, self.inverse as u32),
             (11, self.fog),
+            (12, self.shadows as u32),
         ]
     }
 }
 
 /// A scene pipeline's specialization constants: `(constant_id, value)`.
-pub type SceneSpecialization = [(u32, u32); 11];
+pub type SceneSpecialization = [(u32, u32); 12];
 
 /// All specialization constants of a scene pipeline: the draw's and the frame's lights'.
 pub fn scene_specialization(key: &PipelineKey, lights: &LightLayout) -> SceneSpecialization {
     let (k, l) = (key.specialization(), lights.specialization());
-    [k[0], k[1], k[2], k[3], l[0], l[1], l[2], l[3], l[4], l[5], l[6]]
+    [k[0], k[1], k[2], k[3], l[0], l[1], l[2], l[3], l[4], l[5], l[6], l[7]]
 }
 
 /// A light's kind as `shaders/include/phong.glsl` numbers it: 0 directional, 1 point, 2 spot.
@@ -335,6 +346,8 @@ pub struct SceneBatch {
     pub wireframe: bool,
     /// This frame's distance fog (mode [`GpuFog::NONE`]: none).
     pub fog: GpuFog,
+    /// This frame's shadow views, in layer order (`super::shadow`).
+    pub shadow_views: Vec<ShadowView>,
 }
 
 impl Default for SceneBatch {
@@ -353,6 +366,7 @@ impl Default for SceneBatch {
             ambient: Vec3::splat(0.1),
             wireframe: false,
             fog: GpuFog::default(),
+            shadow_views: Vec::new(),
         }
     }
 }
@@ -429,6 +443,7 @@ impl SceneBatch {
         self.tail = None;
         self.blended.clear();
         self.lights.clear();
+        self.shadow_views.clear();
         let defaults = SceneBatch::default();
         (self.view_projection, self.camera_position, self.ambient, self.wireframe, self.fog) =
             (defaults.view_projection, defaults.camera_position, defaults.ambient, defaults.wireframe, defaults.fog);
@@ -507,7 +522,8 @@ impl SceneBatch {
             windowed |= l.cone.z > 0.0;
             inverse |= l.attenuation.truncate() != Vec3::X;
         }
-        LightLayout { counts, storage: self.lights.len() > MAX_UNIFORM_LIGHTS, windowed, inverse, fog: self.fog.mode }
+        let shadows = !self.shadow_views.is_empty();
+        LightLayout { counts, storage: self.lights.len() > MAX_UNIFORM_LIGHTS, windowed, inverse, fog: self.fog.mode, shadows }
     }
 }
 
@@ -541,6 +557,7 @@ mod tests {
             color: Vec4::ONE,
             attenuation: Vec4::new(1.0, 0.0, 0.0, kind),
             cone: Vec4::ZERO,
+            shadow: GpuLight::NO_SHADOW,
         };
         let mut batch = SceneBatch::default();
         batch.lights.extend([light(1.0, 1.0), light(2.0, 2.0), light(0.0, 3.0), light(1.0, 4.0)]);
@@ -549,11 +566,13 @@ mod tests {
         assert_eq!(order, [3.0, 1.0, 4.0, 2.0], "directional, points in the order added, spot");
         assert_eq!(batch.uniforms().counts, UVec4::new(1, 2, 1, 4));
         let layout = batch.light_layout();
-        assert_eq!(layout, LightLayout { counts: [1, 2, 1], storage: false, windowed: false, inverse: false, fog: 0 });
-        assert_eq!(layout.specialization(), [(4, 1), (5, 2), (6, 1), (7, 0), (8, 0), (9, 0), (11, 0)]);
+        assert_eq!(layout, LightLayout { counts: [1, 2, 1], storage: false, windowed: false, inverse: false, fog: 0, shadows: false });
+        assert_eq!(layout.specialization(), [(4, 1), (5, 2), (6, 1), (7, 0), (8, 0), (9, 0), (11, 0), (12, 0)]);
         batch.lights = (0..200).map(|i| light(1.0, i as f32)).collect();
         let many = batch.light_layout();
-        assert_eq!(many, LightLayout { counts: [0, MAX_FIXED_LIGHTS + 1, 0], storage: true, windowed: false, inverse: false, fog: 0 });
+        let expected =
+            LightLayout { counts: [0, MAX_FIXED_LIGHTS + 1, 0], storage: true, windowed: false, inverse: false, fog: 0, shadows: false };
+        assert_eq!(many, expected);
         assert_eq!(many.specialization()[1], (5, u32::MAX), "many point lights: the count is read at run time");
     }
 

@@ -21,6 +21,7 @@ mod pipeline;
 pub mod program;
 pub(crate) mod resources;
 mod scene;
+mod shadow;
 mod state;
 mod stream;
 mod target;

@@ -9,11 +9,12 @@ use glam::Vec4;
 use glow::HasContext;
 
 use super::program;
+use super::shadow::GlShadows;
 use super::state::{self, bind_texture};
 use super::stream::Stream;
 use crate::backend::batch::{
     ABSENT_COLOR, ABSENT_NORMAL, ABSENT_UV, ATTRIBUTE_SIZES, INSTANCE_SIZE, LIGHT_SIZE, LightLayout, MAX_UNIFORM_LIGHTS, MaterialBinding,
-    PipelineKey, PreparedDraw, SceneBatch, SceneSpecialization, scene_specialization,
+    PipelineKey, PreparedDraw, SceneBatch, SceneSpecialization, scene_specialization, shadow,
 };
 use crate::backend::desc::Topology;
 use crate::backend::shader::specialize_gl;
@@ -24,6 +25,7 @@ use crate::shaders::builtin_gl;
 const FRAME_UNIFORMS: u32 = 0;
 const UNIFORM_LIGHTS: u32 = 1;
 const STORAGE_LIGHTS: u32 = 2;
+const SHADOW_VIEWS: u32 = 3;
 const MATERIAL_UNIFORMS: u32 = 8;
 const DIFFUSE_UNIT: u32 = 9;
 const SPECULAR_UNIT: u32 = 10;
@@ -46,7 +48,10 @@ pub(crate) struct GlScene {
     uniform_lights: Stream,
     storage_lights: Stream,
     instances: Stream,
+    shadow_views: Stream,
+    shadows: GlShadows,
     draws: Vec<PreparedDraw>,
+    casters: Vec<PreparedDraw>,
 }
 
 impl GlScene {
@@ -77,7 +82,10 @@ impl GlScene {
                 uniform_lights: Stream::new(gl, "scene.lights", glow::UNIFORM_BUFFER)?,
                 storage_lights: Stream::new(gl, "scene.many lights", glow::SHADER_STORAGE_BUFFER)?,
                 instances: Stream::new(gl, "scene.instances", glow::ARRAY_BUFFER)?,
+                shadow_views: Stream::new(gl, "scene.shadow views", glow::UNIFORM_BUFFER)?,
+                shadows: GlShadows::new(gl)?,
                 draws: Vec::new(),
+                casters: Vec::new(),
             })
         }
     }
@@ -112,6 +120,13 @@ impl GlScene {
             gl.bind_buffer_base(glow::UNIFORM_BUFFER, UNIFORM_LIGHTS, Some(self.uniform_lights.buffer));
             gl.bind_buffer_base(glow::SHADER_STORAGE_BUFFER, STORAGE_LIGHTS, Some(self.storage_lights.buffer));
             gl.bind_vertex_array(Some(self.vao));
+            if !frame.shadow_views.is_empty() {
+                self.casters.clear();
+                self.casters.extend(shadow::shadow_casters(&self.draws).copied());
+                self.shadows.record(gl, &frame.shadow_views, &self.casters, self.instances.buffer)?;
+                self.shadow_views.upload(gl, bytemuck::cast_slice(&shadow::gpu_shadow_views(&frame.shadow_views)));
+                gl.bind_buffer_base(glow::UNIFORM_BUFFER, SHADOW_VIEWS, Some(self.shadow_views.buffer));
+            }
             let mut bound: Option<(glow::Program, PipelineKey)> = None;
             let mut bound_material = None;
             for i in 0..self.draws.len() {
@@ -211,6 +226,8 @@ impl GlScene {
             self.uniform_lights.destroy(gl);
             self.storage_lights.destroy(gl);
             self.instances.destroy(gl);
+            self.shadow_views.destroy(gl);
+            self.shadows.destroy(gl);
         }
     }
 }

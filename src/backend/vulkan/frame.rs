@@ -85,6 +85,18 @@ impl FrameRing {
     /// Ends recording and submits: waits `wait` (at colour output), signals `signal` and the fence,
     /// then moves to the next slot.
     pub fn submit(&mut self, device: &Device, wait: Option<vk::Semaphore>, signal: Option<vk::Semaphore>) -> Result<()> {
+        self.submit_after(device, wait, signal, None)
+    }
+
+    /// [`FrameRing::submit`], with `before` (already ended: the frame's shadow views) submitted
+    /// ahead of the frame's commands in the same batch.
+    pub fn submit_after(
+        &mut self,
+        device: &Device,
+        wait: Option<vk::Semaphore>,
+        signal: Option<vk::Semaphore>,
+        before: Option<vk::CommandBuffer>,
+    ) -> Result<()> {
         let frame = &self.frames[self.current];
         let waits: Vec<_> = wait
             .iter()
@@ -94,7 +106,8 @@ impl FrameRing {
             .iter()
             .map(|&s| vk::SemaphoreSubmitInfo::default().semaphore(s).stage_mask(vk::PipelineStageFlags2::ALL_COMMANDS))
             .collect();
-        let cmds = [vk::CommandBufferSubmitInfo::default().command_buffer(frame.cmd)];
+        let cmds: Vec<_> =
+            before.into_iter().chain([frame.cmd]).map(|c| vk::CommandBufferSubmitInfo::default().command_buffer(c)).collect();
         let submit = [vk::SubmitInfo2::default().wait_semaphore_infos(&waits).signal_semaphore_infos(&signals).command_buffer_infos(&cmds)];
         // SAFETY: the command buffer is recording-complete after end; the fence is unsignalled
         // only between reset and submit.

@@ -1,4 +1,4 @@
-//! 2D images with one view, and their memory.
+//! 2D images (and 2D arrays) with their views, and their memory.
 
 use ash::vk;
 use gpu_allocator::vulkan::{Allocation, AllocationCreateDesc, AllocationScheme};
@@ -27,6 +27,9 @@ pub struct ImageDesc<'a> {
     pub samples: vk::SampleCountFlags,
     /// Mip levels (1 for attachments).
     pub mip_levels: u32,
+    /// `None`: one 2D image. `Some(n)`: an array of `n` layers, viewed whole as a 2D array and
+    /// each layer as a 2D image ([`RawImage::layer_views`]).
+    pub layers: Option<u32>,
 }
 
 impl Default for ImageDesc<'_> {
@@ -38,6 +41,7 @@ impl Default for ImageDesc<'_> {
             usage: vk::ImageUsageFlags::SAMPLED,
             samples: vk::SampleCountFlags::TYPE_1,
             mip_levels: 1,
+            layers: None,
         }
     }
 }
@@ -46,8 +50,10 @@ impl Default for ImageDesc<'_> {
 pub struct RawImage {
     /// The image handle.
     pub handle: vk::Image,
-    /// A view of the whole image.
+    /// A view of the whole image (a 2D array view for arrays).
     pub view: vk::ImageView,
+    /// Arrays: a 2D view of each layer.
+    pub layer_views: Vec<vk::ImageView>,
     /// Size in pixels.
     pub extent: vk::Extent2D,
     /// Pixel format.
@@ -86,7 +92,7 @@ impl Device {
             .format(desc.format)
             .extent(vk::Extent3D { width: desc.extent.width, height: desc.extent.height, depth: 1 })
             .mip_levels(desc.mip_levels.max(1))
-            .array_layers(1)
+            .array_layers(desc.layers.unwrap_or(1).max(1))
             .samples(desc.samples)
             .tiling(vk::ImageTiling::OPTIMAL)
             .usage(desc.usage)
@@ -112,6 +118,7 @@ impl Device {
         let mut image = RawImage {
             handle,
             view: vk::ImageView::null(),
+            layer_views: Vec::new(),
             extent: desc.extent,
             format: desc.format,
             aspect: aspect_of(desc.format),
@@ -126,14 +133,48 @@ impl Device {
             unsafe { self.destroy_image(image) };
             return Err(Error::Vulkan { call: "vkBindImageMemory", object: desc.name.into(), result });
         }
-        match self.create_view_levels(handle, desc.format, desc.mip_levels.max(1), &format!("{}.view", desc.name)) {
-            Ok(view) => image.view = view,
-            Err(e) => {
-                unsafe { self.destroy_image(image) };
-                return Err(e);
-            }
+        let levels = desc.mip_levels.max(1);
+        let views = match desc.layers {
+            None => self.create_view_levels(handle, desc.format, levels, &format!("{}.view", desc.name)).map(|v| image.view = v),
+            Some(n) => (|| {
+                let all = vk::ImageViewType::TYPE_2D_ARRAY;
+                image.view = self.create_layer_view(handle, desc.format, all, 0..n.max(1), &format!("{}.view", desc.name))?;
+                for layer in 0..n.max(1) {
+                    let name = format!("{}.layer {layer}", desc.name);
+                    let view = self.create_layer_view(handle, desc.format, vk::ImageViewType::TYPE_2D, layer..layer + 1, &name)?;
+                    image.layer_views.push(view);
+                }
+                Ok(())
+            })(),
+        };
+        if let Err(e) = views {
+            unsafe { self.destroy_image(image) };
+            return Err(e);
         }
         Ok(image)
+    }
+
+    /// A view of `layers` of a single-level image.
+    fn create_layer_view(
+        &self,
+        image: vk::Image,
+        format: vk::Format,
+        view_type: vk::ImageViewType,
+        layers: std::ops::Range<u32>,
+        name: &str,
+    ) -> Result<vk::ImageView> {
+        let range = vk::ImageSubresourceRange {
+            aspect_mask: aspect_of(format),
+            base_mip_level: 0,
+            level_count: 1,
+            base_array_layer: layers.start,
+            layer_count: layers.len() as u32,
+        };
+        let info = vk::ImageViewCreateInfo::default().image(image).view_type(view_type).format(format).subresource_range(range);
+        // SAFETY: `image` is a live image of this device with these layers.
+        let view = unsafe { self.raw.create_image_view(&info, None) }.vk("vkCreateImageView", name)?;
+        self.set_name(view, name);
+        Ok(view)
     }
 
     /// Creates a 2D view of a whole single-level image.
@@ -166,6 +207,9 @@ impl Device {
         unsafe {
             if image.view != vk::ImageView::null() {
                 self.raw.destroy_image_view(image.view, None);
+            }
+            for view in image.layer_views.drain(..) {
+                self.raw.destroy_image_view(view, None);
             }
             self.raw.destroy_image(image.handle, None);
         }

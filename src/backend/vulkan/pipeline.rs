@@ -44,8 +44,10 @@ pub struct GraphicsPipelineDesc<'a> {
     pub specialization: &'a [(u32, u32)],
     /// Descriptor set layouts, by set index.
     pub set_layouts: &'a [vk::DescriptorSetLayout],
-    /// Colour attachment format.
+    /// Colour attachment format; `UNDEFINED`: none (a depth-only pipeline).
     pub color_format: vk::Format,
+    /// The depth bias is set per draw (`vkCmdSetDepthBias`, shadow views).
+    pub dynamic_depth_bias: bool,
     /// Depth attachment format, or `UNDEFINED` for none.
     pub depth_format: vk::Format,
     /// Samples per pixel of the attachments.
@@ -65,6 +67,7 @@ impl Default for GraphicsPipelineDesc<'_> {
             set_layouts: &[],
             color_format: super::image::COLOR_FORMAT,
             depth_format: super::image::DEPTH_FORMAT,
+            dynamic_depth_bias: false,
             samples: vk::SampleCountFlags::TYPE_1,
         }
     }
@@ -197,6 +200,7 @@ impl Device {
             .polygon_mode(if wireframe { vk::PolygonMode::LINE } else { vk::PolygonMode::FILL })
             .cull_mode(cull(state.cull))
             .front_face(vk::FrontFace::COUNTER_CLOCKWISE)
+            .depth_bias_enable(desc.dynamic_depth_bias)
             .line_width(1.0);
         let multisample = vk::PipelineMultisampleStateCreateInfo::default().rasterization_samples(desc.samples);
         let depth = vk::PipelineDepthStencilStateCreateInfo::default()
@@ -215,13 +219,17 @@ impl Device {
                 .dst_alpha_blend_factor(vk::BlendFactor::ONE_MINUS_SRC_ALPHA)
                 .alpha_blend_op(vk::BlendOp::ADD),
         };
+        let depth_only = desc.color_format == vk::Format::UNDEFINED;
         let attachments = [attachment];
-        let blend = vk::PipelineColorBlendStateCreateInfo::default().attachments(&attachments);
-        let dynamic_states = [vk::DynamicState::VIEWPORT, vk::DynamicState::SCISSOR];
-        let dynamic = vk::PipelineDynamicStateCreateInfo::default().dynamic_states(&dynamic_states);
+        let attachments = if depth_only { &attachments[..0] } else { &attachments[..] };
+        let blend = vk::PipelineColorBlendStateCreateInfo::default().attachments(attachments);
+        let dynamic_states = [vk::DynamicState::VIEWPORT, vk::DynamicState::SCISSOR, vk::DynamicState::DEPTH_BIAS];
+        let dynamic_states = if desc.dynamic_depth_bias { &dynamic_states[..] } else { &dynamic_states[..2] };
+        let dynamic = vk::PipelineDynamicStateCreateInfo::default().dynamic_states(dynamic_states);
         let color_formats = [desc.color_format];
+        let color_formats = if depth_only { &color_formats[..0] } else { &color_formats[..] };
         let mut rendering =
-            vk::PipelineRenderingCreateInfo::default().color_attachment_formats(&color_formats).depth_attachment_format(desc.depth_format);
+            vk::PipelineRenderingCreateInfo::default().color_attachment_formats(color_formats).depth_attachment_format(desc.depth_format);
         let info = vk::GraphicsPipelineCreateInfo::default()
             .stages(&stages)
             .vertex_input_state(&vertex_input)

@@ -30,6 +30,7 @@ impl Attachments {
             usage: vk::ImageUsageFlags::DEPTH_STENCIL_ATTACHMENT,
             samples,
             mip_levels: 1,
+            layers: None,
         })?;
         let msaa_color = if samples == vk::SampleCountFlags::TYPE_1 {
             None
@@ -41,6 +42,7 @@ impl Attachments {
                 usage: vk::ImageUsageFlags::COLOR_ATTACHMENT | vk::ImageUsageFlags::TRANSIENT_ATTACHMENT,
                 samples,
                 mip_levels: 1,
+                layers: None,
             }) {
                 Ok(i) => Some(i),
                 Err(e) => {
@@ -180,6 +182,7 @@ impl OffscreenTarget {
             usage: vk::ImageUsageFlags::COLOR_ATTACHMENT | vk::ImageUsageFlags::TRANSFER_SRC,
             samples: vk::SampleCountFlags::TYPE_1,
             mip_levels: 1,
+            layers: None,
         })?;
         match Attachments::new(device, name, extent, COLOR_FORMAT, samples) {
             Ok(attachments) => Ok(OffscreenTarget { color, attachments, color_state: ImageState::Undefined }),

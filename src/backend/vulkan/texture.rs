@@ -38,6 +38,7 @@ impl Device {
             usage: vk::ImageUsageFlags::SAMPLED | vk::ImageUsageFlags::TRANSFER_DST | vk::ImageUsageFlags::TRANSFER_SRC,
             samples: vk::SampleCountFlags::TYPE_1,
             mip_levels: levels,
+            layers: None,
         })?;
         let staging_name = format!("{name}.staging");
         let staging = self.create_buffer(&BufferDesc {

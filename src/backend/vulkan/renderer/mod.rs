@@ -4,6 +4,7 @@
 
 mod map;
 mod scene;
+mod shadow;
 mod text;
 
 use std::any::Any;
@@ -401,6 +402,7 @@ impl Backend for VulkanGfx {
             state = ImageState::TransferSrc;
         }
         let fence = self.frames.current().fence;
+        let shadows = self.scene.borrow_mut().take_shadow_commands(self.frames.index());
         match (&mut self.target, recording.image_index) {
             (Some(Target::Window(w)), Some(index)) => {
                 // SAFETY: cmd is recording; the image is in `state`.
@@ -413,14 +415,14 @@ impl Backend for VulkanGfx {
                 };
                 let acquire = self.frames.current().acquire;
                 let present = w.swapchain.present_semaphores[index as usize];
-                self.frames.submit(&device, Some(acquire), Some(present))?;
+                self.frames.submit_after(&device, Some(acquire), Some(present), shadows)?;
                 w.swapchain.present(&device, index)?;
             }
             (Some(Target::Offscreen(o)), _) => {
                 o.color_state = state;
-                self.frames.submit(&device, None, None)?;
+                self.frames.submit_after(&device, None, None, shadows)?;
             }
-            _ => self.frames.submit(&device, None, None)?,
+            _ => self.frames.submit_after(&device, None, None, shadows)?,
         }
         self.frames_submitted += 1;
         if !capture {

@@ -10,9 +10,10 @@ use ash::vk;
 use ash::vk::Handle;
 
 use super::map::TargetFormat;
+use super::shadow::ShadowRenderer;
 use crate::backend::batch::{
     ABSENT_COLOR, ABSENT_NORMAL, ABSENT_UV, ATTRIBUTE_SIZES, FRAME_UNIFORMS_SIZE, INSTANCE_SIZE, InstanceArena, LIGHT_SIZE, LightLayout,
-    MAX_UNIFORM_LIGHTS, MaterialBinding, PipelineKey, PreparedDraw, SceneBatch, scene_specialization,
+    MAX_UNIFORM_LIGHTS, MaterialBinding, PipelineKey, PreparedDraw, SHADOW_VIEWS_SIZE, SceneBatch, scene_specialization, shadow,
 };
 use crate::backend::desc::{Topology, VertexAttribute, VertexFormat, VertexLayout};
 use crate::backend::vulkan::descriptor::PooledSet;
@@ -28,6 +29,9 @@ struct Slot {
     storage_capacity: u64,
     instances: Owned<RawBuffer>,
     instance_capacity: u64,
+    shadow_views: Owned<RawBuffer>,
+    /// The shadow array view the set binds (re-pointed when the array grows).
+    shadow_image: vk::ImageView,
     set: Owned<PooledSet>,
 }
 
@@ -52,6 +56,9 @@ pub(crate) struct SceneRenderer {
     target: TargetFormat,
     /// The last frame's draw list (its allocation is reused).
     draws: Vec<PreparedDraw>,
+    /// The frame's shadow casters (reused likewise).
+    casters: Vec<PreparedDraw>,
+    shadows: ShadowRenderer,
 }
 
 impl SceneRenderer {
@@ -64,6 +71,8 @@ impl SceneRenderer {
                 (0, vk::DescriptorType::UNIFORM_BUFFER, vf),
                 (1, vk::DescriptorType::UNIFORM_BUFFER, f),
                 (2, vk::DescriptorType::STORAGE_BUFFER, f),
+                (3, vk::DescriptorType::UNIFORM_BUFFER, f),
+                (4, vk::DescriptorType::COMBINED_IMAGE_SAMPLER, f),
             ],
         )?;
         let material_layout = device.create_set_layout(
@@ -79,6 +88,7 @@ impl SceneRenderer {
         defaults.extend_from_slice(bytemuck::bytes_of(&ABSENT_COLOR));
         defaults.extend_from_slice(bytemuck::bytes_of(&ABSENT_UV));
         let defaults = device.create_buffer_with_data("scene.default attributes", vk::BufferUsageFlags::VERTEX_BUFFER, &defaults)?;
+        let shadows = ShadowRenderer::new(device.clone())?;
         let mut renderer = SceneRenderer {
             defaults: Owned::new(&device, defaults),
             device,
@@ -88,6 +98,8 @@ impl SceneRenderer {
             slots: Vec::new(),
             target,
             draws: Vec::new(),
+            casters: Vec::new(),
+            shadows,
         };
         for i in 0..FRAMES_IN_FLIGHT {
             let slot = renderer.create_slot(i, 16, 1024)?;
@@ -105,17 +117,21 @@ impl SceneRenderer {
         let uniform_lights = upload(&format!("scene.frame {i}.lights"), UNIFORM_LIGHTS_SIZE, vk::BufferUsageFlags::UNIFORM_BUFFER)?;
         let storage_lights = upload(&format!("scene.frame {i}.many lights"), lights * LIGHT_SIZE, vk::BufferUsageFlags::STORAGE_BUFFER)?;
         let instance_buf = upload(&format!("scene.frame {i}.instances"), instances * INSTANCE_SIZE, vk::BufferUsageFlags::VERTEX_BUFFER)?;
+        let shadow_views = upload(&format!("scene.frame {i}.shadow views"), SHADOW_VIEWS_SIZE, vk::BufferUsageFlags::UNIFORM_BUFFER)?;
         let set = Owned::new(d, d.allocate_set(self.frame_layout, &format!("scene.frame {i}.set"))?);
-        let slot = Slot {
+        let mut slot = Slot {
             uniforms,
             uniform_lights,
             storage_lights,
             storage_capacity: lights,
             instances: instance_buf,
             instance_capacity: instances,
+            shadow_views,
+            shadow_image: vk::ImageView::null(),
             set,
         };
         self.write_frame_set(&slot);
+        write_shadow_binding(&self.device, self.shadows.binding(), &mut slot);
         Ok(slot)
     }
 
@@ -123,6 +139,7 @@ impl SceneRenderer {
         let ubo = [vk::DescriptorBufferInfo { buffer: slot.uniforms.handle, offset: 0, range: FRAME_UNIFORMS_SIZE }];
         let lights = [vk::DescriptorBufferInfo { buffer: slot.uniform_lights.handle, offset: 0, range: UNIFORM_LIGHTS_SIZE }];
         let ssbo = [vk::DescriptorBufferInfo { buffer: slot.storage_lights.handle, offset: 0, range: vk::WHOLE_SIZE }];
+        let views = [vk::DescriptorBufferInfo { buffer: slot.shadow_views.handle, offset: 0, range: SHADOW_VIEWS_SIZE }];
         let writes = [
             vk::WriteDescriptorSet::default()
                 .dst_set(slot.set.set)
@@ -139,6 +156,11 @@ impl SceneRenderer {
                 .dst_binding(2)
                 .descriptor_type(vk::DescriptorType::STORAGE_BUFFER)
                 .buffer_info(&ssbo),
+            vk::WriteDescriptorSet::default()
+                .dst_set(slot.set.set)
+                .dst_binding(3)
+                .descriptor_type(vk::DescriptorType::UNIFORM_BUFFER)
+                .buffer_info(&views),
         ];
         // SAFETY: the set is not in use (its frame's fence was waited, or it is new).
         unsafe { self.device.raw.update_descriptor_sets(&writes, &[]) };
@@ -247,6 +269,9 @@ impl SceneRenderer {
         let total = batch.prepare(&mut draws);
         let lights = batch.light_layout();
         self.upload_frame_data(slot_index, batch, &draws, total)?;
+        if !batch.shadow_views.is_empty() {
+            self.record_shadows(slot_index, batch, &draws)?;
+        }
 
         let device = self.device.clone();
         let raw = &device.raw;
@@ -270,17 +295,11 @@ impl SceneRenderer {
                     raw.cmd_bind_descriptor_sets(cmd, vk::PipelineBindPoint::GRAPHICS, layout, 1, &[material_set], &[]);
                     bound_material = material_set;
                 }
+                let (attributes, attribute_offsets) = attribute_buffers(&item, defaults);
                 let mut buffers = [defaults; 6];
                 let mut offsets = [0u64; 6];
-                for a in 0..4 {
-                    match item.offsets[a] {
-                        Some(o) => {
-                            buffers[a] = vk::Buffer::from_raw(item.vertex_buffer);
-                            offsets[a] = o;
-                        }
-                        None => offsets[a] = DEFAULT_OFFSETS[a],
-                    }
-                }
+                buffers[..4].copy_from_slice(&attributes);
+                offsets[..4].copy_from_slice(&attribute_offsets);
                 buffers[4] = instance_buffer;
                 if item.key.topology == Topology::Points {
                     // Where `upload_frame_data` wrote this draw's size, in the same order.
@@ -295,6 +314,30 @@ impl SceneRenderer {
         }
         self.draws = draws;
         Ok(())
+    }
+
+    /// Records the frame's shadow views (their own commands, submitted first) and points the
+    /// slot's set at the shadow array they drew into.
+    fn record_shadows(&mut self, slot_index: usize, batch: &SceneBatch, draws: &[PreparedDraw]) -> Result<()> {
+        let mut casters = std::mem::take(&mut self.casters);
+        casters.clear();
+        casters.extend(shadow::shadow_casters(draws).copied());
+        let instances = self.slots[slot_index].instances.handle;
+        let defaults = self.defaults.handle;
+        let recorded = self.shadows.record(slot_index, &batch.shadow_views, &casters, instances, |d| attribute_buffers(&d.0, defaults));
+        self.casters = casters;
+        recorded?;
+        write(&mut self.slots[slot_index].shadow_views, bytemuck::cast_slice(&shadow::gpu_shadow_views(&batch.shadow_views)))?;
+        let binding = self.shadows.binding();
+        if self.slots[slot_index].shadow_image != binding.image_view {
+            write_shadow_binding(&self.device, binding, &mut self.slots[slot_index]);
+        }
+        Ok(())
+    }
+
+    /// This frame's shadow commands, if it has any (submitted before the frame's own).
+    pub fn take_shadow_commands(&mut self, slot_index: usize) -> Option<vk::CommandBuffer> {
+        self.shadows.take_commands(slot_index)
     }
 
     /// The instance stream of frame slot `slot_index` as an arena for the frame's scene batch.
@@ -351,6 +394,37 @@ impl SceneRenderer {
         }
         Ok(())
     }
+}
+
+/// Points a slot's set at the shadow array `binding`. The set is not in use (its frame's
+/// fence was waited, or it is new) and not yet bound this frame.
+fn write_shadow_binding(device: &Device, binding: vk::DescriptorImageInfo, slot: &mut Slot) {
+    let image = [binding];
+    let write = vk::WriteDescriptorSet::default()
+        .dst_set(slot.set.set)
+        .dst_binding(4)
+        .descriptor_type(vk::DescriptorType::COMBINED_IMAGE_SAMPLER)
+        .image_info(&image);
+    // SAFETY: see above.
+    unsafe { device.raw.update_descriptor_sets(&[write], &[]) };
+    slot.shadow_image = binding.image_view;
+}
+
+/// The vertex buffers and offsets of a draw's four attribute streams (absent ones read the
+/// defaults buffer with stride 0).
+fn attribute_buffers(item: &crate::backend::batch::DrawHeader, defaults: vk::Buffer) -> ([vk::Buffer; 4], [u64; 4]) {
+    let mut buffers = [defaults; 4];
+    let mut offsets = [0u64; 4];
+    for a in 0..4 {
+        match item.offsets[a] {
+            Some(o) => {
+                buffers[a] = vk::Buffer::from_raw(item.vertex_buffer);
+                offsets[a] = o;
+            }
+            None => offsets[a] = DEFAULT_OFFSETS[a],
+        }
+    }
+    (buffers, offsets)
 }
 
 fn write(buffer: &mut RawBuffer, bytes: &[u8]) -> Result<()> {

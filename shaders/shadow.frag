@@ -1,0 +1,4 @@
+#version 450
+// Shadow views write depth only (shadow.vert).
+void main() {
+}

@@ -1,0 +1,180 @@
+//! Shadow views on GL: the same depth array layout as Vulkan (`backend::batch::shadow`), one
+//! framebuffer re-pointed at each layer, and the same depth-only shaders (`shadow.vert`,
+//! `shadow.frag`) with the view's matrix fed through the push-constant block. The maps are
+//! drawn +Y up like the frame (`glClipControl(UPPER_LEFT)`), so the lit shaders sample them
+//! exactly as on Vulkan.
+
+use glow::HasContext;
+
+use super::program;
+use super::state;
+use super::stream::Stream;
+use crate::backend::batch::{ATTRIBUTE_SIZES, INSTANCE_SIZE, PreparedDraw, ShadowView, shadow};
+use crate::backend::desc::{Blend, Cull, RenderState, Topology};
+use crate::error::{Error, Result};
+use crate::shaders::builtin_gl;
+
+/// The texture unit the lit shaders' `shadow_maps` reads (set 0, binding 4).
+pub const SHADOW_UNIT: u32 = 4;
+
+pub(crate) struct GlShadows {
+    texture: Option<(glow::Texture, u32, u32)>,
+    framebuffer: glow::Framebuffer,
+    program: Option<glow::Program>,
+    push: Stream,
+}
+
+impl GlShadows {
+    /// # Safety
+    /// `gl` is current on this thread.
+    pub unsafe fn new(gl: &glow::Context) -> Result<Self> {
+        // SAFETY: the caller guarantees a current context.
+        unsafe {
+            let framebuffer = gl.create_framebuffer().map_err(|e| Error::Gl(format!("glCreateFramebuffer shadow maps: {e}")))?;
+            let push = Stream::new(gl, "shadow view", glow::UNIFORM_BUFFER)?;
+            Ok(GlShadows { texture: None, framebuffer, program: None, push })
+        }
+    }
+
+    /// Draws every view's depth pass of the `casters` (instances from `instances`), leaving the
+    /// framebuffer and viewport as it found them and the array bound at [`SHADOW_UNIT`].
+    ///
+    /// # Safety
+    /// `gl` is current; the scene's vertex array is bound; every name drawn with is alive.
+    pub unsafe fn record(
+        &mut self,
+        gl: &glow::Context,
+        views: &[ShadowView],
+        casters: &[PreparedDraw],
+        instances: glow::Buffer,
+    ) -> Result<()> {
+        // SAFETY: the caller guarantees a current context and live names.
+        unsafe {
+            let texture = self.maps(gl, shadow::shadow_map_size(views), views.len() as u32)?;
+            let program = self.program(gl)?;
+            let previous = gl.get_parameter_i32(glow::DRAW_FRAMEBUFFER_BINDING) as u32;
+            let mut viewport = [0i32; 4];
+            gl.get_parameter_i32_slice(glow::VIEWPORT, &mut viewport);
+            gl.bind_framebuffer(glow::FRAMEBUFFER, Some(self.framebuffer));
+            gl.draw_buffer(glow::NONE);
+            gl.read_buffer(glow::NONE);
+            gl.use_program(Some(program));
+            let state = |topology| RenderState {
+                topology,
+                cull: Cull::None,
+                wireframe: false,
+                depth_test: true,
+                depth_write: true,
+                blend: Blend::Opaque,
+            };
+            state::apply(gl, &state(Topology::Triangles));
+            gl.enable(glow::POLYGON_OFFSET_FILL);
+            gl.enable(glow::SCISSOR_TEST);
+            for (layer, view) in views.iter().enumerate() {
+                gl.framebuffer_texture_layer(glow::FRAMEBUFFER, glow::DEPTH_ATTACHMENT, Some(texture), 0, layer as i32);
+                let status = gl.check_framebuffer_status(glow::FRAMEBUFFER);
+                if status != glow::FRAMEBUFFER_COMPLETE {
+                    return Err(Error::Gl(format!("shadow map layer {layer}: framebuffer incomplete (0x{status:x})")));
+                }
+                let res = view.resolution as i32;
+                gl.viewport(0, 0, res, res);
+                gl.scissor(0, 0, res, res);
+                gl.clear_depth(1.0);
+                gl.clear(glow::DEPTH_BUFFER_BIT);
+                gl.polygon_offset(view.slope_bias, view.depth_bias);
+                self.push.upload(gl, bytemuck::bytes_of(&view.view_projection));
+                gl.bind_buffer_base(glow::UNIFORM_BUFFER, super::PUSH_CONSTANT_BINDING, Some(self.push.buffer));
+                for &(header, first_instance, count) in casters {
+                    gl.enable_vertex_attrib_array(0);
+                    let offset = header.offsets[0].unwrap_or(0) as i32;
+                    gl.bind_vertex_buffer(0, state::buffer(header.vertex_buffer), offset, ATTRIBUTE_SIZES[0] as i32);
+                    let instance_offset = i32::try_from(u64::from(first_instance) * INSTANCE_SIZE)
+                        .map_err(|_| Error::InvalidArgument("more than 2 GiB of instances in one frame".into()))?;
+                    gl.bind_vertex_buffer(4, Some(instances), instance_offset, INSTANCE_SIZE as i32);
+                    gl.bind_buffer(glow::ELEMENT_ARRAY_BUFFER, state::buffer(header.index_buffer));
+                    let mode = state::mode(header.key.topology);
+                    gl.draw_elements_instanced(mode, header.index_count as i32, glow::UNSIGNED_INT, 0, count as i32);
+                }
+            }
+            gl.disable(glow::SCISSOR_TEST);
+            gl.disable(glow::POLYGON_OFFSET_FILL);
+            gl.bind_framebuffer(glow::FRAMEBUFFER, std::num::NonZeroU32::new(previous).map(glow::NativeFramebuffer));
+            gl.viewport(viewport[0], viewport[1], viewport[2], viewport[3]);
+            gl.active_texture(glow::TEXTURE0 + SHADOW_UNIT);
+            gl.bind_texture(glow::TEXTURE_2D_ARRAY, Some(texture));
+            gl.bind_sampler(SHADOW_UNIT, None);
+        }
+        Ok(())
+    }
+
+    /// The depth array, grown to hold `size`² texels × `layers` (never shrunk).
+    ///
+    /// # Safety
+    /// `gl` is current.
+    unsafe fn maps(&mut self, gl: &glow::Context, size: u32, layers: u32) -> Result<glow::Texture> {
+        if let Some((texture, have_size, have_layers)) = self.texture
+            && have_size >= size
+            && have_layers >= layers
+        {
+            return Ok(texture);
+        }
+        let (old_size, old_layers) = self.texture.map_or((0, 0), |t| (t.1, t.2));
+        let (size, layers) = (size.max(old_size), layers.max(old_layers));
+        // SAFETY: the caller guarantees a current context; the old texture is only read by
+        // commands already issued, which GL orders before its deletion.
+        unsafe {
+            let max = gl.get_parameter_i32(glow::MAX_TEXTURE_SIZE) as u32;
+            if size > max {
+                return Err(Error::InvalidArgument(format!("shadow maps of {size} texels exceed the context's {max}")));
+            }
+            if let Some((old, _, _)) = self.texture.take() {
+                gl.delete_texture(old);
+            }
+            let texture = gl.create_texture().map_err(|e| Error::Gl(format!("glCreateTexture shadow maps: {e}")))?;
+            gl.bind_texture(glow::TEXTURE_2D_ARRAY, Some(texture));
+            gl.tex_storage_3d(glow::TEXTURE_2D_ARRAY, 1, glow::DEPTH_COMPONENT32F, size as i32, size as i32, layers as i32);
+            for (name, value) in [
+                (glow::TEXTURE_MIN_FILTER, glow::LINEAR),
+                (glow::TEXTURE_MAG_FILTER, glow::LINEAR),
+                (glow::TEXTURE_WRAP_S, glow::CLAMP_TO_EDGE),
+                (glow::TEXTURE_WRAP_T, glow::CLAMP_TO_EDGE),
+                (glow::TEXTURE_COMPARE_MODE, glow::COMPARE_REF_TO_TEXTURE),
+                (glow::TEXTURE_COMPARE_FUNC, glow::LEQUAL),
+            ] {
+                gl.tex_parameter_i32(glow::TEXTURE_2D_ARRAY, name, value as i32);
+            }
+            gl.object_label(glow::TEXTURE, texture.0.get(), Some("shadow maps"));
+            self.texture = Some((texture, size, layers));
+            Ok(texture)
+        }
+    }
+
+    /// # Safety
+    /// `gl` is current.
+    unsafe fn program(&mut self, gl: &glow::Context) -> Result<glow::Program> {
+        if let Some(p) = self.program {
+            return Ok(p);
+        }
+        let (vertex, fragment) = (builtin_gl("shadow.vert")?, builtin_gl("shadow.frag")?);
+        // SAFETY: the caller guarantees a current context.
+        let program = unsafe { program::link(gl, "shadow view", ("shadow.vert", vertex), ("shadow.frag", fragment))? };
+        self.program = Some(program);
+        Ok(program)
+    }
+
+    /// # Safety
+    /// `gl` is the context these names were made in, current on this thread; call once.
+    pub unsafe fn destroy(&self, gl: &glow::Context) {
+        // SAFETY: the caller guarantees a current context.
+        unsafe {
+            if let Some((texture, _, _)) = self.texture {
+                gl.delete_texture(texture);
+            }
+            if let Some(program) = self.program {
+                gl.delete_program(program);
+            }
+            gl.delete_framebuffer(self.framebuffer);
+            self.push.destroy(gl);
+        }
+    }
+}

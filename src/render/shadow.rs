@@ -1,0 +1,364 @@
+//! Shadows: what a light's shadow map looks like ([`ShadowSettings`]) and the frame's plan of
+//! shadow views (`backend::batch::ShadowView`), made once here for both backends:
+//!
+//! - a **directional** light gets up to four cascades, slices of the camera's view out to
+//!   [`ShadowSettings::distance`], each an orthographic view around the slice's bounding
+//!   sphere. The sphere's radius does not change as the camera turns and its centre is snapped
+//!   to whole texels in the light's space, so shadow edges stay put while the camera moves;
+//! - a **spot** light gets one perspective view through its cone;
+//! - a **point** light gets six, one per cube face (90° and a little more, so filtering at a
+//!   face's edge stays inside it).
+//!
+//! The shaders filter every lookup with four bilinear depth comparisons (a 3×3-texel
+//! footprint). At most [`MAX_SHADOWED_LIGHTS`] lights cast shadows in a frame: the first ones
+//! added with shadows, in order; the rest are lit without, and the log says so once.
+
+use std::sync::atomic::{AtomicBool, Ordering};
+
+use glam::{Mat4, Vec3, Vec4};
+
+use super::light::{Attenuation, Light};
+use crate::backend::batch::{MAX_SHADOWED_LIGHTS, SceneBatch, ShadowView};
+use crate::error::{Error, Result};
+
+/// How a light's shadow map is made. `ShadowSettings::default()` suits scenes measured in
+/// metres; every field can be changed on its own.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ShadowSettings {
+    /// Texels per side of each map (cascade, cone, cube face); `None`: 2048 for directional
+    /// lights, 1024 for spot lights, 512 for point lights. 16..=8192.
+    pub resolution: Option<u32>,
+    /// Constant depth bias of the casters, in units of the depth buffer's smallest step
+    /// (default 2).
+    pub depth_bias: f32,
+    /// Depth bias of the casters per unit of their depth slope (default 2): surfaces at a
+    /// grazing angle to the light need more.
+    pub slope_bias: f32,
+    /// How far receivers move along their normal before the lookup, in texels of the map
+    /// (default 1.5): what removes acne without lifting shadows off their casters.
+    pub normal_offset: f32,
+    /// Directional lights: cascades, 1..=4 (default 4).
+    pub cascades: u32,
+    /// Directional lights: how far from the camera shadows reach (default 60 units).
+    pub distance: f32,
+    /// Spot and point lights: the near plane of their views (default 0.05 units); casters
+    /// closer to the light than this cast nothing.
+    pub near: f32,
+}
+
+impl Default for ShadowSettings {
+    fn default() -> Self {
+        ShadowSettings { resolution: None, depth_bias: 2.0, slope_bias: 2.0, normal_offset: 1.5, cascades: 4, distance: 60.0, near: 0.05 }
+    }
+}
+
+impl ShadowSettings {
+    /// The default settings with maps of `texels` per side.
+    pub fn with_resolution(self, texels: u32) -> Self {
+        ShadowSettings { resolution: Some(texels), ..self }
+    }
+
+    /// The map side this light gets.
+    pub fn resolution_for(&self, light: &Light) -> u32 {
+        self.resolution.unwrap_or(match light {
+            Light::Directional { .. } => 2048,
+            Light::Spot { .. } => 1024,
+            Light::Point { .. } => 512,
+        })
+    }
+
+    /// `Ok` when every field is in range; else which one is not, and why.
+    pub fn check(&self) -> Result<()> {
+        let bad = |what: String| Err(Error::InvalidArgument(format!("shadow settings: {what}")));
+        if let Some(r) = self.resolution
+            && !(16..=8192).contains(&r)
+        {
+            return bad(format!("resolution {r} is outside 16..=8192"));
+        }
+        if !(1..=4).contains(&self.cascades) {
+            return bad(format!("cascades {} is outside 1..=4", self.cascades));
+        }
+        for (name, value) in [("depth_bias", self.depth_bias), ("slope_bias", self.slope_bias), ("normal_offset", self.normal_offset)] {
+            if !value.is_finite() || value < 0.0 {
+                return bad(format!("{name} {value} must be finite and not negative"));
+            }
+        }
+        if !self.distance.is_finite() || self.distance <= 0.0 {
+            return bad(format!("distance {} must be finite and positive", self.distance));
+        }
+        if !self.near.is_finite() || self.near <= 0.0 {
+            return bad(format!("near {} must be finite and positive", self.near));
+        }
+        Ok(())
+    }
+}
+
+/// A light added with shadows: where it is in the batch's lights, and its settings.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct ShadowedLight {
+    pub index: usize,
+    pub light: Light,
+    pub settings: ShadowSettings,
+}
+
+static WARNED_CAP: AtomicBool = AtomicBool::new(false);
+
+/// Plans the frame's shadow views for `lights` (under the batch's camera) and tells each light
+/// which views are its own.
+pub(crate) fn plan(batch: &mut SceneBatch, lights: &[ShadowedLight]) {
+    if lights.len() > MAX_SHADOWED_LIGHTS && !WARNED_CAP.swap(true, Ordering::Relaxed) {
+        log::warn!(
+            "{} lights with shadows in one frame: the first {MAX_SHADOWED_LIGHTS} cast them, the rest are lit without",
+            lights.len()
+        );
+    }
+    let camera = CameraFrustum::of(batch.view_projection, batch.camera_position);
+    for shadowed in lights.iter().take(MAX_SHADOWED_LIGHTS) {
+        let first = batch.shadow_views.len();
+        let views = light_views(&shadowed.light, &shadowed.settings, &camera);
+        let count = views.len();
+        batch.shadow_views.extend(views);
+        if let Some(gpu) = batch.lights.get_mut(shadowed.index) {
+            gpu.shadow = Vec4::new(first as f32, count as f32, 0.0, 0.0);
+        }
+    }
+}
+
+/// The views of one light.
+pub fn light_views(light: &Light, settings: &ShadowSettings, camera: &CameraFrustum) -> Vec<ShadowView> {
+    let resolution = settings.resolution_for(light);
+    let view = |view_projection: Mat4, normal_offset: f32| ShadowView {
+        view_projection,
+        resolution,
+        depth_bias: settings.depth_bias,
+        slope_bias: settings.slope_bias,
+        normal_offset,
+    };
+    match *light {
+        Light::Directional { direction, .. } => cascades(direction, settings, resolution, camera)
+            .into_iter()
+            .map(|(m, texel)| view(m, texel * settings.normal_offset))
+            .collect(),
+        Light::Spot { position, direction, outer, color, intensity, attenuation, .. } => {
+            let far = reach(attenuation, color * intensity).max(settings.near * 2.0);
+            // A little wider than the cone, so filtering at its edge stays inside the map.
+            let fov = (2.0 * outer * (1.0 + 4.0 / resolution as f32)).clamp(0.01, 170f32.to_radians());
+            let projection = Mat4::perspective_rh(fov, 1.0, settings.near, far);
+            let texel = 2.0 * (fov / 2.0).tan() / resolution as f32;
+            vec![view(projection * look_to(position, direction), texel * settings.normal_offset)]
+        }
+        Light::Point { position, color, intensity, attenuation } => {
+            let far = reach(attenuation, color * intensity).max(settings.near * 2.0);
+            let half = 1.0 + 5.0 / resolution as f32;
+            let projection = Mat4::perspective_rh(2.0 * half.atan(), 1.0, settings.near, far);
+            let texel = 2.0 * half / resolution as f32;
+            CUBE_FACES.iter().map(|&axis| view(projection * look_to(position, axis), texel * settings.normal_offset)).collect()
+        }
+    }
+}
+
+/// The cube faces in the order the shader picks them (`shadow.glsl`): +X, −X, +Y, −Y, +Z, −Z.
+pub const CUBE_FACES: [Vec3; 6] = [Vec3::X, Vec3::NEG_X, Vec3::Y, Vec3::NEG_Y, Vec3::Z, Vec3::NEG_Z];
+
+/// A view from `eye` along `direction`, with any up that is not parallel to it.
+fn look_to(eye: Vec3, direction: Vec3) -> Mat4 {
+    let dir = direction.try_normalize().unwrap_or(Vec3::NEG_Y);
+    let up = if dir.cross(Vec3::Y).length_squared() < 1e-6 { Vec3::Z } else { Vec3::Y };
+    Mat4::look_to_rh(eye, dir, up)
+}
+
+/// How far a light reaches: its range, or where its falloff × brightest channel drops below
+/// one 8-bit step (at most 1000 units).
+fn reach(attenuation: Attenuation, color: Vec3) -> f32 {
+    match attenuation {
+        Attenuation::Range(range) => range.clamp(1e-3, 1000.0),
+        Attenuation::Inverse { constant, linear, quadratic } => {
+            // Solve quadratic·d² + linear·d + constant = 256·brightest.
+            let target = 256.0 * crate::color::linear_rgb(color).max_element().max(1e-3) - constant;
+            if target <= 0.0 {
+                return 1e-3;
+            }
+            let d = if quadratic > 1e-9 {
+                (-linear + (linear * linear + 4.0 * quadratic * target).sqrt()) / (2.0 * quadratic)
+            } else if linear > 1e-9 {
+                target / linear
+            } else {
+                f32::INFINITY
+            };
+            d.clamp(1e-3, 1000.0)
+        }
+    }
+}
+
+/// The camera's view volume, recovered from its view-projection matrix: the corners of its
+/// near and far planes, and their distances along its axis.
+#[derive(Debug, Clone, Copy)]
+pub struct CameraFrustum {
+    near_corners: [Vec3; 4],
+    far_corners: [Vec3; 4],
+    near: f32,
+    far: f32,
+}
+
+impl CameraFrustum {
+    /// The frustum of a camera at `position` with `view_projection` (depth 0..1).
+    pub fn of(view_projection: Mat4, position: Vec3) -> CameraFrustum {
+        let inverse = view_projection.inverse();
+        let corner = |x: f32, y: f32, z: f32| inverse.project_point3(Vec3::new(x, y, z));
+        let xy = [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)];
+        let near_corners = xy.map(|(x, y)| corner(x, y, 0.0));
+        let far_corners = xy.map(|(x, y)| corner(x, y, 1.0));
+        let center = |c: &[Vec3; 4]| c.iter().copied().sum::<Vec3>() / 4.0;
+        let (cn, cf) = (center(&near_corners), center(&far_corners));
+        let axis = (cf - cn).try_normalize().unwrap_or(Vec3::NEG_Z);
+        let near = (cn - position).dot(axis).max(1e-4);
+        let far = (cf - position).dot(axis).max(near * 1.001);
+        CameraFrustum { near_corners, far_corners, near, far }
+    }
+
+    /// The eight corners of the slice from `from` to `to` (distances along the axis).
+    fn slice(&self, from: f32, to: f32) -> [Vec3; 8] {
+        let t = |d: f32| (d - self.near) / (self.far - self.near);
+        let (a, b) = (t(from), t(to));
+        let mut out = [Vec3::ZERO; 8];
+        for i in 0..4 {
+            let (n, f) = (self.near_corners[i], self.far_corners[i]);
+            out[i] = n.lerp(f, a);
+            out[i + 4] = n.lerp(f, b);
+        }
+        out
+    }
+}
+
+/// Where the cascades of a camera split its view out to `distance`: the practical scheme, half
+/// logarithmic, half even (so the near cascades are small and sharp, the far ones still reach).
+pub fn cascade_splits(near: f32, distance: f32, cascades: u32) -> Vec<f32> {
+    let far = distance.max(near * 1.01);
+    (0..=cascades)
+        .map(|i| {
+            let f = i as f32 / cascades as f32;
+            let log = near * (far / near).powf(f);
+            let even = near + (far - near) * f;
+            0.75 * log + 0.25 * even
+        })
+        .collect()
+}
+
+/// Each cascade's view-projection and the world size of one of its texels.
+fn cascades(direction: Vec3, settings: &ShadowSettings, resolution: u32, camera: &CameraFrustum) -> Vec<(Mat4, f32)> {
+    let light_view = look_to(Vec3::ZERO, direction);
+    let splits = cascade_splits(camera.near, settings.distance.min(camera.far), settings.cascades);
+    splits
+        .windows(2)
+        .map(|pair| {
+            let corners = camera.slice(pair[0], pair[1]);
+            let center = corners.iter().copied().sum::<Vec3>() / 8.0;
+            let radius = corners.iter().map(|c| c.distance(center)).fold(0.0f32, f32::max);
+            // Rounded up, so float noise in the corners does not change the scale frame to frame.
+            let radius = (radius * 16.0).ceil() / 16.0;
+            let texel = 2.0 * radius / resolution as f32;
+            let c = light_view.transform_point3(center);
+            let snapped = Vec3::new((c.x / texel).floor() * texel, (c.y / texel).floor() * texel, c.z);
+            // Casters between the light and the slice count too: reach far towards the light.
+            let toward_light = radius + 2.0 * settings.distance;
+            let projection = Mat4::orthographic_rh(
+                snapped.x - radius,
+                snapped.x + radius,
+                snapped.y - radius,
+                snapped.y + radius,
+                -(snapped.z + toward_light),
+                -(snapped.z - radius),
+            );
+            (projection * light_view, texel)
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scene::Camera;
+
+    fn camera() -> CameraFrustum {
+        let cam = Camera::look_at(Vec3::new(0.0, 5.0, 10.0), Vec3::ZERO);
+        CameraFrustum::of(cam.view_projection(1.5), cam.position)
+    }
+
+    #[test]
+    fn the_frustum_recovers_the_cameras_planes() {
+        let f = camera();
+        // The far plane through a float inverse is good to a few tenths of a percent.
+        assert!((f.near - 0.1).abs() < 1e-3 && (f.far - 1000.0).abs() < 5.0, "near {} far {}", f.near, f.far);
+    }
+
+    #[test]
+    fn splits_cover_the_distance_growing_outwards() {
+        let s = cascade_splits(0.1, 60.0, 4);
+        assert_eq!(s.len(), 5);
+        assert!((s[0] - 0.1).abs() < 1e-5 && (s[4] - 60.0).abs() < 1e-3);
+        assert!(s.windows(3).all(|w| w[2] - w[1] > w[1] - w[0]), "each cascade deeper than the one before: {s:?}");
+    }
+
+    #[test]
+    fn every_point_of_a_slice_lands_inside_its_cascade() {
+        let settings = ShadowSettings::default();
+        let f = camera();
+        let splits = cascade_splits(f.near, settings.distance, settings.cascades);
+        let views = cascades(Vec3::new(-0.3, -1.0, -0.5), &settings, 2048, &f);
+        for (i, (m, _)) in views.iter().enumerate() {
+            for c in f.slice(splits[i], splits[i + 1]) {
+                let p = m.project_point3(c);
+                assert!(p.x.abs() <= 1.0 && p.y.abs() <= 1.0 && (0.0..=1.0).contains(&p.z), "cascade {i}: {p}");
+            }
+        }
+    }
+
+    #[test]
+    fn a_sub_texel_camera_move_keeps_the_cascades_on_the_same_texel_grid() {
+        let settings = ShadowSettings::default();
+        let a = Camera::look_at(Vec3::new(0.0, 5.0, 10.0), Vec3::ZERO);
+        let b = Camera { position: a.position + Vec3::new(0.001, 0.0, 0.0), ..a };
+        let va = cascades(Vec3::new(-0.3, -1.0, -0.5), &settings, 2048, &CameraFrustum::of(a.view_projection(1.5), a.position));
+        let vb = cascades(Vec3::new(-0.3, -1.0, -0.5), &settings, 2048, &CameraFrustum::of(b.view_projection(1.5), b.position));
+        for ((ma, ta), (mb, _)) in va.iter().zip(&vb) {
+            // The same world point lands a whole number of texels apart (here: the same texel).
+            let texels = |m: &Mat4| m.project_point3(Vec3::new(1.0, 0.0, 1.0)).truncate() * 1024.0;
+            let d = texels(ma) - texels(mb);
+            assert!((d - d.round()).abs().max_element() < 1e-2, "moved by {d} texels (texel {ta})");
+        }
+    }
+
+    #[test]
+    fn point_lights_get_six_faces_and_spot_lights_one_view() {
+        let s = ShadowSettings::default();
+        let f = camera();
+        let point = light_views(&Light::point(Vec3::Y), &s, &f);
+        assert_eq!((point.len(), point[0].resolution), (6, 512));
+        let spot = light_views(&Light::spot(Vec3::Y, Vec3::NEG_Y), &s.with_resolution(256), &f);
+        assert_eq!((spot.len(), spot[0].resolution), (1, 256));
+        // A point straight below a spot light lands in the middle of its map.
+        let p = spot[0].view_projection.project_point3(Vec3::ZERO);
+        assert!(p.x.abs() < 1e-4 && p.y.abs() < 1e-4 && p.z > 0.0 && p.z < 1.0, "{p}");
+        // Each face of a point light sees the point along its axis in the middle.
+        for (face, axis) in point.iter().zip(CUBE_FACES) {
+            let p = face.view_projection.project_point3(Vec3::Y + axis);
+            assert!(p.x.abs() < 1e-4 && p.y.abs() < 1e-4 && p.z > 0.0 && p.z < 1.0, "{axis}: {p}");
+        }
+    }
+
+    #[test]
+    fn the_reach_of_a_light_is_its_range_or_where_it_fades_out() {
+        assert_eq!(reach(Attenuation::range(7.0), Vec3::ONE), 7.0);
+        let d = reach(Attenuation::default(), Vec3::ONE);
+        assert!((Attenuation::default().at(d) * 256.0 - 1.0).abs() < 1e-3, "at {d}");
+    }
+
+    #[test]
+    fn bad_settings_say_which_field() {
+        let e = |s: ShadowSettings| s.check().unwrap_err().to_string();
+        assert!(e(ShadowSettings { cascades: 0, ..Default::default() }).contains("cascades 0"));
+        assert!(e(ShadowSettings::default().with_resolution(9000)).contains("resolution 9000"));
+        assert!(e(ShadowSettings { normal_offset: f32::NAN, ..Default::default() }).contains("normal_offset"));
+        assert!(ShadowSettings::default().check().is_ok());
+    }
+}

@@ -1,0 +1,249 @@
+//! Shadows from each light type, checked against geometry computed on the CPU: a cube hovers
+//! over a ground plane; for ground points whose ray to the light passes through the cube (and
+//! whose neighbours' rays do too), the shadowed picture must have lost the light's whole
+//! contribution there (it equals the picture with the light off), and for points whose rays
+//! and neighbours' rays all miss it, nothing (it equals the picture without shadows). Also: no
+//! acne on a plane lit at a grazing angle, cascades that hold still while the camera creeps,
+//! and a reference picture per light type (the same on Vulkan and GL).
+
+use lucerna::glam::{Mat4, Vec2, Vec3, Vec4};
+use lucerna::image::RgbaImage;
+use lucerna::prelude::*;
+use lucerna::procedural::shapes::plane;
+use lucerna::render::{Attenuation, ShadowSettings};
+use lucerna::testing::{Tolerance, assert_scene, render_scene};
+
+const SIZE: (u32, u32) = (160, 120);
+/// The cube: centre and half size (it hovers, its underside at y = 0.8).
+const CUBE: (Vec3, f32) = (Vec3::new(0.0, 1.3, 0.0), 0.5);
+/// Per channel, of 255.
+const TOLERANCE: i32 = 3;
+
+fn camera() -> Camera {
+    Camera::look_at(Vec3::new(0.0, 7.0, 8.0), Vec3::new(0.0, 0.0, 0.5))
+}
+
+#[derive(Clone, Copy, PartialEq)]
+enum Lit {
+    /// Only the ambient light.
+    Off,
+    /// The light, casting no shadow.
+    Unshadowed,
+    /// The light with its shadow.
+    Shadowed,
+}
+
+struct Scene {
+    ground: Mesh,
+    cube: Mesh,
+    material: Material,
+    light: Light,
+    lit: Lit,
+    camera: Camera,
+}
+
+impl App for Scene {
+    fn render(&mut self, frame: &mut Frame<'_>) -> lucerna::Result<()> {
+        self.camera.apply(frame);
+        frame.set_ambient(Vec3::splat(0.15));
+        match self.lit {
+            Lit::Off => {}
+            Lit::Unshadowed => frame.add_light(self.light),
+            Lit::Shadowed => frame.add_shadowed_light(self.light, ShadowSettings::default()),
+        }
+        frame.draw_mesh(&self.ground, &self.material, Mat4::IDENTITY);
+        frame.draw_mesh(&self.cube, &self.material, Mat4::from_translation(CUBE.0));
+        Ok(())
+    }
+}
+
+fn lights() -> [(&'static str, Light); 3] {
+    [
+        ("directional", Light::directional(Vec3::new(-0.5, -1.0, -0.3)).with_intensity(0.8)),
+        ("spot", Light::spot(Vec3::new(0.6, 4.5, 0.4), Vec3::new(-0.12, -1.0, -0.08)).with_cone(0.45, 0.6)),
+        ("point", Light::point(Vec3::new(-0.7, 3.2, 0.6)).with_attenuation(Attenuation::range(12.0)).with_intensity(1.5)),
+    ]
+}
+
+fn settings() -> Settings {
+    Settings { width: SIZE.0, height: SIZE.1, clear_color: [0.0, 0.0, 0.0, 1.0], ..Default::default() }
+}
+
+fn init(light: Light, lit: Lit, camera: Camera) -> impl FnOnce(&mut Gfx) -> lucerna::Result<Scene> {
+    move |gfx| {
+        // Matte: the lit ground is one flat colour (no highlight), so any acne shows.
+        let desc = MaterialDesc { diffuse: Vec4::new(0.8, 0.8, 0.8, 1.0), specular: Vec3::ZERO, ..Default::default() };
+        Ok(Scene {
+            ground: gfx.create_mesh("ground", &plane(2, 2, Vec2::splat(16.0)))?,
+            cube: gfx.create_mesh("cube", &MeshData::cube(2.0 * CUBE.1))?,
+            material: gfx.create_material("matte", &desc)?,
+            light,
+            lit,
+            camera,
+        })
+    }
+}
+
+fn render(light: Light, lit: Lit, camera: Camera) -> RgbaImage {
+    let report = render_scene(&settings(), init(light, lit, camera)).expect("the scene renders");
+    assert_eq!(report.validation.errors + report.validation.warnings, 0, "validation messages");
+    report.image
+}
+
+/// Whether the segment from `from` to `to` passes through the cube (slab test).
+fn hits_cube(from: Vec3, to: Vec3) -> bool {
+    let (center, half) = CUBE;
+    let (lo, hi) = (center - Vec3::splat(half), center + Vec3::splat(half));
+    let d = to - from;
+    let (mut t0, mut t1) = (0.0f32, 1.0f32);
+    for axis in 0..3 {
+        if d[axis].abs() < 1e-9 {
+            if from[axis] < lo[axis] || from[axis] > hi[axis] {
+                return false;
+            }
+            continue;
+        }
+        let (a, b) = ((lo[axis] - from[axis]) / d[axis], (hi[axis] - from[axis]) / d[axis]);
+        t0 = t0.max(a.min(b));
+        t1 = t1.min(a.max(b));
+    }
+    t0 <= t1
+}
+
+/// Where `light` comes from, seen from ground point `g`: its position, or far up its direction.
+fn light_source(light: &Light, g: Vec3) -> Vec3 {
+    match *light {
+        Light::Directional { direction, .. } => g - direction.normalize() * 100.0,
+        Light::Point { position, .. } | Light::Spot { position, .. } => position,
+    }
+}
+
+/// A pixel's column and row (rows from the top).
+type Pixel = (u32, u32);
+
+/// The pixel ground point `g` lands on.
+fn pixel(camera: &Camera, g: Vec3) -> Option<(u32, u32)> {
+    let ndc = camera.view_projection(SIZE.0 as f32 / SIZE.1 as f32).project_point3(g);
+    let (x, y) = ((ndc.x + 1.0) * 0.5 * SIZE.0 as f32, (1.0 - ndc.y) * 0.5 * SIZE.1 as f32);
+    (x >= 1.0 && y >= 1.0 && x < SIZE.0 as f32 - 1.0 && y < SIZE.1 as f32 - 1.0).then_some((x as u32, y as u32))
+}
+
+/// Ground points on a grid, split into those surely in the cube's shadow and those surely out
+/// of it (every point within `margin` agrees), seen by the camera past the cube.
+fn regions(light: &Light, camera: &Camera, margin: f32) -> (Vec<Pixel>, Vec<Pixel>) {
+    let (mut inside, mut outside) = (Vec::new(), Vec::new());
+    let ring: Vec<Vec3> =
+        (0..8).map(|i| i as f32 * std::f32::consts::TAU / 8.0).map(|a| Vec3::new(a.cos(), 0.0, a.sin()) * margin).collect();
+    for i in -30..=30 {
+        for j in -30..=30 {
+            let g = Vec3::new(i as f32 * 0.2, 0.0, j as f32 * 0.2);
+            let Some(p) = pixel(camera, g) else { continue };
+            if hits_cube(camera.position, g) || ring.iter().any(|o| hits_cube(camera.position, g + *o)) {
+                continue;
+            }
+            let shadowed = |q: Vec3| hits_cube(q, light_source(light, q));
+            let here = shadowed(g);
+            if ring.iter().all(|o| shadowed(g + *o) == here) {
+                if here { inside.push(p) } else { outside.push(p) }
+            }
+        }
+    }
+    (inside, outside)
+}
+
+fn rgb(image: &RgbaImage, (x, y): (u32, u32)) -> [i32; 3] {
+    let p = image.get_pixel(x, y).0;
+    [p[0] as i32, p[1] as i32, p[2] as i32]
+}
+
+#[test]
+fn each_light_type_darkens_exactly_its_shadow_on_the_ground() {
+    let camera = camera();
+    for (name, light) in lights() {
+        let (inside, outside) = regions(&light, &camera, 0.25);
+        assert!(inside.len() >= 8 && outside.len() >= 40, "{name}: {} points inside, {} outside", inside.len(), outside.len());
+        let off = render(light, Lit::Off, camera);
+        let unshadowed = render(light, Lit::Unshadowed, camera);
+        let shadowed = render(light, Lit::Shadowed, camera);
+        for &p in &inside {
+            let (o, u, s) = (rgb(&off, p), rgb(&unshadowed, p), rgb(&shadowed, p));
+            for c in 0..3 {
+                let contribution = u[c] - o[c];
+                assert!(contribution > 10, "{name}: the light adds little at {p:?} ({o:?} → {u:?}): a weak test");
+                assert!(u[c] - s[c] >= contribution - TOLERANCE, "{name}: {p:?} in shadow is {s:?}, lit {u:?}, unlit {o:?}");
+            }
+        }
+        for &p in &outside {
+            let (u, s) = (rgb(&unshadowed, p), rgb(&shadowed, p));
+            assert!((0..3).all(|c| (u[c] - s[c]).abs() <= TOLERANCE), "{name}: {p:?} out of shadow is {s:?}, unshadowed {u:?}");
+        }
+    }
+}
+
+#[test]
+fn a_plane_lit_at_a_grazing_angle_shows_no_acne() {
+    let camera = camera();
+    // 15° above the horizon: the slope that makes acne.
+    let light = Light::directional(Vec3::new(-1.0, -0.27, -0.2));
+    let (_, outside) = regions(&light, &camera, 0.25);
+    let (image, unshadowed) = (render(light, Lit::Shadowed, camera), render(light, Lit::Unshadowed, camera));
+    let values: Vec<f64> = outside.iter().map(|&p| rgb(&image, p)[1] as f64).collect();
+    let mean = values.iter().sum::<f64>() / values.len() as f64;
+    let variance = values.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / values.len() as f64;
+    let lit = outside.iter().map(|&p| rgb(&unshadowed, p)[1] as f64).sum::<f64>() / values.len() as f64;
+    assert!(lit > 60.0, "the lit ground is bright enough to show acne: {lit}");
+    assert!(variance < 1.0, "the lit ground varies by {variance} (mean {mean}) over {} points", values.len());
+    // Acne filtered to an even grey is acne too: the plane keeps all of its light.
+    assert!((mean - lit).abs() < 1.0, "the lit ground is {mean} with shadows, {lit} without");
+}
+
+/// The centre of the pixels that lost more than half of the light, against the unshadowed picture.
+fn shadow_centroid(shadowed: &RgbaImage, unshadowed: &RgbaImage, off: &RgbaImage) -> Vec2 {
+    let (mut sum, mut n) = (Vec2::ZERO, 0.0);
+    for (x, y, p) in shadowed.enumerate_pixels() {
+        let (u, o) = (unshadowed.get_pixel(x, y).0[1] as f32, off.get_pixel(x, y).0[1] as f32);
+        if u - o > 20.0 && (p.0[1] as f32) < (u + o) / 2.0 {
+            sum += Vec2::new(x as f32, y as f32);
+            n += 1.0;
+        }
+    }
+    assert!(n > 50.0, "a shadow of {n} pixels");
+    sum / n
+}
+
+#[test]
+fn cascaded_shadows_hold_still_while_the_camera_creeps() {
+    let light = lights()[0].1;
+    let a = camera();
+    let mut centroids = Vec::new();
+    // Moves far below a texel of the nearest cascade (about 1 cm here).
+    for step in [0.0, 0.0007, 0.0014] {
+        let camera = Camera { position: a.position + Vec3::new(step, 0.0, 0.0), ..a };
+        let (off, unshadowed, shadowed) =
+            (render(light, Lit::Off, camera), render(light, Lit::Unshadowed, camera), render(light, Lit::Shadowed, camera));
+        centroids.push(shadow_centroid(&shadowed, &unshadowed, &off));
+    }
+    for c in &centroids[1..] {
+        assert!(c.distance(centroids[0]) <= 1.0, "the shadow moved from {} to {c}", centroids[0]);
+    }
+}
+
+#[test]
+fn a_cube_over_a_plane_under_each_light_matches_its_reference() {
+    for (name, light) in lights() {
+        assert_scene(&format!("shadow_{name}"), &settings(), init(light, Lit::Shadowed, camera()), Tolerance::default());
+    }
+}
+
+#[test]
+fn bad_shadow_settings_fail_the_frame_with_the_reason() {
+    struct Bad;
+    impl App for Bad {
+        fn render(&mut self, frame: &mut Frame<'_>) -> lucerna::Result<()> {
+            frame.add_shadowed_light(Light::directional(Vec3::NEG_Y), ShadowSettings { cascades: 9, ..Default::default() });
+            Ok(())
+        }
+    }
+    let error = render_scene(&settings(), |_| Ok(Bad)).err().expect("the frame fails");
+    assert!(error.to_string().contains("cascades 9 is outside 1..=4"), "{error}");
+}
