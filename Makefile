@@ -86,6 +86,7 @@ bench: deps
 	$(CARGO) run --release --example bench -- --scene model --frames 300
 	$(CARGO) run --release --features opengl --example bench -- --scene terrain-256 --frames 60
 	$(CARGO) run --release --features opengl --example bench -- --scene sphere-100k --frames 120
+	$(CARGO) run --release --features opengl --example bench -- --scene shadows --frames 120
 	$(CARGO) run --release --example bench -- --scene obj-load
 	$(CARGO) run --release --example bench -- --scene noise
 	$(CARGO) run --release --example bench -- --scene procedural
@@ -99,4 +100,5 @@ pictures: deps
 	$(CARGO) run --release --example meshes -- --headless --frames 60 --size 400x300 --out examples/pictures/meshes.png
 	$(CARGO) run --release --example viewer -- tests/data/obj/spot/spot_triangulated.obj --texture tests/data/obj/spot/spot_texture.png --headless --size 400x300 --out examples/pictures/viewer.png
 	$(CARGO) run --release --example text -- --headless --size 480x200 --out examples/pictures/text.png
+	$(CARGO) run --release --example shadows -- --headless --frames 60 --size 400x300 --out examples/pictures/shadows.png
 	for e in terrain voxels caves; do $(CARGO) run --release --example $$e -- --headless --size 400x300 --out examples/pictures/$$e.png; done

@@ -12,7 +12,7 @@ pub mod anchor;
 
 use lucerna::color::linear_to_srgb;
 use lucerna::prelude::*;
-use lucerna::render::Attenuation;
+use lucerna::render::{Attenuation, ShadowSettings};
 
 /// The scenes, by their command-line names.
 pub const SCENES: [&str; 4] = ["cubes-1k", "cubes-10k", "terrain-256", "sphere-100k"];
@@ -27,6 +27,8 @@ pub struct AnchorScene {
     entities: Vec<Entity>,
     camera: Camera,
     lights: Vec<Light>,
+    /// Lights added with shadows (the `shadows` bench scene), or without when `None`.
+    shadowed: Vec<(Light, Option<ShadowSettings>)>,
     ambient: Vec3,
 }
 
@@ -71,9 +73,26 @@ impl AnchorScene {
         }
         let c = scene.camera;
         let camera = Camera { position: c.eye, forward: (c.target - c.eye).normalize(), fov_y: anchor::FOVY, near: c.near, far: c.far };
-        let scene = AnchorScene { entities, camera, lights, ambient: srgb(Vec3::splat(l.ambient)) };
+        let scene = AnchorScene { entities, camera, lights, shadowed: Vec::new(), ambient: srgb(Vec3::splat(l.ambient)) };
         // The pipelines are known now (the draws and the lights of every frame): build them
         // before the first frame, not in it.
+        gfx.warm_up(|pass| scene.record(pass))?;
+        Ok(scene)
+    }
+
+    /// The `shadows` bench scene: `cubes-1k` whose sun casts cascaded shadows (2048² maps,
+    /// reaching past the whole wall), with a spot light on the wall's middle casting one
+    /// (1024²) — or, with `cast` false, the same lights casting none.
+    pub fn with_shadows(gfx: &mut Gfx, cast: bool) -> lucerna::Result<Self> {
+        let mut scene = AnchorScene::new(gfx, "cubes-1k")?;
+        let sun = scene.lights.remove(0);
+        let spot = Light::spot(Vec3::new(0.0, 4.0, 25.0), Vec3::new(0.0, -0.15, -1.0))
+            .with_cone(0.3, 0.4)
+            .with_color(Vec3::new(1.0, 0.9, 0.7))
+            .with_attenuation(Attenuation::range(60.0));
+        let settings =
+            |resolution| cast.then_some(ShadowSettings { distance: 90.0, ..ShadowSettings::default().with_resolution(resolution) });
+        scene.shadowed = vec![(sun, settings(2048)), (spot, settings(1024))];
         gfx.warm_up(|pass| scene.record(pass))?;
         Ok(scene)
     }
@@ -82,6 +101,12 @@ impl AnchorScene {
     fn record(&self, pass: &mut Pass<'_>) {
         self.camera.apply(pass);
         pass.set_ambient(self.ambient);
+        for &(light, settings) in &self.shadowed {
+            match settings {
+                Some(settings) => pass.add_shadowed_light(light, settings),
+                None => pass.add_light(light),
+            }
+        }
         for light in &self.lights {
             pass.add_light(*light);
         }
@@ -111,12 +136,17 @@ pub fn settings() -> Settings {
 
 #[allow(dead_code)] // unused when the bench includes this file as a module
 fn main() -> std::process::ExitCode {
-    let cli = lucerna::app::Cli { usage: "--scene cubes-1k|cubes-10k|terrain-256|sphere-100k", options: &["scene"], positional: 0 };
+    let usage = "--scene cubes-1k|cubes-10k|terrain-256|sphere-100k|shadows|shadows-off";
+    let cli = lucerna::app::Cli { usage, options: &["scene"], positional: 0 };
     lucerna::run_main_with(settings(), cli, |args| {
-        let scene = args.choice("scene", &SCENES)?.to_string();
+        let choices = [&SCENES[..], &["shadows", "shadows-off"]].concat();
+        let scene = args.choice("scene", &choices)?.to_string();
         let started = std::time::Instant::now();
         Ok(move |gfx: &mut Gfx| {
-            let app = AnchorScene::new(gfx, &scene)?;
+            let app = match scene.as_str() {
+                "shadows" | "shadows-off" => AnchorScene::with_shadows(gfx, scene == "shadows")?,
+                name => AnchorScene::new(gfx, name)?,
+            };
             Ok(Reporting { app, scene, started, last: None, frames: 0 })
         })
     })

@@ -57,7 +57,8 @@ use lucerna::app::Args;
 use lucerna::scene::{Model, ModelOptions};
 use lucerna::{Settings, ValidationMode};
 
-const SCENES: &str = "triangle, text-10k, showcase, cubes-1k, cubes-10k, terrain-256, sphere-100k, model, obj-load, noise, procedural";
+const SCENES: &str =
+    "triangle, text-10k, showcase, cubes-1k, cubes-10k, terrain-256, sphere-100k, shadows, model, obj-load, noise, procedural";
 
 /// Interleaved runs per path; the fastest of each is reported.
 const ROUNDS: usize = 3;
@@ -223,6 +224,7 @@ fn run() -> lucerna::Result<()> {
                 );
             }
         }
+        "shadows" => shadows_bench(args.frames.unwrap_or(ANCHOR_FRAMES))?,
         "noise" => noise_bench(),
         "procedural" => procedural_bench()?,
         other => return Err(lucerna::Error::InvalidArgument(format!("unknown scene {other:?}; scenes: {SCENES}"))),
@@ -255,6 +257,41 @@ fn median_of(values: &[f64]) -> f64 {
 /// `0.981,1.002,0.990`.
 fn list(values: &[f64]) -> String {
     values.iter().map(|v| format!("{v:.3}")).collect::<Vec<_>>().join(",")
+}
+
+/// `cubes-1k` with a cascaded sun shadow and a spot shadow, against the same scene and lights
+/// casting none, alternated `ANCHOR_ROUNDS` times (and on GL when compiled in); medians and the
+/// share of the shadowed frame the shadows take (`1 − fps_shadowed / fps_plain`).
+fn shadows_bench(frames: u32) -> lucerna::Result<()> {
+    let settings = Settings { frames, headless: true, validation: ValidationMode::Off, ..anchor_scenes::settings() };
+    let (mut on, mut off, mut gl_on, mut gl_off) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+    for round in 0..ANCHOR_ROUNDS {
+        let shadowed = || engine(&settings, |gfx| anchor_scenes::AnchorScene::with_shadows(gfx, true));
+        let plain = || engine(&settings, |gfx| anchor_scenes::AnchorScene::with_shadows(gfx, false));
+        if round % 2 == 0 {
+            on.push(shadowed()?);
+            off.push(plain()?);
+        } else {
+            off.push(plain()?);
+            on.push(shadowed()?);
+        }
+        let (mut side_on, mut side_off) = (GlSide::default(), GlSide::default());
+        side_on.round(&settings, |gfx| anchor_scenes::AnchorScene::with_shadows(gfx, true))?;
+        side_off.round(&settings, |gfx| anchor_scenes::AnchorScene::with_shadows(gfx, false))?;
+        gl_on.extend(side_on.0);
+        gl_off.extend(side_off.0);
+    }
+    for (backend, on, off) in [("vulkan", on, off), ("gl", gl_on, gl_off)] {
+        let shares: Vec<f64> = paired_ratios(&on, &off).iter().map(|r| 1.0 - r).collect();
+        let (Some(a), Some(b)) = (median(on), median(off)) else {
+            println!("scene=shadows backend={backend} skipped (build with --features opengl)");
+            continue;
+        };
+        println!("{}", a.line_on("shadows", "engine", backend));
+        println!("{}", b.line_on("shadows-off", "engine", backend));
+        println!("scene=shadows backend={backend} shadow_share_of_frame={:.3} rounds={}", median_of(&shares), list(&shares));
+    }
+    Ok(())
 }
 
 /// An anchor scene: the public-API app of `examples/anchor.rs` against the limit renderer of

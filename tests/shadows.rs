@@ -3,8 +3,12 @@
 //! whose neighbours' rays do too), the shadowed picture must have lost the light's whole
 //! contribution there (it equals the picture with the light off), and for points whose rays
 //! and neighbours' rays all miss it, nothing (it equals the picture without shadows). Also: no
-//! acne on a plane lit at a grazing angle, cascades that hold still while the camera creeps,
-//! and a reference picture per light type (the same on Vulkan and GL).
+//! acne on a plane lit at a grazing angle, cascades that hold still while the camera creeps, and
+//! a reference picture per light type and of the `shadows` example (the same on Vulkan and GL).
+
+#[allow(dead_code)]
+#[path = "../examples/shadows.rs"]
+mod shadows_example;
 
 use lucerna::glam::{Mat4, Vec2, Vec3, Vec4};
 use lucerna::image::RgbaImage;
@@ -246,4 +250,10 @@ fn bad_shadow_settings_fail_the_frame_with_the_reason() {
     }
     let error = render_scene(&settings(), |_| Ok(Bad)).err().expect("the frame fails");
     assert!(error.to_string().contains("cascades 9 is outside 1..=4"), "{error}");
+}
+
+#[test]
+fn the_shadows_example_at_frame_30_matches_its_reference() {
+    let settings = Settings { width: 200, height: 150, frames: 30, ..shadows_example::settings() };
+    assert_scene("shadows_example", &settings, shadows_example::Shadows::new, Tolerance::default());
 }

@@ -74,21 +74,23 @@ void main() {
     Lighting sum = Lighting(frame.ambient.rgb, vec3(0.0));
     for (uint i = 0u; i < directional; i++) {
         Light light = light_at(i);
-        if (SHADOWS && light.shadow.x >= 0.0) {
+        // Shadowed lights come first in each kind; the count is fixed when the pipeline is
+        // built (llvmpipe would run a branch on the light's data for every light).
+        if (i < SHADOWED_DIRECTIONAL) {
             light.color.rgb *= directional_visibility(light, v_world.xyz, n);
         }
         add_directional_light(sum, light, n, v, shininess);
     }
     for (uint i = directional; i < directional + points; i++) {
         Light light = light_at(i);
-        if (SHADOWS && light.shadow.x >= 0.0) {
+        if (i - directional < SHADOWED_POINT) {
             light.color.rgb *= point_visibility(light, v_world.xyz, n);
         }
         add_point_light(sum, light, v_world.xyz, n, v, shininess);
     }
     for (uint i = directional + points; i < directional + points + spots; i++) {
         Light light = light_at(i);
-        if (SHADOWS && light.shadow.x >= 0.0) {
+        if (i - directional - points < SHADOWED_SPOT) {
             light.color.rgb *= spot_visibility(light, v_world.xyz, n);
         }
         add_spot_light(sum, light, v_world.xyz, n, v, shininess);

@@ -1,6 +1,6 @@
 // Shadow lookups (render::shadow plans the views, backend::batch::shadow lays them out): every
-// view is a layer of one depth array, sampled with hardware depth comparison. A frame without
-// shadowed lights sets SHADOWS false and none of this runs.
+// view is a layer of one depth array, sampled with depth comparison. A frame without
+// shadowed lights specializes all of this away.
 #ifndef LUCERNA_SHADOW_GLSL
 #define LUCERNA_SHADOW_GLSL
 
@@ -20,47 +20,76 @@ layout(std140, set = 0, binding = 3) uniform ShadowViews {
 };
 layout(set = 0, binding = 4) uniform sampler2DArrayShadow shadow_maps;
 
-layout(constant_id = 12) const bool SHADOWS = false;
+// How many lights of each kind cast shadows: the first ones of their kind (lights are sorted
+// so, backend::batch::LightLayout::shadowed). A lookup exists only for them.
+layout(constant_id = 12) const uint SHADOWED_DIRECTIONAL = 0u;
+layout(constant_id = 13) const uint SHADOWED_POINT = 0u;
+layout(constant_id = 14) const uint SHADOWED_SPOT = 0u;
 
-// How much of view `index`'s light reaches `world` (1 lit … 0 shadowed): the receiver moved
-// `offset` along its normal n, then four bilinear comparisons around its texel (3×3 texels).
-// `inside` says whether the point fell within the view, far enough from its edges to filter.
-float view_visibility(int index, vec3 world, vec3 n, float offset, out bool inside) {
-    mat4 m = shadow_views[index].view_projection;
+// Bilinear filtering of four depth comparisons around `uv` (texels of the whole layer): one
+// gather and its weights, the same on every device (few filter depth formats linearly:
+// lavapipe does not, so the hardware filter would differ between backends).
+float bilinear_compare(vec2 uv, float layer, float depth, float size) {
+    vec2 t = uv * size - 0.5;
+    vec2 f = fract(t);
+    vec2 center = (floor(t) + 1.0) / size;
+    // x (0, 1), y (1, 1), z (1, 0), w (0, 0): the four texels around `center`.
+    vec4 lit = textureGather(shadow_maps, vec3(center, layer), depth);
+    return mix(mix(lit.w, lit.z, f.x), mix(lit.x, lit.y, f.x), f.y);
+}
+
+// Where `world` falls in view `index` (the receiver moved `offset` along its normal n first):
+// `coords` is its layer position and depth; false when it lies outside the view or too near
+// its edges to filter.
+bool view_coords(int index, vec3 world, vec3 n, float offset, out vec3 coords) {
     vec4 params = shadow_views[index].params;
-    vec4 clip = m * vec4(world + n * (params.w * offset), 1.0);
+    vec4 clip = shadow_views[index].view_projection * vec4(world + n * (params.w * offset), 1.0);
     vec3 ndc = clip.xyz / clip.w;
     // The maps are drawn +Y up like the frame: row 0 is the view's top (ndc y = +1).
     vec2 uv = vec2(0.5 + 0.5 * ndc.x, 0.5 - 0.5 * ndc.y);
     float texel = params.z;
-    inside = all(greaterThan(uv, vec2(2.0 * texel))) && all(lessThan(uv, vec2(1.0 - 2.0 * texel))) && ndc.z <= 1.0 && clip.w > 0.0;
-    uv = clamp(uv, vec2(1.5 * texel), vec2(1.0 - 1.5 * texel)) * params.y;
-    float h = 0.5 * texel * params.y;
-    float sum = texture(shadow_maps, vec4(uv + vec2(-h, -h), params.x, ndc.z))
-              + texture(shadow_maps, vec4(uv + vec2(h, -h), params.x, ndc.z))
-              + texture(shadow_maps, vec4(uv + vec2(-h, h), params.x, ndc.z))
-              + texture(shadow_maps, vec4(uv + vec2(h, h), params.x, ndc.z));
-    return sum * 0.25;
+    coords = vec3(clamp(uv, vec2(2.0 * texel), vec2(1.0 - 2.0 * texel)) * params.y, ndc.z);
+    return all(greaterThan(uv, vec2(2.0 * texel))) && all(lessThan(uv, vec2(1.0 - 2.0 * texel))) && ndc.z <= 1.0 && clip.w > 0.0;
 }
 
-// A directional light's cascades: the first one the point lies well inside; lit beyond them.
+// How much of view `index`'s light reaches `coords` (1 lit … 0 shadowed; an empty view lights
+// everything): four bilinear comparisons half a texel around it (a 3×3-texel tent).
+float view_visibility(int index, vec3 coords) {
+    vec4 params = shadow_views[index].params;
+    float size = params.y / params.z;
+    float h = 0.5 / size;
+    vec2 uv = coords.xy;
+    float sum = bilinear_compare(uv + vec2(-h, -h), params.x, coords.z, size)
+              + bilinear_compare(uv + vec2(h, -h), params.x, coords.z, size)
+              + bilinear_compare(uv + vec2(-h, h), params.x, coords.z, size)
+              + bilinear_compare(uv + vec2(h, h), params.x, coords.z, size);
+    // Layer −1: no caster in the view (backend::batch::ShadowView::empty).
+    return params.x < 0.0 ? 1.0 : sum * 0.25;
+}
+
+// A directional light's cascades: the first one the point lies well inside, chosen without
+// branching on it (llvmpipe runs every side of a branch that differs between pixels), then
+// sampled once; lit beyond them.
 float directional_visibility(Light light, vec3 world, vec3 n) {
     int first = int(light.shadow.x);
     int count = int(light.shadow.y);
-    for (int i = 0; i < count; i++) {
-        bool inside;
-        float v = view_visibility(first + i, world, n, 1.0, inside);
-        if (inside) {
-            return v;
-        }
+    int chosen = -1;
+    vec3 coords = vec3(0.0);
+    for (int i = count - 1; i >= 0; i--) {
+        vec3 c;
+        bool inside = view_coords(first + i, world, n, 1.0, c);
+        chosen = inside ? first + i : chosen;
+        coords = inside ? c : coords;
     }
-    return 1.0;
+    return chosen < 0 ? 1.0 : view_visibility(max(chosen, 0), coords);
 }
 
 // A spot light's one view (outside it the cone gives no light anyway).
 float spot_visibility(Light light, vec3 world, vec3 n) {
-    bool inside;
-    return view_visibility(int(light.shadow.x), world, n, distance(light.position.xyz, world), inside);
+    int index = int(light.shadow.x);
+    vec3 coords;
+    view_coords(index, world, n, distance(light.position.xyz, world), coords);
+    return view_visibility(index, coords);
 }
 
 // A point light's cube face along the major axis from the light (render::shadow::CUBE_FACES).
@@ -75,8 +104,10 @@ float point_visibility(Light light, vec3 world, vec3 n) {
     } else {
         face = d.z > 0.0 ? 4 : 5;
     }
-    bool inside;
-    return view_visibility(int(light.shadow.x) + face, world, n, length(d), inside);
+    int index = int(light.shadow.x) + face;
+    vec3 coords;
+    view_coords(index, world, n, length(d), coords);
+    return view_visibility(index, coords);
 }
 
 #endif

@@ -152,6 +152,18 @@ impl<'a> Pass<'a> {
         };
         let center = if blend { transform.transform_point3(mesh.bounds.map_or(Vec3::ZERO, |b| b.center())) } else { Vec3::ZERO };
         let instance = Instance::new(transform, linear_tint * material.diffuse);
+        // Casters' world box (Arvo's: the centre moved, the half size through |M|), so that
+        // shadow views holding none are skipped.
+        if material.lit
+            && !blend
+            && mesh.topology.is_triangles()
+            && let Some(b) = &mesh.bounds
+        {
+            let (c, e) = (transform.transform_point3(b.center()), (b.max - b.min) * 0.5);
+            let m = glam::Mat3::from_mat4(transform);
+            let half = m.x_axis.abs() * e.x + m.y_axis.abs() * e.y + m.z_axis.abs() * e.z;
+            self.scene.add_caster_bounds(c - half, c + half);
+        }
         self.scene.push_lazy((material.id, mesh.id), blend, header, instance, center);
     }
 

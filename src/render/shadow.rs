@@ -18,6 +18,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use glam::{Mat4, Vec3, Vec4};
 
 use super::light::{Attenuation, Light};
+use crate::backend::batch::shadow::box_in_view;
 use crate::backend::batch::{MAX_SHADOWED_LIGHTS, SceneBatch, ShadowView};
 use crate::error::{Error, Result};
 
@@ -115,7 +116,10 @@ pub(crate) fn plan(batch: &mut SceneBatch, lights: &[ShadowedLight]) {
     let camera = CameraFrustum::of(batch.view_projection, batch.camera_position);
     for shadowed in lights.iter().take(MAX_SHADOWED_LIGHTS) {
         let first = batch.shadow_views.len();
-        let views = light_views(&shadowed.light, &shadowed.settings, &camera);
+        let mut views = light_views(&shadowed.light, &shadowed.settings, &camera);
+        for view in &mut views {
+            view.empty = batch.caster_bounds.is_none_or(|(min, max)| !box_in_view(&view.view_projection, min, max));
+        }
         let count = views.len();
         batch.shadow_views.extend(views);
         if let Some(gpu) = batch.lights.get_mut(shadowed.index) {
@@ -133,6 +137,7 @@ pub fn light_views(light: &Light, settings: &ShadowSettings, camera: &CameraFrus
         depth_bias: settings.depth_bias,
         slope_bias: settings.slope_bias,
         normal_offset,
+        empty: false,
     };
     match *light {
         Light::Directional { direction, .. } => cascades(direction, settings, resolution, camera)
@@ -344,6 +349,25 @@ mod tests {
             let p = face.view_projection.project_point3(Vec3::Y + axis);
             assert!(p.x.abs() < 1e-4 && p.y.abs() < 1e-4 && p.z > 0.0 && p.z < 1.0, "{axis}: {p}");
         }
+    }
+
+    #[test]
+    fn views_without_a_caster_in_them_are_marked_empty() {
+        let mut batch = SceneBatch::default();
+        let cam = Camera::look_at(Vec3::new(0.0, 5.0, 10.0), Vec3::ZERO);
+        (batch.view_projection, batch.camera_position) = (cam.view_projection(1.5), cam.position);
+        let lamp = Light::point(Vec3::new(0.0, 3.0, 0.0)).with_attenuation(Attenuation::range(10.0));
+        batch.lights.push(lamp.to_gpu());
+        // Everything lies below the lamp: its +Y face sees nothing.
+        batch.add_caster_bounds(Vec3::new(-5.0, -1.0, -5.0), Vec3::new(5.0, 1.0, 5.0));
+        plan(&mut batch, &[ShadowedLight { index: 0, light: lamp, settings: ShadowSettings::default() }]);
+        let empty: Vec<bool> = batch.shadow_views.iter().map(|v| v.empty).collect();
+        assert_eq!(empty, [false, false, true, false, false, false], "faces +X, -X, +Y, -Y, +Z, -Z");
+        assert_eq!(batch.lights[0].shadow, Vec4::new(0.0, 6.0, 0.0, 0.0), "its views: the first six");
+        let mut none = SceneBatch::default();
+        none.lights.push(lamp.to_gpu());
+        plan(&mut none, &[ShadowedLight { index: 0, light: lamp, settings: ShadowSettings::default() }]);
+        assert!(none.shadow_views.iter().all(|v| v.empty), "no casters at all: nothing to draw");
     }
 
     #[test]

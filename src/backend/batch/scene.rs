@@ -119,13 +119,15 @@ pub struct LightLayout {
     pub inverse: bool,
     /// The fog's form ([`GpuFog::mode`]); [`GpuFog::NONE`] costs nothing per fragment.
     pub fog: u32,
-    /// Some light casts shadows (the shadow lookups exist only then).
-    pub shadows: bool,
+    /// Lights of each kind that cast shadows (the first ones of their kind, [`SceneBatch::prepare`]):
+    /// the shaders look shadows up for those alone, a choice made when the pipeline is built —
+    /// llvmpipe runs both sides of a branch it cannot prove the same for every pixel.
+    pub shadowed: [u32; 3],
 }
 
 impl LightLayout {
-    /// The lit shaders' light, fog and shadow specialization constants (ids 4–9, 11, 12).
-    pub fn specialization(&self) -> [(u32, u32); 8] {
+    /// The lit shaders' light, fog and shadow specialization constants (ids 4–9, 11–14).
+    pub fn specialization(&self) -> [(u32, u32); 10] {
         let count = |n: u32| if n > MAX_FIXED_LIGHTS { LIGHTS_DYNAMIC } else { n };
         [
             (4, count(self.counts[0])),
@@ -135,23 +137,30 @@ impl LightLayout {
             (8, self.windowed as u32),
             (9, self.inverse as u32),
             (11, self.fog),
-            (12, self.shadows as u32),
+            (12, self.shadowed[0]),
+            (13, self.shadowed[1]),
+            (14, self.shadowed[2]),
         ]
     }
 }
 
 /// A scene pipeline's specialization constants: `(constant_id, value)`.
-pub type SceneSpecialization = [(u32, u32); 12];
+pub type SceneSpecialization = [(u32, u32); 14];
 
 /// All specialization constants of a scene pipeline: the draw's and the frame's lights'.
 pub fn scene_specialization(key: &PipelineKey, lights: &LightLayout) -> SceneSpecialization {
     let (k, l) = (key.specialization(), lights.specialization());
-    [k[0], k[1], k[2], k[3], l[0], l[1], l[2], l[3], l[4], l[5], l[6], l[7]]
+    [k[0], k[1], k[2], k[3], l[0], l[1], l[2], l[3], l[4], l[5], l[6], l[7], l[8], l[9]]
 }
 
 /// A light's kind as `shaders/include/phong.glsl` numbers it: 0 directional, 1 point, 2 spot.
 fn light_kind(light: &GpuLight) -> u32 {
     light.attenuation.w as u32
+}
+
+/// Whether a light casts shadows (has shadow views).
+fn casts(light: &GpuLight) -> bool {
+    light.shadow.x >= 0.0
 }
 
 /// Bytes of one [`GpuLight`].
@@ -348,6 +357,9 @@ pub struct SceneBatch {
     pub fog: GpuFog,
     /// This frame's shadow views, in layer order (`super::shadow`).
     pub shadow_views: Vec<ShadowView>,
+    /// World-space box around every shadow caster drawn this frame (`min`, `max`), for
+    /// skipping views that hold none.
+    pub caster_bounds: Option<(Vec3, Vec3)>,
 }
 
 impl Default for SceneBatch {
@@ -367,6 +379,7 @@ impl Default for SceneBatch {
             wireframe: false,
             fog: GpuFog::default(),
             shadow_views: Vec::new(),
+            caster_bounds: None,
         }
     }
 }
@@ -419,6 +432,14 @@ impl SceneBatch {
         group.instances.push(instance);
     }
 
+    /// Grows [`Self::caster_bounds`] by a caster's world box.
+    pub fn add_caster_bounds(&mut self, min: Vec3, max: Vec3) {
+        self.caster_bounds = Some(match self.caster_bounds {
+            Some((a, b)) => (a.min(min), b.max(max)),
+            None => (min, max),
+        });
+    }
+
     /// Lets the batch write instances straight into `arena` (from the backend, for this frame).
     pub fn set_arena(&mut self, arena: Option<InstanceArena>) {
         self.arena = arena;
@@ -444,6 +465,7 @@ impl SceneBatch {
         self.blended.clear();
         self.lights.clear();
         self.shadow_views.clear();
+        self.caster_bounds = None;
         let defaults = SceneBatch::default();
         (self.view_projection, self.camera_position, self.ambient, self.wireframe, self.fog) =
             (defaults.view_projection, defaults.camera_position, defaults.ambient, defaults.wireframe, defaults.fog);
@@ -457,11 +479,12 @@ impl SceneBatch {
     /// Sorts blended draws back to front and lists the frame's draws: opaque groups in arrival
     /// order (first their runs in the arena, then what is in their lists), then blended ones,
     /// with their ranges in the instance stream ([`Self::write_instances`]). Groups the lights
-    /// by kind — directional, point, spot, each kind in the order added — as the lit shaders
-    /// read them (one branch-free loop per kind). Returns the number of instances.
+    /// by kind — directional, point, spot; in each kind those casting shadows first, then in
+    /// the order added — as the lit shaders read them (one branch-free loop per kind). Returns
+    /// the number of instances.
     pub fn prepare(&mut self, draws: &mut Vec<PreparedDraw>) -> usize {
         self.blended.sort_by(|a, b| b.2.total_cmp(&a.2));
-        self.lights.sort_by_key(light_kind);
+        self.lights.sort_by_key(|l| (light_kind(l), !casts(l)));
         draws.clear();
         for g in self.groups.iter().filter(|g| g.run.1 > 0) {
             draws.push((g.header, g.run.0, g.run.1));
@@ -494,6 +517,11 @@ impl SceneBatch {
         }
     }
 
+    fn shadowed_counts(&self) -> [u32; 3] {
+        let count = |k: u32| self.lights.iter().filter(|l| light_kind(l) == k && casts(l)).count() as u32;
+        [count(0), count(1), count(2)]
+    }
+
     fn light_counts(&self) -> [u32; 3] {
         let count = |k: u32| self.lights.iter().filter(|l| light_kind(l) == k).count() as u32;
         [count(0), count(1), count(2)]
@@ -522,8 +550,8 @@ impl SceneBatch {
             windowed |= l.cone.z > 0.0;
             inverse |= l.attenuation.truncate() != Vec3::X;
         }
-        let shadows = !self.shadow_views.is_empty();
-        LightLayout { counts, storage: self.lights.len() > MAX_UNIFORM_LIGHTS, windowed, inverse, fog: self.fog.mode, shadows }
+        let shadowed = self.shadowed_counts();
+        LightLayout { counts, storage: self.lights.len() > MAX_UNIFORM_LIGHTS, windowed, inverse, fog: self.fog.mode, shadowed }
     }
 }
 
@@ -566,12 +594,12 @@ mod tests {
         assert_eq!(order, [3.0, 1.0, 4.0, 2.0], "directional, points in the order added, spot");
         assert_eq!(batch.uniforms().counts, UVec4::new(1, 2, 1, 4));
         let layout = batch.light_layout();
-        assert_eq!(layout, LightLayout { counts: [1, 2, 1], storage: false, windowed: false, inverse: false, fog: 0, shadows: false });
-        assert_eq!(layout.specialization(), [(4, 1), (5, 2), (6, 1), (7, 0), (8, 0), (9, 0), (11, 0), (12, 0)]);
+        assert_eq!(layout, LightLayout { counts: [1, 2, 1], storage: false, windowed: false, inverse: false, fog: 0, shadowed: [0; 3] });
+        assert_eq!(layout.specialization(), [(4, 1), (5, 2), (6, 1), (7, 0), (8, 0), (9, 0), (11, 0), (12, 0), (13, 0), (14, 0)]);
         batch.lights = (0..200).map(|i| light(1.0, i as f32)).collect();
         let many = batch.light_layout();
         let expected =
-            LightLayout { counts: [0, MAX_FIXED_LIGHTS + 1, 0], storage: true, windowed: false, inverse: false, fog: 0, shadows: false };
+            LightLayout { counts: [0, MAX_FIXED_LIGHTS + 1, 0], storage: true, windowed: false, inverse: false, fog: 0, shadowed: [0; 3] };
         assert_eq!(many, expected);
         assert_eq!(many.specialization()[1], (5, u32::MAX), "many point lights: the count is read at run time");
     }

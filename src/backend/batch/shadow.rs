@@ -8,7 +8,7 @@
 //! scales its coordinates), so each light keeps its own resolution in one texture binding.
 
 use bytemuck::{Pod, Zeroable};
-use glam::{Mat4, Vec4};
+use glam::{Mat4, Vec3, Vec4};
 
 use super::scene::{DrawHeader, PreparedDraw};
 
@@ -34,6 +34,8 @@ pub struct ShadowView {
     /// How far receivers move along their normal before the lookup, in world units (for
     /// perspective views: per unit of distance from the light).
     pub normal_offset: f32,
+    /// No caster lies in the view: it is not rendered, and the shaders treat it as lit.
+    pub empty: bool,
 }
 
 /// A view as the lit shaders read it (std140, 80 bytes).
@@ -51,9 +53,9 @@ const _: () = assert!(std::mem::size_of::<GpuShadowView>() == 80);
 /// Bytes of the lit shaders' shadow view block (all of it is bound).
 pub const SHADOW_VIEWS_SIZE: u64 = (MAX_SHADOW_VIEWS * std::mem::size_of::<GpuShadowView>()) as u64;
 
-/// The side of the frame's shadow map array: its largest view (0: no views).
+/// The side of the frame's shadow map array: its largest view that is drawn (0: none is).
 pub fn shadow_map_size(views: &[ShadowView]) -> u32 {
-    views.iter().map(|v| v.resolution).max().unwrap_or(0)
+    views.iter().filter(|v| !v.empty).map(|v| v.resolution).max().unwrap_or(0)
 }
 
 /// The views' block for the shaders, every entry past the views zeroed.
@@ -62,9 +64,22 @@ pub fn gpu_shadow_views(views: &[ShadowView]) -> [GpuShadowView; MAX_SHADOW_VIEW
     let mut out = [GpuShadowView::zeroed(); MAX_SHADOW_VIEWS];
     for (i, (slot, v)) in out.iter_mut().zip(views).enumerate() {
         let res = v.resolution.max(1) as f32;
-        *slot = GpuShadowView { view_projection: v.view_projection, params: Vec4::new(i as f32, res / size, 1.0 / res, v.normal_offset) };
+        // Layer −1: an empty view, lit everywhere.
+        let layer = if v.empty { -1.0 } else { i as f32 };
+        *slot = GpuShadowView { view_projection: v.view_projection, params: Vec4::new(layer, res / size, 1.0 / res, v.normal_offset) };
     }
     out
+}
+
+/// Whether any part of the box `min..max` can lie inside the view of `view_projection` (depth
+/// 0..1): false only when all eight corners are outside the same clip plane.
+pub fn box_in_view(view_projection: &Mat4, min: Vec3, max: Vec3) -> bool {
+    let corners: [Vec4; 8] = std::array::from_fn(|i| {
+        let pick = |bit: usize, a: f32, b: f32| if i & bit == 0 { a } else { b };
+        *view_projection * Vec4::new(pick(1, min.x, max.x), pick(2, min.y, max.y), pick(4, min.z, max.z), 1.0)
+    });
+    let planes: [fn(&Vec4) -> bool; 6] = [|c| c.x > c.w, |c| c.x < -c.w, |c| c.y > c.w, |c| c.y < -c.w, |c| c.z > c.w, |c| c.z < 0.0];
+    !planes.iter().any(|outside| corners.iter().all(outside))
 }
 
 /// Whether a draw casts shadows: opaque and cut-out triangles of lit materials (blended
@@ -91,8 +106,14 @@ mod tests {
 
     #[test]
     fn smaller_views_use_a_corner_of_the_largest_views_layer() {
-        let view =
-            |resolution| ShadowView { view_projection: Mat4::IDENTITY, resolution, depth_bias: 1.0, slope_bias: 1.0, normal_offset: 0.5 };
+        let view = |resolution| ShadowView {
+            view_projection: Mat4::IDENTITY,
+            resolution,
+            depth_bias: 1.0,
+            slope_bias: 1.0,
+            normal_offset: 0.5,
+            empty: false,
+        };
         let views = [view(2048), view(512)];
         assert_eq!(shadow_map_size(&views), 2048);
         assert_eq!(shadow_map_size(&[]), 0);
@@ -100,5 +121,20 @@ mod tests {
         assert_eq!(gpu[0].params, Vec4::new(0.0, 1.0, 1.0 / 2048.0, 0.5));
         assert_eq!(gpu[1].params, Vec4::new(1.0, 0.25, 1.0 / 512.0, 0.5));
         assert_eq!(gpu[2], GpuShadowView::zeroed());
+        let empty = gpu_shadow_views(&[ShadowView { empty: true, ..view(64) }]);
+        assert_eq!(empty[0].params.x, -1.0, "an empty view has no layer");
+    }
+
+    #[test]
+    fn boxes_are_in_a_view_unless_wholly_outside_one_plane() {
+        let ortho = Mat4::orthographic_rh(-1.0, 1.0, -1.0, 1.0, 0.0, 10.0);
+        assert!(!box_in_view(&ortho, Vec3::new(-0.5, -0.5, 0.5), Vec3::splat(0.9)), "in front of the near plane");
+        assert!(box_in_view(&ortho, Vec3::new(-0.5, -0.5, -5.0), Vec3::new(0.5, 0.5, -4.0)));
+        assert!(box_in_view(&ortho, Vec3::new(0.9, 0.9, -5.0), Vec3::new(3.0, 3.0, -4.0)), "a corner inside");
+        assert!(!box_in_view(&ortho, Vec3::new(1.1, -0.5, -5.0), Vec3::new(3.0, 0.5, -4.0)), "right of it");
+        let perspective = Mat4::perspective_rh(1.0, 1.0, 0.1, 10.0);
+        assert!(!box_in_view(&perspective, Vec3::new(-1.0, -1.0, 1.0), Vec3::new(1.0, 1.0, 2.0)), "behind the eye");
+        assert!(!box_in_view(&perspective, Vec3::new(-1.0, -1.0, -30.0), Vec3::new(1.0, 1.0, -20.0)), "past the far plane");
+        assert!(box_in_view(&perspective, Vec3::new(-1.0, -1.0, -3.0), Vec3::new(1.0, 1.0, 3.0)), "around the eye");
     }
 }

@@ -262,8 +262,9 @@ impl Backend for GlGfx {
     }
 
     fn draw_scene(&self, batch: &mut SceneBatch) -> Result<()> {
+        let Some(target) = &self.target else { return Ok(()) };
         // SAFETY: the context is current; the target is bound (begin_frame).
-        unsafe { self.scene.borrow_mut().record(self.gl(), batch) }
+        unsafe { self.scene.borrow_mut().record(self.gl(), batch, target) }
     }
 
     fn warm_scene(&self, batch: &mut SceneBatch) -> Result<usize> {

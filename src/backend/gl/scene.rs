@@ -12,6 +12,7 @@ use super::program;
 use super::shadow::GlShadows;
 use super::state::{self, bind_texture};
 use super::stream::Stream;
+use super::target::Target;
 use crate::backend::batch::{
     ABSENT_COLOR, ABSENT_NORMAL, ABSENT_UV, ATTRIBUTE_SIZES, INSTANCE_SIZE, LIGHT_SIZE, LightLayout, MAX_UNIFORM_LIGHTS, MaterialBinding,
     PipelineKey, PreparedDraw, SceneBatch, SceneSpecialization, scene_specialization, shadow,
@@ -90,12 +91,12 @@ impl GlScene {
         }
     }
 
-    /// Draws the frame's scene into the bound framebuffer.
+    /// Draws the frame's scene into `target` (bound).
     ///
     /// # Safety
     /// `gl` is current on this thread; every name drawn with is alive until the frame's
     /// garbage collection.
-    pub unsafe fn record(&mut self, gl: &glow::Context, frame: &mut SceneBatch) -> Result<()> {
+    pub unsafe fn record(&mut self, gl: &glow::Context, frame: &mut SceneBatch, target: &Target) -> Result<()> {
         if frame.is_empty() {
             return Ok(());
         }
@@ -123,7 +124,7 @@ impl GlScene {
             if !frame.shadow_views.is_empty() {
                 self.casters.clear();
                 self.casters.extend(shadow::shadow_casters(&self.draws).copied());
-                self.shadows.record(gl, &frame.shadow_views, &self.casters, self.instances.buffer)?;
+                self.shadows.record(gl, &frame.shadow_views, &self.casters, self.instances.buffer, target)?;
                 self.shadow_views.upload(gl, bytemuck::cast_slice(&shadow::gpu_shadow_views(&frame.shadow_views)));
                 gl.bind_buffer_base(glow::UNIFORM_BUFFER, SHADOW_VIEWS, Some(self.shadow_views.buffer));
             }

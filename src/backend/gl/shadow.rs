@@ -9,6 +9,7 @@ use glow::HasContext;
 use super::program;
 use super::state;
 use super::stream::Stream;
+use super::target::Target;
 use crate::backend::batch::{ATTRIBUTE_SIZES, INSTANCE_SIZE, PreparedDraw, ShadowView, shadow};
 use crate::backend::desc::{Blend, Cull, RenderState, Topology};
 use crate::error::{Error, Result};
@@ -36,8 +37,9 @@ impl GlShadows {
         }
     }
 
-    /// Draws every view's depth pass of the `casters` (instances from `instances`), leaving the
-    /// framebuffer and viewport as it found them and the array bound at [`SHADOW_UNIT`].
+    /// Draws every view's depth pass of the `casters` (instances from `instances`), then binds
+    /// `target` again and the array at [`SHADOW_UNIT`]. (The target is passed in, not queried:
+    /// a `glGet` waits for Mesa's GL thread to drain.)
     ///
     /// # Safety
     /// `gl` is current; the scene's vertex array is bound; every name drawn with is alive.
@@ -47,14 +49,17 @@ impl GlShadows {
         views: &[ShadowView],
         casters: &[PreparedDraw],
         instances: glow::Buffer,
+        target: &Target,
     ) -> Result<()> {
         // SAFETY: the caller guarantees a current context and live names.
         unsafe {
-            let texture = self.maps(gl, shadow::shadow_map_size(views), views.len() as u32)?;
+            let size = shadow::shadow_map_size(views);
+            if size == 0 {
+                // Every view is empty: nothing to draw, the shaders read them as lit.
+                return Ok(());
+            }
+            let texture = self.maps(gl, size, views.len() as u32)?;
             let program = self.program(gl)?;
-            let previous = gl.get_parameter_i32(glow::DRAW_FRAMEBUFFER_BINDING) as u32;
-            let mut viewport = [0i32; 4];
-            gl.get_parameter_i32_slice(glow::VIEWPORT, &mut viewport);
             gl.bind_framebuffer(glow::FRAMEBUFFER, Some(self.framebuffer));
             gl.draw_buffer(glow::NONE);
             gl.read_buffer(glow::NONE);
@@ -70,7 +75,7 @@ impl GlShadows {
             state::apply(gl, &state(Topology::Triangles));
             gl.enable(glow::POLYGON_OFFSET_FILL);
             gl.enable(glow::SCISSOR_TEST);
-            for (layer, view) in views.iter().enumerate() {
+            for (layer, view) in views.iter().enumerate().filter(|(_, v)| !v.empty) {
                 gl.framebuffer_texture_layer(glow::FRAMEBUFFER, glow::DEPTH_ATTACHMENT, Some(texture), 0, layer as i32);
                 let status = gl.check_framebuffer_status(glow::FRAMEBUFFER);
                 if status != glow::FRAMEBUFFER_COMPLETE {
@@ -98,8 +103,7 @@ impl GlShadows {
             }
             gl.disable(glow::SCISSOR_TEST);
             gl.disable(glow::POLYGON_OFFSET_FILL);
-            gl.bind_framebuffer(glow::FRAMEBUFFER, std::num::NonZeroU32::new(previous).map(glow::NativeFramebuffer));
-            gl.viewport(viewport[0], viewport[1], viewport[2], viewport[3]);
+            target.rebind(gl);
             gl.active_texture(glow::TEXTURE0 + SHADOW_UNIT);
             gl.bind_texture(glow::TEXTURE_2D_ARRAY, Some(texture));
             gl.bind_sampler(SHADOW_UNIT, None);
@@ -134,8 +138,9 @@ impl GlShadows {
             gl.bind_texture(glow::TEXTURE_2D_ARRAY, Some(texture));
             gl.tex_storage_3d(glow::TEXTURE_2D_ARRAY, 1, glow::DEPTH_COMPONENT32F, size as i32, size as i32, layers as i32);
             for (name, value) in [
-                (glow::TEXTURE_MIN_FILTER, glow::LINEAR),
-                (glow::TEXTURE_MAG_FILTER, glow::LINEAR),
+                // The shaders filter (gathers), as on Vulkan.
+                (glow::TEXTURE_MIN_FILTER, glow::NEAREST),
+                (glow::TEXTURE_MAG_FILTER, glow::NEAREST),
                 (glow::TEXTURE_WRAP_S, glow::CLAMP_TO_EDGE),
                 (glow::TEXTURE_WRAP_T, glow::CLAMP_TO_EDGE),
                 (glow::TEXTURE_COMPARE_MODE, glow::COMPARE_REF_TO_TEXTURE),

@@ -96,6 +96,19 @@ impl Target {
         }
     }
 
+    /// Binds the target for drawing again (after a pass into another framebuffer), keeping
+    /// its contents.
+    ///
+    /// # Safety
+    /// `gl` is current on this thread and is the context the target was made in.
+    pub unsafe fn rebind(&self, gl: &glow::Context) {
+        // SAFETY: the caller guarantees a current context.
+        unsafe {
+            gl.bind_framebuffer(glow::FRAMEBUFFER, Some(self.main.framebuffer));
+            gl.viewport(0, 0, self.width as i32, self.height as i32);
+        }
+    }
+
     /// Binds the target for drawing and clears it (`clear`: linear RGBA, as the sRGB
     /// framebuffer encodes it).
     ///

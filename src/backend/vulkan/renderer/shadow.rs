@@ -54,9 +54,8 @@ impl ShadowRenderer {
             // SAFETY: cmd is recording; the image is new.
             unsafe { transition(&device.raw, cmd, &[barrier]) };
         })?;
-        let props = unsafe { device.instance.raw.get_physical_device_format_properties(device.physical, DEPTH_FORMAT) };
-        let linear = props.optimal_tiling_features.contains(vk::FormatFeatureFlags::SAMPLED_IMAGE_FILTER_LINEAR);
-        let filter = if linear { vk::Filter::LINEAR } else { vk::Filter::NEAREST };
+        // Nearest: the shaders filter (`shadow.glsl`, gathers), so every device filters alike.
+        let filter = vk::Filter::NEAREST;
         let info = vk::SamplerCreateInfo::default()
             .mag_filter(filter)
             .min_filter(filter)
@@ -129,6 +128,10 @@ impl ShadowRenderer {
         buffers_of: impl Fn(&PreparedDraw) -> ([vk::Buffer; 4], [u64; 4]),
     ) -> Result<()> {
         let size = shadow::shadow_map_size(views);
+        if size == 0 {
+            // Every view is empty: nothing to draw, the shaders read them as lit.
+            return Ok(());
+        }
         let layers = views.len() as u32;
         if size > self.maps.size || layers > self.maps.layers {
             let max = self.device.properties.limits.max_image_dimension2_d;
@@ -155,7 +158,7 @@ impl ShadowRenderer {
             image_barrier(image, depth, ImageState::ShaderRead, ImageState::DepthAttachment).old_layout(vk::ImageLayout::UNDEFINED);
         // SAFETY: cmd is recording.
         unsafe { transition(raw, cmd, &[to_write]) };
-        for (layer, view) in views.iter().enumerate() {
+        for (layer, view) in views.iter().enumerate().filter(|(_, v)| !v.empty) {
             let target = self.maps.image.layer_views[layer];
             // SAFETY: cmd is recording; the layer view is of the image just transitioned.
             unsafe { self.record_view(cmd, target, view, casters, instances, &buffers_of)? };
