@@ -28,6 +28,9 @@ pub struct Pass<'a> {
     /// Lights added with shadows this frame, planned when the pass finishes (the camera may
     /// be set after them).
     shadowed: Vec<ShadowedLight>,
+    /// A caster was drawn before the first shadowed light (its bounds were not kept: they are
+    /// only while a frame has shadows, so frames without pay nothing for them).
+    untracked_casters: bool,
     pub(crate) overlay_on: bool,
     /// The first error of a draw that could not be recorded, returned when the pass finishes.
     error: Option<crate::Error>,
@@ -37,7 +40,7 @@ impl<'a> Pass<'a> {
     /// A pass of the frame being recorded (`drawn`), or one that only warms pipelines.
     pub(crate) fn new(gfx: &'a Gfx, size: (u32, u32), drawn: bool) -> Self {
         let (scene, text) = gfx.take_batches(drawn);
-        Pass { gfx, size, scene, text, overlay: Vec::new(), shadowed: Vec::new(), overlay_on: false, error: None }
+        Pass { gfx, size, scene, text, overlay: Vec::new(), shadowed: Vec::new(), untracked_casters: false, overlay_on: false, error: None }
     }
 
     /// Draws `text` with the built-in font at pixel `(x, y)` from the top-left (`\n` starts a
@@ -154,15 +157,17 @@ impl<'a> Pass<'a> {
         let instance = Instance::new(transform, linear_tint * material.diffuse);
         // Casters' world box (Arvo's: the centre moved, the half size through |M|), so that
         // shadow views holding none are skipped.
-        if material.lit
-            && !blend
-            && mesh.topology.is_triangles()
-            && let Some(b) = &mesh.bounds
-        {
-            let (c, e) = (transform.transform_point3(b.center()), (b.max - b.min) * 0.5);
-            let m = glam::Mat3::from_mat4(transform);
-            let half = m.x_axis.abs() * e.x + m.y_axis.abs() * e.y + m.z_axis.abs() * e.z;
-            self.scene.add_caster_bounds(c - half, c + half);
+        if material.lit && !blend && mesh.topology.is_triangles() {
+            match (&mesh.bounds, self.shadowed.is_empty()) {
+                (_, true) => self.untracked_casters = true,
+                (Some(b), false) => {
+                    let (c, e) = (transform.transform_point3(b.center()), (b.max - b.min) * 0.5);
+                    let m = glam::Mat3::from_mat4(transform);
+                    let half = m.x_axis.abs() * e.x + m.y_axis.abs() * e.y + m.z_axis.abs() * e.z;
+                    self.scene.add_caster_bounds(c - half, c + half);
+                }
+                (None, false) => {}
+            }
         }
         self.scene.push_lazy((material.id, mesh.id), blend, header, instance, center);
     }
@@ -174,7 +179,7 @@ impl<'a> Pass<'a> {
             let style = TextStyle { scale: 1, color: glam::Vec4::ONE, background: Some(glam::Vec4::new(0.0, 0.0, 0.0, 0.6)), padding: 3 };
             self.draw_text(&lines, 6.0, 6.0, &style);
         }
-        shadow::plan(&mut self.scene, &self.shadowed);
+        shadow::plan(&mut self.scene, &self.shadowed, !self.untracked_casters);
         let drawn = self.gfx.draw_batches(&mut self.scene, &self.text);
         self.gfx.recycle_batches(std::mem::take(&mut self.scene), std::mem::take(&mut self.text));
         match self.error.take() {
@@ -185,7 +190,7 @@ impl<'a> Pass<'a> {
 
     /// Builds the pipelines of the draws collected so far, drawing nothing ([`Gfx::warm_up`]).
     pub(crate) fn warm(mut self) -> crate::Result<usize> {
-        shadow::plan(&mut self.scene, &self.shadowed);
+        shadow::plan(&mut self.scene, &self.shadowed, !self.untracked_casters);
         let built = self.gfx.warm_batch(&mut self.scene);
         self.gfx.recycle_batches(std::mem::take(&mut self.scene), std::mem::take(&mut self.text));
         match self.error.take() {

@@ -105,8 +105,9 @@ pub(crate) struct ShadowedLight {
 static WARNED_CAP: AtomicBool = AtomicBool::new(false);
 
 /// Plans the frame's shadow views for `lights` (under the batch's camera) and tells each light
-/// which views are its own.
-pub(crate) fn plan(batch: &mut SceneBatch, lights: &[ShadowedLight]) {
+/// which views are its own. With `bounds_known` (the batch's caster bounds cover every caster),
+/// views outside them are marked empty.
+pub(crate) fn plan(batch: &mut SceneBatch, lights: &[ShadowedLight], bounds_known: bool) {
     if lights.len() > MAX_SHADOWED_LIGHTS && !WARNED_CAP.swap(true, Ordering::Relaxed) {
         log::warn!(
             "{} lights with shadows in one frame: the first {MAX_SHADOWED_LIGHTS} cast them, the rest are lit without",
@@ -118,7 +119,7 @@ pub(crate) fn plan(batch: &mut SceneBatch, lights: &[ShadowedLight]) {
         let first = batch.shadow_views.len();
         let mut views = light_views(&shadowed.light, &shadowed.settings, &camera);
         for view in &mut views {
-            view.empty = batch.caster_bounds.is_none_or(|(min, max)| !box_in_view(&view.view_projection, min, max));
+            view.empty = bounds_known && batch.caster_bounds.is_none_or(|(min, max)| !box_in_view(&view.view_projection, min, max));
         }
         let count = views.len();
         batch.shadow_views.extend(views);
@@ -360,14 +361,18 @@ mod tests {
         batch.lights.push(lamp.to_gpu());
         // Everything lies below the lamp: its +Y face sees nothing.
         batch.add_caster_bounds(Vec3::new(-5.0, -1.0, -5.0), Vec3::new(5.0, 1.0, 5.0));
-        plan(&mut batch, &[ShadowedLight { index: 0, light: lamp, settings: ShadowSettings::default() }]);
+        plan(&mut batch, &[ShadowedLight { index: 0, light: lamp, settings: ShadowSettings::default() }], true);
         let empty: Vec<bool> = batch.shadow_views.iter().map(|v| v.empty).collect();
         assert_eq!(empty, [false, false, true, false, false, false], "faces +X, -X, +Y, -Y, +Z, -Z");
         assert_eq!(batch.lights[0].shadow, Vec4::new(0.0, 6.0, 0.0, 0.0), "its views: the first six");
         let mut none = SceneBatch::default();
         none.lights.push(lamp.to_gpu());
-        plan(&mut none, &[ShadowedLight { index: 0, light: lamp, settings: ShadowSettings::default() }]);
+        let shadowed = [ShadowedLight { index: 0, light: lamp, settings: ShadowSettings::default() }];
+        plan(&mut none, &shadowed, true);
         assert!(none.shadow_views.iter().all(|v| v.empty), "no casters at all: nothing to draw");
+        none.shadow_views.clear();
+        plan(&mut none, &shadowed, false);
+        assert!(none.shadow_views.iter().all(|v| !v.empty), "casters drawn before the light: every view is drawn");
     }
 
     #[test]
