@@ -82,7 +82,9 @@ impl App for Showcase {
         let view_projection = projection * view;
         frame.set_camera(view_projection, eye);
         frame.set_ambient(Vec3::splat(0.3));
-        frame.add_light(Light::directional(Vec3::new(-0.4, -0.8, -0.5)).with_color(Vec3::new(1.0, 0.96, 0.9)).with_intensity(0.9));
+        let sun = Light::directional(Vec3::new(-0.4, -0.8, -0.5)).with_color(Vec3::new(1.0, 0.96, 0.9)).with_intensity(0.9);
+        // Spot and the island's hills cast shadows (cascades out to 20 units: the whole scene).
+        frame.add_shadowed_light(sun, ShadowSettings { distance: 20.0, ..ShadowSettings::default() });
         self.terrain.draw(frame, Mat4::from_translation(Vec3::new(0.0, -1.4, -3.0)) * Mat4::from_rotation_y(1.2));
         let spot =
             Mat4::from_translation(Vec3::new(0.0, -0.55, -0.6)) * Mat4::from_rotation_y(2.6 + t * 0.3) * Mat4::from_scale(Vec3::splat(0.7));

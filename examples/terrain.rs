@@ -1,6 +1,6 @@
 //! The thesis' third exploratory test: natural terrain from fractal Perlin noise on a
 //! triangle-strip plane (150 × 150 vertices by default; `--grid N` for N × N), vertex-coloured
-//! by height, lit by a sun (L toggles Phong lighting off and on), fading into the sky with
+//! by height, lit by a low sun casting cascaded shadows (L toggles Phong lighting off and on), fading into the sky with
 //! distance (linear fog), FPS camera; F3 shows the strip geometry as wireframe.
 
 use std::process::ExitCode;
@@ -62,7 +62,9 @@ impl App for Terrain {
         frame.set_ambient(Vec3::splat(0.35));
         // Aerial perspective: the far edge (about 185 units away) keeps half its colour.
         frame.set_fog(Fog::linear(Vec4::from(SKY).truncate(), 110.0, 280.0));
-        frame.add_light(Light::directional(Vec3::new(-0.5, -0.7, -0.4)).with_color(Vec3::new(1.0, 0.96, 0.88)).with_intensity(0.9));
+        // A low sun: the hills shade the valleys, out to 200 units (four cascades).
+        let sun = Light::directional(Vec3::new(-0.8, -0.2, -0.5)).with_color(Vec3::new(1.0, 0.9, 0.75)).with_intensity(1.2);
+        frame.add_shadowed_light(sun, ShadowSettings { distance: 200.0, ..ShadowSettings::default() });
         let (mesh, _) = &self.lit.meshes[0];
         let material = if self.lighting { &self.lit.materials[0] } else { &self.unlit.materials[0] };
         frame.draw_mesh(mesh, material, Mat4::IDENTITY);
