@@ -1,7 +1,8 @@
 //! The thesis' third exploratory test: natural terrain from fractal Perlin noise on a
 //! triangle-strip plane (150 × 150 vertices by default; `--grid N` for N × N), vertex-coloured
-//! by height, lit by a low sun casting cascaded shadows (L toggles Phong lighting off and on), fading into the sky with
-//! distance (linear fog), FPS camera; F3 shows the strip geometry as wireframe.
+//! by height, lit by a low sun casting cascaded shadows (L toggles Phong lighting off and on),
+//! fading into the sky with distance (linear fog), FPS camera; F3 shows the strip geometry as
+//! wireframe.
 
 use std::process::ExitCode;
 use std::sync::Arc;
