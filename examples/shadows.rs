@@ -42,6 +42,7 @@ impl App for Shadows {
         let eye = Vec3::new(a.cos() * 13.0, 6.5, a.sin() * 13.0);
         Camera::look_at(eye, Vec3::new(0.0, 1.0, 0.0)).apply(frame);
         frame.set_ambient(Vec3::splat(0.12));
+        frame.set_sky(Sky::day());
 
         let sun = Light::directional(Vec3::new(-0.6, -0.55, -0.35)).with_color(Vec3::new(1.0, 0.95, 0.85)).with_intensity(0.7);
         frame.add_shadowed_light(sun, ShadowSettings::default());

@@ -82,6 +82,7 @@ impl App for Showcase {
         let view_projection = projection * view;
         frame.set_camera(view_projection, eye);
         frame.set_ambient(Vec3::splat(0.3));
+        frame.set_sky(Sky::gradient(Vec3::new(0.2, 0.4, 0.8), Vec3::new(0.7, 0.8, 0.92), Vec3::new(0.4, 0.45, 0.5)));
         let sun = Light::directional(Vec3::new(-0.4, -0.8, -0.5)).with_color(Vec3::new(1.0, 0.96, 0.9)).with_intensity(0.9);
         // Spot and the island's hills cast shadows (cascades out to 20 units: the whole scene).
         frame.add_shadowed_light(sun, ShadowSettings { distance: 20.0, ..ShadowSettings::default() });

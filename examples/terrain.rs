@@ -61,8 +61,11 @@ impl App for Terrain {
             frame.set_wireframe(true); // F3 (the engine's debug mode) turns it on too
         }
         frame.set_ambient(Vec3::splat(0.35));
-        // Aerial perspective: the far edge (about 185 units away) keeps half its colour.
-        frame.set_fog(Fog::linear(Vec4::from(SKY).truncate(), 110.0, 280.0));
+        // Aerial perspective: the far edge (about 185 units away) keeps half its colour, and
+        // fades into the sky's horizon.
+        let horizon = Vec4::from(SKY).truncate();
+        frame.set_fog(Fog::linear(horizon, 110.0, 280.0));
+        frame.set_sky(Sky::gradient(Vec3::new(0.22, 0.42, 0.78), horizon, horizon));
         // A low sun: the hills shade the valleys, out to 200 units (four cascades).
         let sun = Light::directional(Vec3::new(-0.8, -0.2, -0.5)).with_color(Vec3::new(1.0, 0.9, 0.75)).with_intensity(1.2);
         frame.add_shadowed_light(sun, ShadowSettings { distance: 200.0, ..ShadowSettings::default() });

@@ -35,6 +35,9 @@ enum Lit {
     Unshadowed,
     /// The light with its shadow.
     Shadowed,
+    /// The light with its shadow, after a black sun with 2048² cascades: the light's views then
+    /// use a corner of larger layers (the resolutions of one frame differ).
+    ShadowedInLargerLayers,
 }
 
 struct Scene {
@@ -54,6 +57,11 @@ impl App for Scene {
             Lit::Off => {}
             Lit::Unshadowed => frame.add_light(self.light),
             Lit::Shadowed => frame.add_shadowed_light(self.light, ShadowSettings::default()),
+            Lit::ShadowedInLargerLayers => {
+                let black_sun = Light::directional(Vec3::NEG_Y).with_intensity(0.0);
+                frame.add_shadowed_light(black_sun, ShadowSettings::default().with_resolution(2048));
+                frame.add_shadowed_light(self.light, ShadowSettings::default());
+            }
         }
         frame.draw_mesh(&self.ground, &self.material, Mat4::IDENTITY);
         frame.draw_mesh(&self.cube, &self.material, Mat4::from_translation(CUBE.0));
@@ -168,18 +176,23 @@ fn each_light_type_darkens_exactly_its_shadow_on_the_ground() {
         assert!(inside.len() >= 8 && outside.len() >= 40, "{name}: {} points inside, {} outside", inside.len(), outside.len());
         let off = render(light, Lit::Off, camera);
         let unshadowed = render(light, Lit::Unshadowed, camera);
-        let shadowed = render(light, Lit::Shadowed, camera);
-        for &p in &inside {
-            let (o, u, s) = (rgb(&off, p), rgb(&unshadowed, p), rgb(&shadowed, p));
-            for c in 0..3 {
-                let contribution = u[c] - o[c];
-                assert!(contribution > 10, "{name}: the light adds little at {p:?} ({o:?} → {u:?}): a weak test");
-                assert!(u[c] - s[c] >= contribution - TOLERANCE, "{name}: {p:?} in shadow is {s:?}, lit {u:?}, unlit {o:?}");
+        for (lit, shadowed) in [
+            (Lit::Shadowed, render(light, Lit::Shadowed, camera)),
+            (Lit::ShadowedInLargerLayers, render(light, Lit::ShadowedInLargerLayers, camera)),
+        ] {
+            let name = if lit == Lit::Shadowed { name.to_string() } else { format!("{name} (in larger layers)") };
+            for &p in &inside {
+                let (o, u, s) = (rgb(&off, p), rgb(&unshadowed, p), rgb(&shadowed, p));
+                for c in 0..3 {
+                    let contribution = u[c] - o[c];
+                    assert!(contribution > 10, "{name}: the light adds little at {p:?} ({o:?} → {u:?}): a weak test");
+                    assert!(u[c] - s[c] >= contribution - TOLERANCE, "{name}: {p:?} in shadow is {s:?}, lit {u:?}, unlit {o:?}");
+                }
             }
-        }
-        for &p in &outside {
-            let (u, s) = (rgb(&unshadowed, p), rgb(&shadowed, p));
-            assert!((0..3).all(|c| (u[c] - s[c]).abs() <= TOLERANCE), "{name}: {p:?} out of shadow is {s:?}, unshadowed {u:?}");
+            for &p in &outside {
+                let (u, s) = (rgb(&unshadowed, p), rgb(&shadowed, p));
+                assert!((0..3).all(|c| (u[c] - s[c]).abs() <= TOLERANCE), "{name}: {p:?} out of shadow is {s:?}, unshadowed {u:?}");
+            }
         }
     }
 }
@@ -199,6 +212,24 @@ fn a_plane_lit_at_a_grazing_angle_shows_no_acne() {
     assert!(variance < 1.0, "the lit ground varies by {variance} (mean {mean}) over {} points", values.len());
     // Acne filtered to an even grey is acne too: the plane keeps all of its light.
     assert!((mean - lit).abs() < 1.0, "the lit ground is {mean} with shadows, {lit} without");
+}
+
+#[test]
+fn a_plane_under_low_point_and_spot_lights_shows_no_acne() {
+    let camera = camera();
+    // Low over the ground: far from them it is lit at grazing angles (80° from its normal).
+    let point = Light::point(Vec3::new(-1.5, 0.7, 1.0)).with_attenuation(Attenuation::range(14.0)).with_intensity(2.0);
+    let spot = Light::spot(Vec3::new(-4.0, 1.2, 2.0), Vec3::new(1.0, -0.25, -0.3)).with_cone(0.5, 0.7).with_intensity(2.0);
+    for (name, light) in [("point", point), ("spot", spot)] {
+        let (_, outside) = regions(&light, &camera, 0.25);
+        let (image, unshadowed) = (render(light, Lit::Shadowed, camera), render(light, Lit::Unshadowed, camera));
+        let lit = outside.iter().filter(|&&p| rgb(&unshadowed, p)[1] > 60).count();
+        assert!(lit > 100, "{name}: {lit} lit points");
+        for &p in &outside {
+            let (u, s) = (rgb(&unshadowed, p), rgb(&image, p));
+            assert!((0..3).all(|c| (u[c] - s[c]).abs() <= TOLERANCE), "{name}: acne at {p:?}: {s:?}, unshadowed {u:?}");
+        }
+    }
 }
 
 /// The centre of the pixels that lost more than half of the light, against the unshadowed picture.

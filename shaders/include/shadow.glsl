@@ -56,7 +56,8 @@ bool view_coords(int index, vec3 world, vec3 n, float offset, out vec3 coords) {
 // everything): four bilinear comparisons half a texel around it (a 3×3-texel tent).
 float view_visibility(int index, vec3 coords) {
     vec4 params = shadow_views[index].params;
-    float size = params.y / params.z;
+    // The layer's side: this view's resolution over the share of the layer it uses.
+    float size = 1.0 / (params.z * params.y);
     float h = 0.5 / size;
     vec2 uv = coords.xy;
     float sum = bilinear_compare(uv + vec2(-h, -h), params.x, coords.z, size)

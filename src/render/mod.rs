@@ -17,6 +17,7 @@ pub mod raw_gl;
 pub mod raw_vulkan;
 pub mod resources;
 pub mod shadow;
+pub mod sky;
 pub mod text;
 pub mod texture;
 
@@ -33,5 +34,6 @@ pub use pass::Pass;
 pub use raw_vulkan::RawFrame;
 pub use resources::{Buffer, Pipeline};
 pub use shadow::ShadowSettings;
+pub use sky::Sky;
 pub use text::{Font, GridLayout, TextStyle};
 pub use texture::{Texture, TextureOptions, Wrap};

@@ -14,6 +14,7 @@ use super::material::{AlphaMode, Material};
 use super::mesh::Mesh;
 use super::resources::{Buffer, Pipeline};
 use super::shadow::{self, ShadowSettings, ShadowedLight};
+use super::sky::Sky;
 use super::text::{Font, TextStyle};
 use crate::backend::batch::{DrawHeader, Instance, PipelineKey, SceneBatch, TextBatch};
 use crate::backend::{CustomDraw, MAX_VERTEX_BUFFERS};
@@ -31,6 +32,8 @@ pub struct Pass<'a> {
     /// A caster was drawn before the first shadowed light (its bounds were not kept: they are
     /// only while a frame has shadows, so frames without pay nothing for them).
     untracked_casters: bool,
+    /// The frame's sky (its GPU form needs the camera, which may be set after it).
+    sky: Option<Sky>,
     pub(crate) overlay_on: bool,
     /// The first error of a draw that could not be recorded, returned when the pass finishes.
     error: Option<crate::Error>,
@@ -40,7 +43,18 @@ impl<'a> Pass<'a> {
     /// A pass of the frame being recorded (`drawn`), or one that only warms pipelines.
     pub(crate) fn new(gfx: &'a Gfx, size: (u32, u32), drawn: bool) -> Self {
         let (scene, text) = gfx.take_batches(drawn);
-        Pass { gfx, size, scene, text, overlay: Vec::new(), shadowed: Vec::new(), untracked_casters: false, overlay_on: false, error: None }
+        Pass {
+            gfx,
+            size,
+            scene,
+            text,
+            overlay: Vec::new(),
+            shadowed: Vec::new(),
+            untracked_casters: false,
+            sky: None,
+            overlay_on: false,
+            error: None,
+        }
     }
 
     /// Draws `text` with the built-in font at pixel `(x, y)` from the top-left (`\n` starts a
@@ -85,6 +99,17 @@ impl<'a> Pass<'a> {
     pub fn set_fog(&mut self, fog: Fog) {
         match fog.check() {
             Ok(()) => self.scene.fog = fog.to_gpu(),
+            Err(e) => {
+                self.error.get_or_insert(e);
+            }
+        }
+    }
+
+    /// Draws `sky` where this frame's scene leaves the background (after the opaque draws, at
+    /// the far plane). A sky with bad colours draws none and fails the frame with the reason.
+    pub fn set_sky(&mut self, sky: Sky) {
+        match sky.check() {
+            Ok(()) => self.sky = Some(sky),
             Err(e) => {
                 self.error.get_or_insert(e);
             }
@@ -180,6 +205,7 @@ impl<'a> Pass<'a> {
             self.draw_text(&lines, 6.0, 6.0, &style);
         }
         shadow::plan(&mut self.scene, &self.shadowed, !self.untracked_casters);
+        self.scene.sky = self.sky.map(|s| s.to_gpu(self.scene.view_projection));
         let drawn = self.gfx.draw_batches(&mut self.scene, &self.text);
         self.gfx.recycle_batches(std::mem::take(&mut self.scene), std::mem::take(&mut self.text));
         match self.error.take() {

@@ -62,6 +62,21 @@ impl GpuFog {
     pub const EXPONENTIAL_SQUARED: u32 = 3;
 }
 
+/// The frame's sky as `shaders/sky.vert` and `sky.frag` read it (push constants, 112 bytes):
+/// drawn after the opaque draws, before the blended ones.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, Pod, Zeroable, PartialEq)]
+pub struct GpuSky {
+    /// Clip → world, to turn each pixel into a view direction.
+    pub inverse_view_projection: Mat4,
+    /// rgb linear colour straight up.
+    pub zenith: Vec4,
+    /// rgb linear colour at the horizon.
+    pub horizon: Vec4,
+    /// rgb linear colour straight down.
+    pub ground: Vec4,
+}
+
 /// Size of [`FrameUniforms`] in bytes.
 pub const FRAME_UNIFORMS_SIZE: u64 = std::mem::size_of::<FrameUniforms>() as u64;
 
@@ -360,6 +375,8 @@ pub struct SceneBatch {
     /// World-space box around every shadow caster drawn this frame (`min`, `max`), for
     /// skipping views that hold none.
     pub caster_bounds: Option<(Vec3, Vec3)>,
+    /// This frame's sky, if it has one.
+    pub sky: Option<GpuSky>,
 }
 
 impl Default for SceneBatch {
@@ -380,6 +397,7 @@ impl Default for SceneBatch {
             fog: GpuFog::default(),
             shadow_views: Vec::new(),
             caster_bounds: None,
+            sky: None,
         }
     }
 }
@@ -466,14 +484,20 @@ impl SceneBatch {
         self.lights.clear();
         self.shadow_views.clear();
         self.caster_bounds = None;
+        self.sky = None;
         let defaults = SceneBatch::default();
         (self.view_projection, self.camera_position, self.ambient, self.wireframe, self.fog) =
             (defaults.view_projection, defaults.camera_position, defaults.ambient, defaults.wireframe, defaults.fog);
     }
 
-    /// No draws queued.
+    /// No draws queued, and no sky.
     pub fn is_empty(&self) -> bool {
-        self.groups.is_empty() && self.blended.is_empty()
+        self.groups.is_empty() && self.blended.is_empty() && self.sky.is_none()
+    }
+
+    /// Where the sky goes in [`Self::prepare`]'s list: before the first blended draw.
+    pub fn sky_position(draws: &[PreparedDraw]) -> usize {
+        draws.iter().position(|(h, _, _)| h.key.blend).unwrap_or(draws.len())
     }
 
     /// Sorts blended draws back to front and lists the frame's draws: opaque groups in arrival

@@ -14,10 +14,10 @@ use super::state::{self, bind_texture};
 use super::stream::Stream;
 use super::target::Target;
 use crate::backend::batch::{
-    ABSENT_COLOR, ABSENT_NORMAL, ABSENT_UV, ATTRIBUTE_SIZES, INSTANCE_SIZE, LIGHT_SIZE, LightLayout, MAX_UNIFORM_LIGHTS, MaterialBinding,
-    PipelineKey, PreparedDraw, SceneBatch, SceneSpecialization, scene_specialization, shadow,
+    ABSENT_COLOR, ABSENT_NORMAL, ABSENT_UV, ATTRIBUTE_SIZES, GpuSky, INSTANCE_SIZE, LIGHT_SIZE, LightLayout, MAX_UNIFORM_LIGHTS,
+    MaterialBinding, PipelineKey, PreparedDraw, SceneBatch, SceneSpecialization, scene_specialization, shadow,
 };
-use crate::backend::desc::Topology;
+use crate::backend::desc::{Blend, Cull, RenderState, Topology};
 use crate::backend::shader::specialize_gl;
 use crate::error::{Error, Result};
 use crate::shaders::builtin_gl;
@@ -51,6 +51,9 @@ pub(crate) struct GlScene {
     instances: Stream,
     shadow_views: Stream,
     shadows: GlShadows,
+    /// The sky's program (made at first use) and its uniforms.
+    sky: Option<glow::Program>,
+    sky_uniforms: Stream,
     draws: Vec<PreparedDraw>,
     casters: Vec<PreparedDraw>,
 }
@@ -85,6 +88,8 @@ impl GlScene {
                 instances: Stream::new(gl, "scene.instances", glow::ARRAY_BUFFER)?,
                 shadow_views: Stream::new(gl, "scene.shadow views", glow::UNIFORM_BUFFER)?,
                 shadows: GlShadows::new(gl)?,
+                sky: None,
+                sky_uniforms: Stream::new(gl, "sky uniforms", glow::UNIFORM_BUFFER)?,
                 draws: Vec::new(),
                 casters: Vec::new(),
             })
@@ -130,7 +135,14 @@ impl GlScene {
             }
             let mut bound: Option<(glow::Program, PipelineKey)> = None;
             let mut bound_material = None;
+            let sky_at = frame.sky.map(|_| SceneBatch::sky_position(&self.draws));
             for i in 0..self.draws.len() {
+                if sky_at == Some(i)
+                    && let Some(sky) = &frame.sky
+                {
+                    self.record_sky(gl, sky)?;
+                    bound = None;
+                }
                 let (item, first_instance, count) = self.draws[i];
                 let program = self.program(gl, &item.key, &lights)?;
                 if bound.map(|b| b.0) != Some(program) {
@@ -167,8 +179,46 @@ impl GlScene {
                 gl.bind_buffer(glow::ELEMENT_ARRAY_BUFFER, state::buffer(item.index_buffer));
                 gl.draw_elements_instanced(state::mode(item.key.topology), item.index_count as i32, glow::UNSIGNED_INT, 0, count as i32);
             }
+            if sky_at == Some(self.draws.len())
+                && let Some(sky) = &frame.sky
+            {
+                self.record_sky(gl, sky)?;
+            }
             gl.bind_vertex_array(None);
             gl.polygon_mode(glow::FRONT_AND_BACK, glow::FILL);
+        }
+        Ok(())
+    }
+
+    /// Draws the sky: one triangle at the far plane, its colours through the push-constant block.
+    ///
+    /// # Safety
+    /// `gl` is current; the scene's vertex array is bound.
+    unsafe fn record_sky(&mut self, gl: &glow::Context, sky: &GpuSky) -> Result<()> {
+        // SAFETY: the caller guarantees a current context.
+        unsafe {
+            let program = match self.sky {
+                Some(p) => p,
+                None => {
+                    let (vertex, fragment) = (builtin_gl("sky.vert")?, builtin_gl("sky.frag")?);
+                    let p = program::link(gl, "sky", ("sky.vert", vertex), ("sky.frag", fragment))?;
+                    self.sky = Some(p);
+                    p
+                }
+            };
+            gl.use_program(Some(program));
+            let state = RenderState {
+                topology: Topology::Triangles,
+                cull: Cull::None,
+                wireframe: false,
+                depth_test: true,
+                depth_write: false,
+                blend: Blend::Opaque,
+            };
+            state::apply(gl, &state);
+            self.sky_uniforms.upload(gl, bytemuck::bytes_of(sky));
+            gl.bind_buffer_base(glow::UNIFORM_BUFFER, super::PUSH_CONSTANT_BINDING, Some(self.sky_uniforms.buffer));
+            gl.draw_arrays(glow::TRIANGLES, 0, 3);
         }
         Ok(())
     }
@@ -229,6 +279,10 @@ impl GlScene {
             self.instances.destroy(gl);
             self.shadow_views.destroy(gl);
             self.shadows.destroy(gl);
+            self.sky_uniforms.destroy(gl);
+            if let Some(p) = self.sky {
+                gl.delete_program(p);
+            }
         }
     }
 }

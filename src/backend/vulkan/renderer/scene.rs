@@ -12,10 +12,11 @@ use ash::vk::Handle;
 use super::map::TargetFormat;
 use super::shadow::ShadowRenderer;
 use crate::backend::batch::{
-    ABSENT_COLOR, ABSENT_NORMAL, ABSENT_UV, ATTRIBUTE_SIZES, FRAME_UNIFORMS_SIZE, INSTANCE_SIZE, InstanceArena, LIGHT_SIZE, LightLayout,
-    MAX_UNIFORM_LIGHTS, MaterialBinding, PipelineKey, PreparedDraw, SHADOW_VIEWS_SIZE, SceneBatch, scene_specialization, shadow,
+    ABSENT_COLOR, ABSENT_NORMAL, ABSENT_UV, ATTRIBUTE_SIZES, FRAME_UNIFORMS_SIZE, GpuSky, INSTANCE_SIZE, InstanceArena, LIGHT_SIZE,
+    LightLayout, MAX_UNIFORM_LIGHTS, MaterialBinding, PipelineKey, PreparedDraw, SHADOW_VIEWS_SIZE, SceneBatch, scene_specialization,
+    shadow,
 };
-use crate::backend::desc::{Topology, VertexAttribute, VertexFormat, VertexLayout};
+use crate::backend::desc::{Blend, Cull, RenderState, Topology, VertexAttribute, VertexFormat, VertexLayout};
 use crate::backend::vulkan::descriptor::PooledSet;
 use crate::backend::vulkan::{BufferDesc, Device, FRAMES_IN_FLIGHT, GraphicsPipelineDesc, MemoryIntent, Owned, RawBuffer, RawPipeline};
 use crate::error::{Error, Result};
@@ -58,6 +59,8 @@ pub(crate) struct SceneRenderer {
     draws: Vec<PreparedDraw>,
     /// The frame's shadow casters (reused likewise).
     casters: Vec<PreparedDraw>,
+    /// The sky's pipeline, made at first use.
+    sky: Option<Owned<RawPipeline>>,
     shadows: ShadowRenderer,
 }
 
@@ -99,6 +102,7 @@ impl SceneRenderer {
             target,
             draws: Vec::new(),
             casters: Vec::new(),
+            sky: None,
             shadows,
         };
         for i in 0..FRAMES_IN_FLIGHT {
@@ -280,7 +284,14 @@ impl SceneRenderer {
         let defaults = self.defaults.handle;
         let mut point_size_offset = total as u64 * INSTANCE_SIZE;
         let (mut bound_pipeline, mut bound_material) = (vk::Pipeline::null(), vk::DescriptorSet::null());
-        for &(item, first_instance, count) in &draws {
+        let sky_at = batch.sky.map(|_| SceneBatch::sky_position(&draws));
+        for (i, &(item, first_instance, count)) in draws.iter().enumerate() {
+            if sky_at == Some(i)
+                && let Some(sky) = &batch.sky
+            {
+                self.record_sky(cmd, sky)?;
+                bound_pipeline = vk::Pipeline::null();
+            }
             let pipeline = self.pipeline(item.key, lights)?;
             let (handle, layout) = (pipeline.handle, pipeline.layout);
             let material_set = vk::DescriptorSet::from_raw(item.material.set);
@@ -312,7 +323,47 @@ impl SceneRenderer {
                 raw.cmd_draw_indexed(cmd, item.index_count, count, 0, 0, first_instance);
             }
         }
+        if sky_at == Some(draws.len())
+            && let Some(sky) = &batch.sky
+        {
+            self.record_sky(cmd, sky)?;
+        }
         self.draws = draws;
+        Ok(())
+    }
+
+    /// Draws the sky (one triangle at the far plane, its own pipeline made at first use).
+    fn record_sky(&mut self, cmd: vk::CommandBuffer, sky: &GpuSky) -> Result<()> {
+        if self.sky.is_none() {
+            let state = RenderState {
+                topology: Topology::Triangles,
+                cull: Cull::None,
+                wireframe: false,
+                depth_test: true,
+                depth_write: false,
+                blend: Blend::Opaque,
+            };
+            let pipeline = self.device.create_graphics_pipeline(&GraphicsPipelineDesc {
+                name: "sky",
+                vertex_spirv: builtin("sky.vert")?,
+                fragment_spirv: builtin("sky.frag")?,
+                state,
+                push_constant_size: std::mem::size_of::<GpuSky>() as u32,
+                color_format: self.target.color,
+                samples: self.target.samples,
+                ..Default::default()
+            })?;
+            self.sky = Some(Owned::new(&self.device, pipeline));
+        }
+        let Some(pipeline) = &self.sky else { return Ok(()) };
+        let raw = &self.device.raw;
+        // SAFETY: cmd is recording inside rendering; the pipeline outlives the frame (deferred).
+        unsafe {
+            raw.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, pipeline.handle);
+            let stages = vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::FRAGMENT;
+            raw.cmd_push_constants(cmd, pipeline.layout, stages, 0, bytemuck::bytes_of(sky));
+            raw.cmd_draw(cmd, 3, 1, 0, 0);
+        }
         Ok(())
     }
 
