@@ -1,4 +1,5 @@
-//! Material alpha modes on lavapipe: cut-out discards, blending mixes back to front.
+//! Materials on lavapipe: cut-out discards, blending mixes back to front, emissive colour
+//! shows with no light at all.
 
 use std::sync::Arc;
 
@@ -35,6 +36,35 @@ impl App for Layers {
 
 fn settings() -> Settings {
     Settings { width: 32, height: 32, clear_color: [0.0, 0.0, 1.0, 1.0], ..Default::default() }
+}
+
+#[test]
+fn emissive_colour_shows_without_any_light_and_adds_to_lit_colour() {
+    let render = |emissive: Vec3, lit: bool| {
+        let report = render_scene(&settings(), |gfx| {
+            let desc = MaterialDesc { diffuse: Vec4::new(0.2, 0.2, 0.2, 1.0), emissive, lit, ..Default::default() };
+            Ok(Layers { mesh: gfx.create_mesh("quad", &quad())?, layers: vec![(gfx.create_material("glow", &desc)?, 0.0)] })
+        })
+        .unwrap_or_else(|e| panic!("{e}"));
+        assert_eq!(report.validation.errors + report.validation.warnings, 0);
+        report.image.get_pixel(16, 16).0
+    };
+    // Lit, no lights, ambient 0.1 × 0.2 grey: nearly black; the emitted colour comes on top.
+    let dark = render(Vec3::ZERO, true);
+    let glow = render(Vec3::new(1.0, 0.5, 0.0), true);
+    assert!(dark[0] < 40 && dark[0] == dark[2], "{dark:?}");
+    let expected = |srgb: f32, ambient: u8| {
+        let linear = lucerna::color::srgb_to_linear(srgb) + lucerna::color::srgb_to_linear(ambient as f32 / 255.0);
+        (lucerna::color::linear_to_srgb(Vec3::splat(linear)).x * 255.0).round().min(255.0) as i32
+    };
+    for (c, srgb) in [(0, 1.0), (1, 0.5), (2, 0.0)] {
+        assert!((glow[c] as i32 - expected(srgb, dark[c])).abs() <= 2, "channel {c}: {glow:?} over {dark:?}");
+    }
+    // Unlit: the material's own colour (sRGB 0.2, i.e. 51) plus the glow.
+    let unlit = render(Vec3::new(1.0, 0.5, 0.0), false);
+    for (c, srgb) in [(0, 1.0), (1, 0.5), (2, 0.0)] {
+        assert!((unlit[c] as i32 - expected(srgb, 51)).abs() <= 2, "unlit channel {c}: {unlit:?}");
+    }
 }
 
 #[test]

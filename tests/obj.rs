@@ -148,6 +148,14 @@ fn materials_colours_maps_and_paths() {
     let colored = load("tinyobjloader/cube.obj");
     assert!(colored.materials.iter().any(|m| m.name == "red" && m.diffuse.x > 0.9 && m.diffuse.y < 0.1));
     assert!(colored.meshes.len() >= 3, "groups / materials stay apart");
+    assert_eq!(m.emissive, Vec3::ZERO, "Ke 0 0 0");
+    let dir = std::env::temp_dir().join(format!("lucerna-ke-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(dir.join("glow.mtl"), "newmtl glow\nKd 0.1 0.1 0.1\nKe 1.0 0.5 0.25\n").unwrap();
+    std::fs::write(dir.join("glow.obj"), "mtllib glow.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl glow\nf 1 2 3\n").unwrap();
+    let glow = load_obj(dir.join("glow.obj"), &Default::default()).unwrap();
+    let _ = std::fs::remove_dir_all(&dir);
+    assert_eq!(glow.materials[0].emissive, Vec3::new(1.0, 0.5, 0.25), "Ke");
 }
 
 #[test]

@@ -31,6 +31,7 @@ layout(location = 2) flat in vec4 v_color;
 layout(set = 1, binding = 0) uniform MaterialUniforms {
     vec4 specular; // linear rgb, w shininess
     vec4 params;   // x alpha cut-off (0: none), y 1 = lit, 0 = unlit
+    vec4 emissive; // linear rgb, added after lighting
 } material;
 layout(set = 1, binding = 1) uniform sampler2D diffuse_map;
 layout(set = 1, binding = 2) uniform sampler2D specular_map;
@@ -54,7 +55,7 @@ void main() {
     }
 #endif
     if (!LIT) {
-        out_color = vec4(apply_fog(base.rgb, v_world.xyz), base.a);
+        out_color = vec4(apply_fog(base.rgb + material.emissive.rgb, v_world.xyz), base.a);
         return;
     }
     vec3 n = normalize(v_normal.xyz);
@@ -95,6 +96,6 @@ void main() {
         }
         add_spot_light(sum, light, v_world.xyz, n, v, shininess);
     }
-    vec3 color = base.rgb * sum.diffuse + ks * sum.specular;
+    vec3 color = base.rgb * sum.diffuse + ks * sum.specular + material.emissive.rgb;
     out_color = vec4(apply_fog(color, v_world.xyz), base.a);
 }

@@ -39,6 +39,8 @@ pub struct MaterialData {
     pub specular_map: Option<PathBuf>,
     /// `map_Bump` / `bump` / `norm`, kept for normal mapping.
     pub normal_map: Option<PathBuf>,
+    /// `Ke` (black when absent).
+    pub emissive: Vec3,
 }
 
 impl Default for MaterialData {
@@ -52,6 +54,7 @@ impl Default for MaterialData {
             diffuse_map: None,
             specular_map: None,
             normal_map: None,
+            emissive: Vec3::ZERO,
         }
     }
 }
@@ -262,6 +265,7 @@ fn convert_material(m: &tobj::Material, folder: &Path) -> MaterialData {
         diffuse_map: map(&m.diffuse_texture),
         specular_map: map(&m.specular_texture),
         normal_map: map(&normal),
+        emissive: m.emissive.map(Vec3::from).filter(|e| e.is_finite()).unwrap_or(d.emissive),
     }
 }
 

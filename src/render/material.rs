@@ -43,6 +43,9 @@ pub struct MaterialDesc {
     pub lit: bool,
     /// Draw back faces too (leaves, cloth, open meshes).
     pub double_sided: bool,
+    /// Light the surface gives off itself (sRGB; black: none), added after lighting: no light
+    /// or shadow dims it, fog still does. MTL `Ke`.
+    pub emissive: Vec3,
 }
 
 impl Default for MaterialDesc {
@@ -56,6 +59,7 @@ impl Default for MaterialDesc {
             alpha: AlphaMode::Opaque,
             lit: true,
             double_sided: false,
+            emissive: Vec3::ZERO,
         }
     }
 }
@@ -80,6 +84,8 @@ pub(crate) struct MaterialUniforms {
     // (`Material::diffuse`), which saves the fragment stage a load and a multiply.
     pub specular: Vec4,
     pub params: Vec4,
+    /// rgb linear emitted colour.
+    pub emissive: Vec4,
 }
 
 impl MaterialUniforms {
@@ -91,6 +97,7 @@ impl MaterialUniforms {
         MaterialUniforms {
             specular: linear_rgb(desc.specular).extend(desc.shininess.max(1.0)),
             params: Vec4::new(cutoff, if desc.lit { 1.0 } else { 0.0 }, 0.0, 0.0),
+            emissive: linear_rgb(desc.emissive.max(Vec3::ZERO)).extend(0.0),
         }
     }
 }
