@@ -14,7 +14,8 @@ use lucerna::glam::{Mat4, Vec2, Vec3, Vec4};
 use lucerna::image::RgbaImage;
 use lucerna::prelude::*;
 use lucerna::procedural::shapes::plane;
-use lucerna::render::{Attenuation, ShadowSettings};
+use lucerna::render::shadow::{CameraFrustum, light_views};
+use lucerna::render::{Attenuation, DebugView, ShadowSettings};
 use lucerna::testing::{Tolerance, assert_scene, render_scene};
 
 const SIZE: (u32, u32) = (160, 120);
@@ -38,6 +39,8 @@ enum Lit {
     /// The light with its shadow, after a black sun with 2048² cascades: the light's views then
     /// use a corner of larger layers (the resolutions of one frame differ).
     ShadowedInLargerLayers,
+    /// The light with its shadow, in the shadow-cascade debug view.
+    CascadeView,
 }
 
 struct Scene {
@@ -57,6 +60,10 @@ impl App for Scene {
             Lit::Off => {}
             Lit::Unshadowed => frame.add_light(self.light),
             Lit::Shadowed => frame.add_shadowed_light(self.light, ShadowSettings::default()),
+            Lit::CascadeView => {
+                frame.set_debug_view(DebugView::ShadowCascades);
+                frame.add_shadowed_light(self.light, ShadowSettings::default());
+            }
             Lit::ShadowedInLargerLayers => {
                 let black_sun = Light::directional(Vec3::NEG_Y).with_intensity(0.0);
                 frame.add_shadowed_light(black_sun, ShadowSettings::default().with_resolution(2048));
@@ -287,4 +294,46 @@ fn bad_shadow_settings_fail_the_frame_with_the_reason() {
 fn the_shadows_example_at_frame_30_matches_its_reference() {
     let settings = Settings { width: 200, height: 150, frames: 30, ..shadows_example::settings() };
     assert_scene("shadows_example", &settings, shadows_example::Shadows::new, Tolerance::default());
+}
+
+/// The cascade (0 nearest) of `light` a ground point reads, computed on the CPU from the same
+/// plan; `None` beyond them all.
+fn cascade_of(light: &Light, camera: &Camera, g: Vec3) -> Option<usize> {
+    let vp = camera.view_projection(SIZE.0 as f32 / SIZE.1 as f32);
+    let views = light_views(light, &ShadowSettings::default(), &CameraFrustum::of(vp, camera.position));
+    views.iter().position(|v| {
+        let p = v.view_projection.project_point3(g);
+        let margin = 4.0 / v.resolution as f32;
+        p.x.abs() < 1.0 - margin && p.y.abs() < 1.0 - margin && (0.0..=1.0).contains(&p.z)
+    })
+}
+
+#[test]
+fn the_cascade_debug_view_tints_each_pixel_by_the_cascade_it_reads() {
+    let (light, camera) = (lights()[0].1, camera());
+    let image = render(light, Lit::CascadeView, camera);
+    let ring = [Vec3::X, Vec3::NEG_X, Vec3::Z, Vec3::NEG_Z].map(|d| d * 0.3);
+    let mut seen = [0; 4];
+    for i in -30..=30 {
+        for j in -30..=30 {
+            let g = Vec3::new(i as f32 * 0.25, 0.0, j as f32 * 0.25);
+            let Some(p) = pixel(&camera, g) else { continue };
+            let Some(cascade) = cascade_of(&light, &camera, g) else { continue };
+            if hits_cube(camera.position, g) || ring.iter().any(|o| cascade_of(&light, &camera, g + *o) != Some(cascade)) {
+                continue;
+            }
+            // Red, green, blue, yellow: the dominant channel(s) say which.
+            let [r, gr, b] = rgb(&image, p);
+            let tint = match (r > b + 20, gr > b + 20, b > r + 20 && b > gr) {
+                (true, false, _) => 0,
+                (false, true, _) => 1,
+                (_, _, true) => 2,
+                (true, true, _) => 3,
+                _ => panic!("pixel {p:?} ({r}, {gr}, {b}) shows no cascade tint; cascade {cascade} expected"),
+            };
+            assert_eq!(tint, cascade, "pixel {p:?} of ground point {g}: ({r}, {gr}, {b})");
+            seen[cascade] += 1;
+        }
+    }
+    assert!(seen.iter().filter(|&&n| n > 20).count() >= 2, "at least two cascades on screen: {seen:?}");
 }

@@ -97,5 +97,8 @@ void main() {
         add_spot_light(sum, light, v_world.xyz, n, v, shininess);
     }
     vec3 color = base.rgb * sum.diffuse + ks * sum.specular + material.emissive.rgb;
+    if (DEBUG_CASCADES && SHADOWED_DIRECTIONAL > 0u) {
+        color = mix(color, cascade_tint(directional_cascade(light_at(0u), v_world.xyz, n)), 0.4);
+    }
     out_color = vec4(apply_fog(color, v_world.xyz), base.a);
 }

@@ -25,6 +25,8 @@ layout(set = 0, binding = 4) uniform sampler2DArrayShadow shadow_maps;
 layout(constant_id = 12) const uint SHADOWED_DIRECTIONAL = 0u;
 layout(constant_id = 13) const uint SHADOWED_POINT = 0u;
 layout(constant_id = 14) const uint SHADOWED_SPOT = 0u;
+// Debug view: tint each pixel by the cascade of the first shadowed directional light it uses.
+layout(constant_id = 15) const bool DEBUG_CASCADES = false;
 
 // Bilinear filtering of four depth comparisons around `uv` (texels of the whole layer): one
 // gather and its weights, the same on every device (few filter depth formats linearly:
@@ -83,6 +85,23 @@ float directional_visibility(Light light, vec3 world, vec3 n) {
         coords = inside ? c : coords;
     }
     return chosen < 0 ? 1.0 : view_visibility(max(chosen, 0), coords);
+}
+
+// Which cascade of a directional light `world` uses (0 the nearest; -1 beyond them all).
+int directional_cascade(Light light, vec3 world, vec3 n) {
+    int count = int(light.shadow.y);
+    int chosen = -1;
+    for (int i = count - 1; i >= 0; i--) {
+        vec3 c;
+        chosen = view_coords(int(light.shadow.x) + i, world, n, 1.0, c) ? i : chosen;
+    }
+    return chosen;
+}
+
+// The debug view's tint of cascade `i`: red, green, blue, yellow; white beyond them.
+vec3 cascade_tint(int i) {
+    const vec3 tints[4] = vec3[4](vec3(1.0, 0.15, 0.1), vec3(0.1, 1.0, 0.15), vec3(0.15, 0.3, 1.0), vec3(1.0, 0.9, 0.1));
+    return i < 0 ? vec3(1.0) : tints[min(i, 3)];
 }
 
 // A spot light's one view (outside it the cone gives no light anyway).

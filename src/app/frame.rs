@@ -6,7 +6,7 @@ use std::sync::Arc;
 
 use super::clock::FpsMeter;
 use crate::input::Input;
-use crate::render::Pass;
+use crate::render::{DebugView, Pass};
 
 /// The app's view of the running engine, in `tick` and (through [`Frame`]) in `render`.
 pub struct Context {
@@ -19,6 +19,7 @@ pub struct Context {
     pub(crate) dt: f64,
     pub(crate) screenshot: Option<PathBuf>,
     pub(crate) debug_mode: bool,
+    pub(crate) debug_view: DebugView,
     pub(crate) overlay: bool,
 }
 
@@ -34,6 +35,7 @@ impl Context {
             dt: 0.0,
             screenshot: None,
             debug_mode: false,
+            debug_view: DebugView::Off,
             overlay: false,
         }
     }
@@ -91,6 +93,16 @@ impl Context {
     /// Turns debug mode on or off from code.
     pub fn set_debug_mode(&mut self, on: bool) {
         self.debug_mode = on;
+    }
+
+    /// The debug view every frame shows (F4 cycles them in debug mode).
+    pub fn debug_view(&self) -> DebugView {
+        self.debug_view
+    }
+
+    /// Shows `view` in every frame from now on (see [`DebugView`]).
+    pub fn set_debug_view(&mut self, view: DebugView) {
+        self.debug_view = view;
     }
 
     /// Writes the frame being rendered (or the next one, from `tick`) to `path` as PNG.

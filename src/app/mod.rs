@@ -24,7 +24,7 @@ pub use settings::Settings;
 use clock::FixedStep;
 
 use crate::error::Result;
-use crate::render::{Gfx, Pass, save_png};
+use crate::render::{DebugView, Gfx, Pass, save_png};
 
 /// An application: state updated at a fixed rate, drawn once per frame.
 pub trait App {
@@ -143,7 +143,14 @@ pub(crate) fn step<A: App>(
         pass.overlay_on = ctx.overlay || ctx.debug_mode;
         if ctx.debug_mode {
             pass.set_wireframe(true);
+            if ctx.input.key_pressed(crate::input::Key::F4) {
+                ctx.debug_view = match ctx.debug_view {
+                    DebugView::Off => DebugView::ShadowCascades,
+                    DebugView::ShadowCascades => DebugView::Off,
+                };
+            }
         }
+        pass.set_debug_view(ctx.debug_view);
         if pass.overlay_on {
             // Headless: virtual-clock figures, so frame N is still the same image every run.
             let (fps, ms) =

@@ -13,7 +13,7 @@ use super::light::Light;
 use super::material::{AlphaMode, Material};
 use super::mesh::Mesh;
 use super::resources::{Buffer, Pipeline};
-use super::shadow::{self, ShadowSettings, ShadowedLight};
+use super::shadow::{self, DebugView, ShadowSettings, ShadowedLight};
 use super::sky::Sky;
 use super::text::{Font, TextStyle};
 use crate::backend::batch::{DrawHeader, Instance, PipelineKey, SceneBatch, TextBatch};
@@ -114,6 +114,11 @@ impl<'a> Pass<'a> {
                 self.error.get_or_insert(e);
             }
         }
+    }
+
+    /// Shows `view` this frame (see [`DebugView`]; in a window, F4 cycles them in debug mode).
+    pub fn set_debug_view(&mut self, view: DebugView) {
+        self.scene.debug_cascades = view == DebugView::ShadowCascades;
     }
 
     /// Adds a light for this frame (any number).

@@ -22,6 +22,17 @@ use crate::backend::batch::shadow::box_in_view;
 use crate::backend::batch::{MAX_SHADOWED_LIGHTS, SceneBatch, ShadowView};
 use crate::error::{Error, Result};
 
+/// What the frame shows instead of (or over) its plain shading, to see how it is made.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum DebugView {
+    /// The picture as it is.
+    #[default]
+    Off,
+    /// Every lit pixel tinted by the shadow cascade of the frame's first shadowed directional
+    /// light it reads: red, green, blue, yellow from the nearest; untinted beyond them.
+    ShadowCascades,
+}
+
 /// How a light's shadow map is made. `ShadowSettings::default()` suits scenes measured in
 /// metres; every field can be changed on its own.
 #[derive(Debug, Clone, Copy, PartialEq)]

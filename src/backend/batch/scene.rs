@@ -138,11 +138,14 @@ pub struct LightLayout {
     /// the shaders look shadows up for those alone, a choice made when the pipeline is built —
     /// llvmpipe runs both sides of a branch it cannot prove the same for every pixel.
     pub shadowed: [u32; 3],
+    /// The shadow-cascade debug view is on.
+    pub debug_cascades: bool,
 }
 
 impl LightLayout {
-    /// The lit shaders' light, fog and shadow specialization constants (ids 4–9, 11–14).
-    pub fn specialization(&self) -> [(u32, u32); 10] {
+    /// The lit shaders' light, fog, shadow and debug-view specialization constants (ids 4–9,
+    /// 11–15).
+    pub fn specialization(&self) -> [(u32, u32); 11] {
         let count = |n: u32| if n > MAX_FIXED_LIGHTS { LIGHTS_DYNAMIC } else { n };
         [
             (4, count(self.counts[0])),
@@ -155,17 +158,18 @@ impl LightLayout {
             (12, self.shadowed[0]),
             (13, self.shadowed[1]),
             (14, self.shadowed[2]),
+            (15, self.debug_cascades as u32),
         ]
     }
 }
 
 /// A scene pipeline's specialization constants: `(constant_id, value)`.
-pub type SceneSpecialization = [(u32, u32); 14];
+pub type SceneSpecialization = [(u32, u32); 15];
 
 /// All specialization constants of a scene pipeline: the draw's and the frame's lights'.
 pub fn scene_specialization(key: &PipelineKey, lights: &LightLayout) -> SceneSpecialization {
     let (k, l) = (key.specialization(), lights.specialization());
-    [k[0], k[1], k[2], k[3], l[0], l[1], l[2], l[3], l[4], l[5], l[6], l[7], l[8], l[9]]
+    [k[0], k[1], k[2], k[3], l[0], l[1], l[2], l[3], l[4], l[5], l[6], l[7], l[8], l[9], l[10]]
 }
 
 /// A light's kind as `shaders/include/phong.glsl` numbers it: 0 directional, 1 point, 2 spot.
@@ -377,6 +381,8 @@ pub struct SceneBatch {
     pub caster_bounds: Option<(Vec3, Vec3)>,
     /// This frame's sky, if it has one.
     pub sky: Option<GpuSky>,
+    /// Tint pixels by shadow cascade (a debug view).
+    pub debug_cascades: bool,
 }
 
 impl Default for SceneBatch {
@@ -398,6 +404,7 @@ impl Default for SceneBatch {
             shadow_views: Vec::new(),
             caster_bounds: None,
             sky: None,
+            debug_cascades: false,
         }
     }
 }
@@ -485,6 +492,7 @@ impl SceneBatch {
         self.shadow_views.clear();
         self.caster_bounds = None;
         self.sky = None;
+        self.debug_cascades = false;
         let defaults = SceneBatch::default();
         (self.view_projection, self.camera_position, self.ambient, self.wireframe, self.fog) =
             (defaults.view_projection, defaults.camera_position, defaults.ambient, defaults.wireframe, defaults.fog);
@@ -575,7 +583,15 @@ impl SceneBatch {
             inverse |= l.attenuation.truncate() != Vec3::X;
         }
         let shadowed = self.shadowed_counts();
-        LightLayout { counts, storage: self.lights.len() > MAX_UNIFORM_LIGHTS, windowed, inverse, fog: self.fog.mode, shadowed }
+        LightLayout {
+            counts,
+            storage: self.lights.len() > MAX_UNIFORM_LIGHTS,
+            windowed,
+            inverse,
+            fog: self.fog.mode,
+            shadowed,
+            debug_cascades: self.debug_cascades,
+        }
     }
 }
 
@@ -618,12 +634,30 @@ mod tests {
         assert_eq!(order, [3.0, 1.0, 4.0, 2.0], "directional, points in the order added, spot");
         assert_eq!(batch.uniforms().counts, UVec4::new(1, 2, 1, 4));
         let layout = batch.light_layout();
-        assert_eq!(layout, LightLayout { counts: [1, 2, 1], storage: false, windowed: false, inverse: false, fog: 0, shadowed: [0; 3] });
-        assert_eq!(layout.specialization(), [(4, 1), (5, 2), (6, 1), (7, 0), (8, 0), (9, 0), (11, 0), (12, 0), (13, 0), (14, 0)]);
+        assert_eq!(
+            layout,
+            LightLayout {
+                counts: [1, 2, 1],
+                storage: false,
+                windowed: false,
+                inverse: false,
+                fog: 0,
+                shadowed: [0; 3],
+                debug_cascades: false
+            }
+        );
+        assert_eq!(layout.specialization(), [(4, 1), (5, 2), (6, 1), (7, 0), (8, 0), (9, 0), (11, 0), (12, 0), (13, 0), (14, 0), (15, 0)]);
         batch.lights = (0..200).map(|i| light(1.0, i as f32)).collect();
         let many = batch.light_layout();
-        let expected =
-            LightLayout { counts: [0, MAX_FIXED_LIGHTS + 1, 0], storage: true, windowed: false, inverse: false, fog: 0, shadowed: [0; 3] };
+        let expected = LightLayout {
+            counts: [0, MAX_FIXED_LIGHTS + 1, 0],
+            storage: true,
+            windowed: false,
+            inverse: false,
+            fog: 0,
+            shadowed: [0; 3],
+            debug_cascades: false,
+        };
         assert_eq!(many, expected);
         assert_eq!(many.specialization()[1], (5, u32::MAX), "many point lights: the count is read at run time");
     }
