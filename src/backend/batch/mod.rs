@@ -13,10 +13,10 @@ pub mod text;
 pub use arena::InstanceArena;
 pub use scene::{
     ABSENT_COLOR, ABSENT_NORMAL, ABSENT_UV, ATTRIBUTE_SIZES, DrawHeader, FRAME_UNIFORMS_SIZE, FrameUniforms, GpuFog, GpuLight, GpuSky,
-    INSTANCE_SIZE, Instance, LIGHT_SIZE, LightLayout, MAX_FIXED_LIGHTS, MAX_UNIFORM_LIGHTS, PipelineKey, PreparedDraw, SceneBatch,
-    SceneSpecialization, scene_specialization,
+    INSTANCE_SIZE, Instance, LIGHT_SIZE, LightLayout, MAX_FIXED_LIGHTS, MAX_UNIFORM_LIGHTS, PipelineKey, PreparedDraw, SKY_STATE,
+    SceneBatch, SceneSpecialization, scene_specialization,
 };
-pub use shadow::{GpuShadowView, MAX_SHADOW_VIEWS, MAX_SHADOWED_LIGHTS, SHADOW_VIEWS_SIZE, ShadowView};
+pub use shadow::{GpuShadowView, MAX_SHADOW_VIEWS, MAX_SHADOWED_LIGHTS, SHADOW_STATE, SHADOW_VIEWS_SIZE, ShadowView};
 pub use text::{TEXT_STATE, TEXT_VERTEX_SIZE, TextBatch, TextDraw, TextVertex};
 
 /// A sampled texture as raw handles: Vulkan's image view and sampler, or GL's texture and

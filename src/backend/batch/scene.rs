@@ -77,6 +77,16 @@ pub struct GpuSky {
     pub ground: Vec4,
 }
 
+/// The sky's render state (both backends): behind everything drawn, writing no depth.
+pub const SKY_STATE: RenderState = RenderState {
+    topology: Topology::Triangles,
+    cull: Cull::None,
+    wireframe: false,
+    depth_test: true,
+    depth_write: false,
+    blend: Blend::Opaque,
+};
+
 /// Size of [`FrameUniforms`] in bytes.
 pub const FRAME_UNIFORMS_SIZE: u64 = std::mem::size_of::<FrameUniforms>() as u64;
 

@@ -11,6 +11,7 @@ use bytemuck::{Pod, Zeroable};
 use glam::{Mat4, Vec3, Vec4};
 
 use super::scene::{DrawHeader, PreparedDraw};
+use crate::backend::desc::{Blend, Cull, RenderState, Topology};
 
 /// Lights that cast shadows in one frame: the first ones added with shadows; later ones are
 /// lit without (`render::shadow` says so once in the log).
@@ -70,6 +71,17 @@ pub fn gpu_shadow_views(views: &[ShadowView]) -> [GpuShadowView; MAX_SHADOW_VIEW
     }
     out
 }
+
+/// The render state of every shadow view's casters (both backends): both faces (a
+/// single-sided plane still blocks light from behind), depth tested and written.
+pub const SHADOW_STATE: RenderState = RenderState {
+    topology: Topology::Triangles,
+    cull: Cull::None,
+    wireframe: false,
+    depth_test: true,
+    depth_write: true,
+    blend: Blend::Opaque,
+};
 
 /// Whether any part of the box `min..max` can lie inside the view of `view_projection` (depth
 /// 0..1): false only when all eight corners are outside the same clip plane.

@@ -15,9 +15,9 @@ use super::stream::Stream;
 use super::target::Target;
 use crate::backend::batch::{
     ABSENT_COLOR, ABSENT_NORMAL, ABSENT_UV, ATTRIBUTE_SIZES, GpuSky, INSTANCE_SIZE, LIGHT_SIZE, LightLayout, MAX_UNIFORM_LIGHTS,
-    MaterialBinding, PipelineKey, PreparedDraw, SceneBatch, SceneSpecialization, scene_specialization, shadow,
+    MaterialBinding, PipelineKey, PreparedDraw, SKY_STATE, SceneBatch, SceneSpecialization, scene_specialization, shadow,
 };
-use crate::backend::desc::{Blend, Cull, RenderState, Topology};
+use crate::backend::desc::Topology;
 use crate::backend::shader::specialize_gl;
 use crate::error::{Error, Result};
 use crate::shaders::builtin_gl;
@@ -207,15 +207,7 @@ impl GlScene {
                 }
             };
             gl.use_program(Some(program));
-            let state = RenderState {
-                topology: Topology::Triangles,
-                cull: Cull::None,
-                wireframe: false,
-                depth_test: true,
-                depth_write: false,
-                blend: Blend::Opaque,
-            };
-            state::apply(gl, &state);
+            state::apply(gl, &SKY_STATE);
             self.sky_uniforms.upload(gl, bytemuck::bytes_of(sky));
             gl.bind_buffer_base(glow::UNIFORM_BUFFER, super::PUSH_CONSTANT_BINDING, Some(self.sky_uniforms.buffer));
             gl.draw_arrays(glow::TRIANGLES, 0, 3);

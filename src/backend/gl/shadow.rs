@@ -10,8 +10,7 @@ use super::program;
 use super::state;
 use super::stream::Stream;
 use super::target::Target;
-use crate::backend::batch::{ATTRIBUTE_SIZES, INSTANCE_SIZE, PreparedDraw, ShadowView, shadow};
-use crate::backend::desc::{Blend, Cull, RenderState, Topology};
+use crate::backend::batch::{ATTRIBUTE_SIZES, INSTANCE_SIZE, PreparedDraw, SHADOW_STATE, ShadowView, shadow};
 use crate::error::{Error, Result};
 use crate::shaders::builtin_gl;
 
@@ -64,15 +63,7 @@ impl GlShadows {
             gl.draw_buffer(glow::NONE);
             gl.read_buffer(glow::NONE);
             gl.use_program(Some(program));
-            let state = |topology| RenderState {
-                topology,
-                cull: Cull::None,
-                wireframe: false,
-                depth_test: true,
-                depth_write: true,
-                blend: Blend::Opaque,
-            };
-            state::apply(gl, &state(Topology::Triangles));
+            state::apply(gl, &SHADOW_STATE);
             gl.enable(glow::POLYGON_OFFSET_FILL);
             gl.enable(glow::SCISSOR_TEST);
             for (layer, view) in views.iter().enumerate().filter(|(_, v)| !v.empty) {

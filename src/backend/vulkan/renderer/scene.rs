@@ -13,10 +13,10 @@ use super::map::TargetFormat;
 use super::shadow::ShadowRenderer;
 use crate::backend::batch::{
     ABSENT_COLOR, ABSENT_NORMAL, ABSENT_UV, ATTRIBUTE_SIZES, FRAME_UNIFORMS_SIZE, GpuSky, INSTANCE_SIZE, InstanceArena, LIGHT_SIZE,
-    LightLayout, MAX_UNIFORM_LIGHTS, MaterialBinding, PipelineKey, PreparedDraw, SHADOW_VIEWS_SIZE, SceneBatch, scene_specialization,
-    shadow,
+    LightLayout, MAX_UNIFORM_LIGHTS, MaterialBinding, PipelineKey, PreparedDraw, SHADOW_VIEWS_SIZE, SKY_STATE, SceneBatch,
+    scene_specialization, shadow,
 };
-use crate::backend::desc::{Blend, Cull, RenderState, Topology, VertexAttribute, VertexFormat, VertexLayout};
+use crate::backend::desc::{Topology, VertexAttribute, VertexFormat, VertexLayout};
 use crate::backend::vulkan::descriptor::PooledSet;
 use crate::backend::vulkan::{BufferDesc, Device, FRAMES_IN_FLIGHT, GraphicsPipelineDesc, MemoryIntent, Owned, RawBuffer, RawPipeline};
 use crate::error::{Error, Result};
@@ -335,19 +335,11 @@ impl SceneRenderer {
     /// Draws the sky (one triangle at the far plane, its own pipeline made at first use).
     fn record_sky(&mut self, cmd: vk::CommandBuffer, sky: &GpuSky) -> Result<()> {
         if self.sky.is_none() {
-            let state = RenderState {
-                topology: Topology::Triangles,
-                cull: Cull::None,
-                wireframe: false,
-                depth_test: true,
-                depth_write: false,
-                blend: Blend::Opaque,
-            };
             let pipeline = self.device.create_graphics_pipeline(&GraphicsPipelineDesc {
                 name: "sky",
                 vertex_spirv: builtin("sky.vert")?,
                 fragment_spirv: builtin("sky.frag")?,
-                state,
+                state: SKY_STATE,
                 push_constant_size: std::mem::size_of::<GpuSky>() as u32,
                 color_format: self.target.color,
                 samples: self.target.samples,

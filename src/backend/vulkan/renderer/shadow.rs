@@ -13,8 +13,8 @@ use std::sync::Arc;
 use ash::vk;
 use ash::vk::Handle;
 
-use crate::backend::batch::{INSTANCE_SIZE, PreparedDraw, ShadowView, shadow};
-use crate::backend::desc::{Blend, Cull, RenderState, Topology, VertexAttribute, VertexFormat, VertexLayout};
+use crate::backend::batch::{INSTANCE_SIZE, PreparedDraw, SHADOW_STATE, ShadowView, shadow};
+use crate::backend::desc::{RenderState, Topology, VertexAttribute, VertexFormat, VertexLayout};
 use crate::backend::vulkan::barrier::{ImageState, image_barrier, transition};
 use crate::backend::vulkan::{DEPTH_FORMAT, Device, FRAMES_IN_FLIGHT, GraphicsPipelineDesc, ImageDesc, Owned, RawImage, RawPipeline};
 use crate::error::{Error, Result, VkResultExt};
@@ -245,15 +245,13 @@ impl ShadowRenderer {
         }
         // Bindings 1–3 (normal, colour, uv) are bound as for the scene draws but not read.
         let vertex_layout = VertexLayout { strides: vec![12, 0, 0, 0, INSTANCE_SIZE as u32], instance_bindings: vec![4], attributes };
-        // Both faces cast: a single-sided plane still blocks light from behind.
-        let state = RenderState { topology, cull: Cull::None, wireframe: false, depth_test: true, depth_write: true, blend: Blend::Opaque };
         let name = format!("shadow view {topology:?}");
         self.device.create_graphics_pipeline(&GraphicsPipelineDesc {
             name: &name,
             vertex_spirv: builtin("shadow.vert")?,
             fragment_spirv: builtin("shadow.frag")?,
             vertex_layout,
-            state,
+            state: RenderState { topology, ..SHADOW_STATE },
             push_constant_size: PUSH_SIZE,
             color_format: vk::Format::UNDEFINED,
             dynamic_depth_bias: true,
