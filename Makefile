@@ -7,6 +7,9 @@
 
 CARGO ?= cargo
 SYNC_VALIDATION := VK_VALIDATION_FEATURE_ENABLE_SYNCHRONIZATION_VALIDATION_EXT
+# A one-off build (CI, a fresh clone) gains nothing from incremental caches: they were ~0.9 GiB per
+# feature set. Set CARGO_INCREMENTAL=1 to keep them.
+export CARGO_INCREMENTAL ?= 0
 
 .PHONY: demo test deps toolchain fmt clippy doc unit gl no-gl-deps sync windowed soak dependent bench pictures
 
