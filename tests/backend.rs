@@ -52,12 +52,13 @@ fn one_frame_through_the_boundary_draws_user_scene_and_text_draws_in_order() {
         backend.create_buffer("boundary.quad indices", BufferUsage::Index, bytes(&[0u32, 1, 2, 0, 2, 3])).unwrap_or_else(|e| panic!("{e}"));
     // The material block of shaders/lit.frag: specular + shininess, params (no cut-off). The
     // colour (linear green) is the instance's.
-    let block: [f32; 8] = [0.5, 0.5, 0.5, 32.0, 0.0, 0.0, 0.0, 0.0];
+    // The material block of lit_frag.glsl: specular, params, emissive.
+    let block: [f32; 12] = [0.5, 0.5, 0.5, 32.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0];
     let uniforms = backend.create_buffer("boundary.material", BufferUsage::Uniform, bytes(&block)).unwrap_or_else(|e| panic!("{e}"));
     let white = backend.create_texture("boundary.white", 1, 1, &[255; 4], TextureOptions { mipmaps: false, ..Default::default() });
     let white = white.unwrap_or_else(|e| panic!("{e}"));
     assert_eq!((white.width, white.height, white.mip_levels), (1, 1, 1));
-    let mut material = MaterialBinding { set: 0, uniforms: uniforms.handle, diffuse: white.handle, specular: white.handle };
+    let mut material = MaterialBinding { set: 0, uniforms: uniforms.handle, maps: [white.handle; 5] };
     let material_object = backend.create_material_binding("boundary.material", &material).unwrap_or_else(|e| panic!("{e}"));
     material.set = material_object.handle;
     let mut scene = SceneBatch::default(); // identity view-projection: positions are clip space
@@ -78,12 +79,15 @@ fn one_frame_through_the_boundary_draws_user_scene_and_text_draws_in_order() {
         wireframe: false,
         diffuse_map: false,
         specular_map: false,
+        normal_map: false,
+        emissive_map: false,
+        occlusion_map: false,
         lit: false,
     };
     let header = DrawHeader {
         key,
         vertex_buffer: vertices.handle,
-        offsets: [Some(0), None, None, None],
+        offsets: [Some(0), None, None, None, None],
         index_buffer: indices.handle,
         index_count: 6,
         material,

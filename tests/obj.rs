@@ -158,6 +158,38 @@ fn materials_colours_maps_and_paths() {
     assert_eq!(glow.materials[0].emissive, Vec3::new(1.0, 0.5, 0.25), "Ke");
 }
 
+/// Writes `mtl` and a one-triangle OBJ using it into a fresh folder; returns the OBJ's path.
+fn with_mtl(tag: &str, mtl: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("lucerna-{tag}-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(dir.join("m.mtl"), mtl).unwrap();
+    std::fs::write(dir.join("m.obj"), "mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl m\nf 1 2 3\n").unwrap();
+    dir.join("m.obj")
+}
+
+#[test]
+fn texture_options_are_parsed_and_bump_multipliers_kept() {
+    let maps =
+        with_mtl("maps", "newmtl m\nmap_Kd -s 2 2 1 -clamp on wood grain.png\nmap_Bump -bm 0.4 bricks_n.png\nmap_Ke -o 0.5 glow.png\n");
+    let model = load_obj(&maps, &Default::default()).unwrap();
+    let m = &model.materials[0];
+    assert!(m.diffuse_map.as_ref().is_some_and(|p| p.ends_with("wood grain.png")), "options skipped, spaces kept: {m:?}");
+    assert!(m.normal_map.as_ref().is_some_and(|p| p.ends_with("bricks_n.png")), "{m:?}");
+    assert_eq!(m.normal_scale, 0.4, "-bm");
+    assert!(m.emissive_map.as_ref().is_some_and(|p| p.ends_with("glow.png")), "map_Ke: {m:?}");
+    // `norm` is the normal map's own keyword and wins over map_Bump.
+    let norm = with_mtl("norm", "newmtl m\nmap_Bump height.png\nnorm -bm 2 normals.png\n");
+    let m = &load_obj(&norm, &Default::default()).unwrap().materials[0];
+    assert!(m.normal_map.as_ref().is_some_and(|p| p.ends_with("normals.png")) && m.normal_scale == 2.0, "{m:?}");
+    // A bad option names the MTL file, the material and the statement.
+    let bad = with_mtl("bad-bm", "newmtl rough\nmap_Bump -bm lots n.png\n");
+    let e = load_obj(&bad, &Default::default()).err().map(|e| e.to_string()).unwrap_or_default();
+    assert!(e.contains("m.mtl") && e.contains("material rough") && e.contains("-bm takes a number, not 'lots'"), "{e}");
+    for obj in [maps, norm, bad] {
+        let _ = obj.parent().map(std::fs::remove_dir_all);
+    }
+}
+
 #[test]
 fn vertex_colours_lines_points_and_negative_indices() {
     let vc = load("tinyobjloader/cube-vertexcol.obj");

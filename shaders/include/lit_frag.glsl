@@ -1,5 +1,5 @@
-// The body of lit.frag, lit_mask.frag and their _colored variants: Phong (or unlit) shading of
-// a material, colour × map × vertex colour. Only the ALPHA_MASK variants may discard: a shader
+// The body of lit.frag, lit_mask.frag, their _colored variants and the _normal_mapped ones
+// (NORMAL_MAP): Phong (or unlit) shading of a material, colour × map × vertex colour. Only the ALPHA_MASK variants may discard: a shader
 // that can discard keeps lavapipe (and many GPUs) from rejecting hidden fragments before
 // shading them. The VERTEX_COLOR (_colored) variants interpolate the colour; the others take it
 // flat, per instance.
@@ -26,22 +26,48 @@ layout(location = 2) in vec4 v_color;
 #else
 layout(location = 2) flat in vec4 v_color;
 #endif
+#ifdef NORMAL_MAP
+layout(location = 3) in vec4 v_tangent; // xyz world tangent, w the bitangent's sign
+#endif
 
 // Layout mirrors render::material::MaterialUniforms.
 layout(set = 1, binding = 0) uniform MaterialUniforms {
     vec4 specular; // linear rgb, w shininess
-    vec4 params;   // x alpha cut-off (0: none), y 1 = lit, 0 = unlit
+    vec4 params;   // x alpha cut-off (0: none), y 1 = lit, 0 = unlit, z normal-map scale
     vec4 emissive; // linear rgb, added after lighting
 } material;
 layout(set = 1, binding = 1) uniform sampler2D diffuse_map;
 layout(set = 1, binding = 2) uniform sampler2D specular_map;
+layout(set = 1, binding = 3) uniform sampler2D normal_map;    // data, OpenGL convention (green up)
+layout(set = 1, binding = 4) uniform sampler2D emissive_map;  // sRGB
+layout(set = 1, binding = 5) uniform sampler2D occlusion_map; // data, red
 
 layout(location = 0) out vec4 out_color;
 
 layout(constant_id = 0) const bool HAS_DIFFUSE_MAP = true;
 layout(constant_id = 1) const bool HAS_SPECULAR_MAP = true;
+layout(constant_id = 2) const bool HAS_EMISSIVE_MAP = true;
 layout(constant_id = 3) const bool LIT = true;
 layout(constant_id = 10) const bool BACK_FACES = true; // false: culled, never shaded
+layout(constant_id = 16) const bool HAS_OCCLUSION_MAP = true;
+
+#ifdef NORMAL_MAP
+// The normal-mapped normal, in MikkTSpace's frame: the tangent along +u, the bitangent the
+// surface normal × tangent × the sign. A texel is decoded with 128 as zero, (255·t − 128)/127,
+// and applied as slopes over the surface normal (x/z, y/z: the same direction), scaled by the
+// interpolated normal's length so that the normal itself needs no normalising first: within
+// half an 8-bit step of flat the slope is exactly 0, and a flat map shades bit for bit as no
+// map, whatever the sampler's rounding.
+vec3 mapped_normal(vec2 uv) {
+    vec3 t = texture(normal_map, uv).xyz * (255.0 / 127.0) - (128.0 / 127.0);
+    vec2 slope = t.xy * (material.params.z / max(t.z, 1.0 / 127.0));
+    slope = mix(slope, vec2(0.0), lessThan(abs(t.xy), vec2(0.5 / 127.0)));
+    vec3 normal = v_normal.xyz;
+    vec3 tangent = normalize(v_tangent.xyz);
+    vec3 bitangent = (v_tangent.w < 0.0 ? -1.0 : 1.0) * cross(normal, tangent); // × |normal|
+    return normalize(normal + (slope.x * length(normal)) * tangent + slope.y * bitangent);
+}
+#endif
 
 void main() {
     vec4 base = v_color;
@@ -54,11 +80,19 @@ void main() {
         discard;
     }
 #endif
+    vec3 emissive = material.emissive.rgb;
+    if (HAS_EMISSIVE_MAP) {
+        emissive *= texture(emissive_map, uv).rgb;
+    }
     if (!LIT) {
-        out_color = vec4(apply_fog(base.rgb + material.emissive.rgb, v_world.xyz), base.a);
+        out_color = vec4(apply_fog(base.rgb + emissive, v_world.xyz), base.a);
         return;
     }
+#ifdef NORMAL_MAP
+    vec3 n = mapped_normal(uv);
+#else
     vec3 n = normalize(v_normal.xyz);
+#endif
     vec3 v = normalize(frame.camera_position.xyz - v_world.xyz);
     if (BACK_FACES && !gl_FrontFacing) {
         n = -n; // two-sided surfaces are lit on the side seen
@@ -72,7 +106,11 @@ void main() {
     uint points = POINT_LIGHTS == LIGHTS_DYNAMIC ? frame.counts.y : POINT_LIGHTS;
     uint spots = SPOT_LIGHTS == LIGHTS_DYNAMIC ? frame.counts.z : SPOT_LIGHTS;
     float shininess = material.specular.w;
-    Lighting sum = Lighting(frame.ambient.rgb, vec3(0.0));
+    vec3 ambient = frame.ambient.rgb;
+    if (HAS_OCCLUSION_MAP) {
+        ambient *= texture(occlusion_map, uv).r;
+    }
+    Lighting sum = Lighting(ambient, vec3(0.0));
     for (uint i = 0u; i < directional; i++) {
         Light light = light_at(i);
         // Shadowed lights come first in each kind; the count is fixed when the pipeline is
@@ -96,7 +134,7 @@ void main() {
         }
         add_spot_light(sum, light, v_world.xyz, n, v, shininess);
     }
-    vec3 color = base.rgb * sum.diffuse + ks * sum.specular + material.emissive.rgb;
+    vec3 color = base.rgb * sum.diffuse + ks * sum.specular + emissive;
     if (DEBUG_CASCADES && SHADOWED_DIRECTIONAL > 0u) {
         color = mix(color, cascade_tint(directional_cascade(light_at(0u), v_world.xyz, n)), 0.4);
     }

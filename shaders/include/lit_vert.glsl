@@ -1,5 +1,6 @@
-// The body of lit.vert, lit_points.vert and their _colored variants (VERTEX_COLOR), the vertex
-// stage of every mesh the scene renderer draws: per-vertex attributes (absent ones come from a
+// The body of lit.vert, lit_points.vert, their _colored variants (VERTEX_COLOR) and the
+// _normal_mapped ones (NORMAL_MAP: a tangent in and out), the vertex stage of every mesh the
+// scene renderer draws: per-vertex attributes (absent ones come from a
 // stride-0 default binding) and per-instance model matrices (vertex-only, so per-draw data never
 // reaches the fragment stage, which is costly on lavapipe).
 #include "frame.glsl"
@@ -16,6 +17,9 @@ layout(location = 8) in vec4 in_color; // material diffuse × tint: linear, alph
 #ifdef POINTS
 layout(location = 9) in float in_point_size; // pixels, one value per draw
 #endif
+#ifdef NORMAL_MAP
+layout(location = 10) in vec4 in_tangent; // xyz along +u, w the bitangent's sign (MikkTSpace)
+#endif
 
 // Three outputs, none left unwritten: llvmpipe stores and sets up every declared output per
 // vertex and per triangle, written or not (two unwritten ones cost a fifth more first-level
@@ -30,10 +34,15 @@ layout(location = 2) out vec4 v_color;
 #else
 layout(location = 2) flat out vec4 v_color;
 #endif
+#ifdef NORMAL_MAP
+layout(location = 3) out vec4 v_tangent; // xyz world tangent, w the bitangent's sign
+#endif
 
 // The constants of lit_frag.glsl (backend::batch::PipelineKey::specialization).
 layout(constant_id = 0) const bool HAS_DIFFUSE_MAP = true;
 layout(constant_id = 1) const bool HAS_SPECULAR_MAP = true;
+layout(constant_id = 2) const bool HAS_EMISSIVE_MAP = true;
+layout(constant_id = 16) const bool HAS_OCCLUSION_MAP = true;
 
 void main() {
     mat4 model = mat4(in_model0, in_model1, in_model2, in_model3);
@@ -45,13 +54,24 @@ void main() {
     // general inverse: the vertex stage is a third of the lit frame on llvmpipe.
     mat3 m = mat3(model);
     mat3 cofactor = mat3(cross(m[1], m[2]), cross(m[2], m[0]), cross(m[0], m[1]));
-    v_normal.xyz = cofactor * in_normal * sign(dot(m[0], cofactor[0]));
+    float handedness = sign(dot(m[0], cofactor[0]));
+    v_normal.xyz = cofactor * in_normal * handedness;
+#ifdef NORMAL_MAP
+    // Tangents lie in the surface: they move with the model matrix itself. A mirroring model
+    // flips the frame's handedness, so the bitangent's sign flips with it.
+    v_tangent = vec4(m * in_tangent.xyz, in_tangent.w * handedness);
+#endif
 #ifdef VERTEX_COLOR
     v_color = in_vertex_color * in_color;
 #else
     v_color = in_color;
 #endif
-    if (HAS_DIFFUSE_MAP || HAS_SPECULAR_MAP) {
+#ifdef NORMAL_MAP
+    const bool NEEDS_UV = true;
+#else
+    const bool NEEDS_UV = HAS_DIFFUSE_MAP || HAS_SPECULAR_MAP || HAS_EMISSIVE_MAP || HAS_OCCLUSION_MAP;
+#endif
+    if (NEEDS_UV) {
         v_world.w = in_uv.x;
         v_normal.w = in_uv.y;
     }

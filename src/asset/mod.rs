@@ -1,6 +1,7 @@
 //! Asset loading into CPU data: Wavefront OBJ models (with MTL materials), PNG/JPEG images.
 
 pub mod image;
+mod mtl;
 pub mod obj;
 pub mod triangulate;
 

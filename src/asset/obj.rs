@@ -9,6 +9,7 @@ use std::path::{Path, PathBuf};
 
 use glam::{Vec2, Vec3, Vec4};
 
+use super::mtl::{MapStatement, parse_map_statement};
 use super::triangulate::triangulate;
 use crate::error::{Error, Result};
 use crate::render::{MeshData, Topology};
@@ -37,10 +38,14 @@ pub struct MaterialData {
     pub diffuse_map: Option<PathBuf>,
     /// `map_Ks`, resolved against the MTL's folder.
     pub specular_map: Option<PathBuf>,
-    /// `map_Bump` / `bump` / `norm`, kept for normal mapping.
+    /// `norm` / `map_Bump` / `bump`: a tangent-space normal map.
     pub normal_map: Option<PathBuf>,
+    /// The normal map's `-bm` multiplier (1 when absent).
+    pub normal_scale: f32,
     /// `Ke` (black when absent).
     pub emissive: Vec3,
+    /// `map_Ke`, resolved against the MTL's folder.
+    pub emissive_map: Option<PathBuf>,
 }
 
 impl Default for MaterialData {
@@ -54,7 +59,9 @@ impl Default for MaterialData {
             diffuse_map: None,
             specular_map: None,
             normal_map: None,
+            normal_scale: 1.0,
             emissive: Vec3::ZERO,
+            emissive_map: None,
         }
     }
 }
@@ -95,11 +102,11 @@ pub fn load_obj(path: impl AsRef<Path>, options: &ObjOptions) -> Result<ModelDat
     let text = expand_polylines_and_points(&text);
     let folder = path.parent().map(Path::to_path_buf).unwrap_or_default();
     let load_options = tobj::LoadOptions { single_index: true, triangulate: false, ignore_points: false, ignore_lines: false };
-    let mtl_folders: std::cell::RefCell<Vec<PathBuf>> = std::cell::RefCell::new(Vec::new());
+    let mtl_paths: std::cell::RefCell<Vec<PathBuf>> = std::cell::RefCell::new(Vec::new());
     let mut reader = std::io::BufReader::new(text.as_bytes());
     let (models, materials) = tobj::load_obj_buf(&mut reader, &load_options, |mtl_path| {
         let full = folder.join(normalize_path(&mtl_path.to_string_lossy()));
-        mtl_folders.borrow_mut().push(full.parent().map(Path::to_path_buf).unwrap_or_default());
+        mtl_paths.borrow_mut().push(full.clone());
         match std::fs::read(&full) {
             Ok(bytes) => tobj::load_mtl_buf(&mut std::io::BufReader::new(bytes.as_slice())),
             Err(e) => {
@@ -109,9 +116,9 @@ pub fn load_obj(path: impl AsRef<Path>, options: &ObjOptions) -> Result<ModelDat
         }
     })
     .map_err(|e| diagnose(path, &text, e))?;
-    let mtl_folder = mtl_folders.into_inner().first().cloned().unwrap_or(folder);
+    let mtl_path = mtl_paths.into_inner().first().cloned().unwrap_or_else(|| path.to_path_buf());
     let materials = match materials {
-        Ok(list) => list.iter().map(|m| convert_material(m, &mtl_folder)).collect(),
+        Ok(list) => list.iter().map(|m| convert_material(m, &mtl_path)).collect::<Result<Vec<_>>>()?,
         Err(tobj::LoadError::OpenFileFailed) => Vec::new(), // warned above, or no mtllib at all
         Err(e) => {
             log::warn!("{}: material library: {e}; using default materials", path.display());
@@ -251,22 +258,40 @@ fn corner_ok(corner: &str, v: i64, vt: i64, vn: i64) -> bool {
     ok_v && ok_vt && ok_vn
 }
 
-fn convert_material(m: &tobj::Material, folder: &Path) -> MaterialData {
-    let map = |t: &Option<String>| t.as_deref().filter(|s| !s.trim().is_empty()).map(|s| folder.join(normalize_path(s)));
-    let normal =
-        m.normal_texture.clone().or_else(|| m.unknown_param.get("norm").cloned()).or_else(|| m.unknown_param.get("map_bump").cloned());
+/// A material of the MTL file `mtl`; a malformed texture statement fails naming the file, the
+/// material and the statement.
+fn convert_material(m: &tobj::Material, mtl: &Path) -> Result<MaterialData> {
+    let folder = mtl.parent().map(Path::to_path_buf).unwrap_or_default();
+    let statement = |keyword: &str, t: Option<&String>| -> Result<Option<MapStatement>> {
+        match t.map(|s| s.trim()).filter(|s| !s.is_empty()) {
+            None => Ok(None),
+            Some(text) => parse_map_statement(text)
+                .map(Some)
+                .map_err(|why| model_error(mtl, None, &format!("material {}: {keyword} {text}: {why}", m.name))),
+        }
+    };
+    let map = |keyword: &str, t: Option<&String>| -> Result<Option<PathBuf>> {
+        Ok(statement(keyword, t)?.map(|s| folder.join(normalize_path(&s.file))))
+    };
+    // `norm` is the normal map's own keyword; exporters (Blender among them) write map_Bump.
+    let normal = match m.unknown_param.get("norm") {
+        Some(n) => statement("norm", Some(n))?,
+        None => statement("map_Bump", m.normal_texture.as_ref())?,
+    };
     let d = MaterialData::default();
-    MaterialData {
+    Ok(MaterialData {
         name: m.name.clone(),
         diffuse: m.diffuse.map(Vec3::from).unwrap_or(d.diffuse),
         specular: m.specular.map(Vec3::from).unwrap_or(d.specular),
         shininess: m.shininess.filter(|s| s.is_finite() && *s > 0.0).unwrap_or(d.shininess),
         alpha: m.dissolve.filter(|a| a.is_finite()).map(|a| a.clamp(0.0, 1.0)).unwrap_or(1.0),
-        diffuse_map: map(&m.diffuse_texture),
-        specular_map: map(&m.specular_texture),
-        normal_map: map(&normal),
+        diffuse_map: map("map_Kd", m.diffuse_texture.as_ref())?,
+        specular_map: map("map_Ks", m.specular_texture.as_ref())?,
+        normal_scale: normal.as_ref().map_or(1.0, |s| s.bump_multiplier),
+        normal_map: normal.map(|s| folder.join(normalize_path(&s.file))),
         emissive: m.emissive.map(Vec3::from).filter(|e| e.is_finite()).unwrap_or(d.emissive),
-    }
+        emissive_map: map("map_Ke", m.unknown_param.get("map_Ke"))?,
+    })
 }
 
 fn convert_mesh(path: &Path, model: &tobj::Model, options: &ObjOptions, out: &mut ModelData) -> Result<()> {
@@ -302,7 +327,8 @@ fn convert_mesh(path: &Path, model: &tobj::Model, options: &ObjOptions, out: &mu
         }
         start = end;
     }
-    let base = MeshData { positions, normals, colors, uvs, indices: Vec::new(), topology: Topology::Triangles, point_size: 1.0 };
+    let base =
+        MeshData { positions, normals, colors, uvs, tangents: None, indices: Vec::new(), topology: Topology::Triangles, point_size: 1.0 };
     // Points are drawn 4 pixels wide: visible without hiding the shape they sample.
     let parts = [(tris, Topology::Triangles, 1.0), (lines, Topology::Lines, 1.0), (points, Topology::Points, 4.0)];
     for (indices, topology, point_size) in parts {

@@ -142,6 +142,7 @@ impl Gfx {
             topology: data.topology,
             point_size: data.point_size,
             bounds: data.bounds(),
+            name: name.into(),
             id: next_id(),
         })
     }
@@ -174,22 +175,23 @@ impl Gfx {
 
     /// A material (its uniform block, its maps and the backend's binding of them).
     pub fn create_material(&self, name: &str, desc: &MaterialDesc) -> Result<Material> {
+        desc.check(name)?;
         let uniforms = MaterialUniforms::from_desc(desc);
         let ubo = self.create_buffer(&format!("{name}.uniforms"), BufferUsage::Uniform, bytemuck::bytes_of(&uniforms), 1)?;
-        let diffuse = desc.diffuse_map.clone().unwrap_or_else(|| self.white.clone());
-        let specular = desc.specular_map.clone().unwrap_or_else(|| self.white.clone());
-        let mut binding = MaterialBinding { set: 0, uniforms: ubo.raw_handle(), diffuse: diffuse.handle(), specular: specular.handle() };
+        let textures = desc.maps().map(|m| m.cloned().unwrap_or_else(|| self.white.clone()));
+        let mut binding = MaterialBinding { set: 0, uniforms: ubo.raw_handle(), maps: textures.each_ref().map(|t| t.handle()) };
         let bind_object = self.backend.create_material_binding(name, &binding)?;
         binding.set = bind_object.handle;
         Ok(Material {
             binding,
             _bind_object: bind_object,
             _uniforms: ubo,
-            _textures: vec![diffuse, specular],
+            _textures: textures.into(),
             alpha: desc.alpha,
             double_sided: desc.double_sided,
             diffuse: crate::color::linear_rgb(desc.diffuse.truncate()).extend(desc.diffuse.w),
-            maps: (desc.diffuse_map.is_some(), desc.specular_map.is_some()),
+            maps: desc.maps().map(|m| m.is_some()),
+            name: name.into(),
             lit: desc.lit,
             id: next_id(),
         })

@@ -1,5 +1,6 @@
-//! Materials: Phong (diffuse colour or map, specular colour or map, shininess), unlit vertex
-//! colour, alpha cut-out and blending. Bound once per group of draws, never per draw.
+//! Materials: Phong (diffuse colour or map, specular colour or map, shininess), normal,
+//! emissive and ambient-occlusion maps, unlit vertex colour, alpha cut-out and blending.
+//! Bound once per group of draws, never per draw.
 
 use std::sync::Arc;
 
@@ -8,7 +9,7 @@ use glam::{Vec3, Vec4};
 
 use super::resources::Buffer;
 use super::texture::Texture;
-use crate::backend::batch::MaterialBinding;
+use crate::backend::batch::{MATERIAL_MAPS, MaterialBinding};
 use crate::backend::object::GpuBinding;
 use crate::color::linear_rgb;
 
@@ -37,6 +38,19 @@ pub struct MaterialDesc {
     pub diffuse_map: Option<Arc<Texture>>,
     /// Specular (data) map, sampled linear.
     pub specular_map: Option<Arc<Texture>>,
+    /// Tangent-space normal map (load it with `srgb: false`: it is data), OpenGL convention
+    /// (green up; see [`crate::render::tangent`]). Meshes drawn with it need tangents:
+    /// [`Model`](crate::scene::Model) makes them, or [`MeshData::compute_tangents`](crate::render::MeshData::compute_tangents).
+    /// A texel of (128, 128, 255) is the unperturbed normal.
+    pub normal_map: Option<Arc<Texture>>,
+    /// Multiplies the normal map's x and y (MTL `-bm`): 0 flattens it, 2 doubles the relief.
+    pub normal_scale: f32,
+    /// Emissive map (sRGB), multiplied by [`MaterialDesc::emissive`] (set that to white to
+    /// show the map as it is). MTL `map_Ke`.
+    pub emissive_map: Option<Arc<Texture>>,
+    /// Ambient-occlusion map (data, red channel): scales the ambient light only, as baked
+    /// occlusion stands for the light that reaches a crease from everywhere.
+    pub occlusion_map: Option<Arc<Texture>>,
     /// Alpha handling.
     pub alpha: AlphaMode,
     /// Phong-lit (`true`) or unlit colour (the thesis' "colored").
@@ -56,6 +70,10 @@ impl Default for MaterialDesc {
             shininess: 32.0,
             diffuse_map: None,
             specular_map: None,
+            normal_map: None,
+            normal_scale: 1.0,
+            emissive_map: None,
+            occlusion_map: None,
             alpha: AlphaMode::Opaque,
             lit: true,
             double_sided: false,
@@ -65,6 +83,19 @@ impl Default for MaterialDesc {
 }
 
 impl MaterialDesc {
+    /// Its maps in [`MaterialBinding::maps`] order: diffuse, specular, normal, emissive, occlusion.
+    pub(crate) fn maps(&self) -> [Option<&Arc<Texture>>; MATERIAL_MAPS] {
+        [&self.diffuse_map, &self.specular_map, &self.normal_map, &self.emissive_map, &self.occlusion_map].map(Option::as_ref)
+    }
+
+    /// Checks what the shaders cannot: a finite normal scale. `name` names the material.
+    pub(crate) fn check(&self, name: &str) -> crate::Result<()> {
+        if !self.normal_scale.is_finite() {
+            return Err(crate::Error::InvalidArgument(format!("material {name}: normal_scale {} is not finite", self.normal_scale)));
+        }
+        Ok(())
+    }
+
     /// A lit material whose colour is `map` (white diffuse, the default specular).
     pub fn textured(map: Arc<Texture>) -> Self {
         MaterialDesc { diffuse: Vec4::ONE, diffuse_map: Some(map), ..Default::default() }
@@ -83,6 +114,7 @@ pub(crate) struct MaterialUniforms {
     // The diffuse colour is not here: it is folded into each instance's colour on the CPU
     // (`Material::diffuse`), which saves the fragment stage a load and a multiply.
     pub specular: Vec4,
+    /// x alpha cut-off, y 1 = lit, z normal-map scale.
     pub params: Vec4,
     /// rgb linear emitted colour.
     pub emissive: Vec4,
@@ -96,7 +128,7 @@ impl MaterialUniforms {
         };
         MaterialUniforms {
             specular: linear_rgb(desc.specular).extend(desc.shininess.max(1.0)),
-            params: Vec4::new(cutoff, if desc.lit { 1.0 } else { 0.0 }, 0.0, 0.0),
+            params: Vec4::new(cutoff, if desc.lit { 1.0 } else { 0.0 }, desc.normal_scale, 0.0),
             emissive: linear_rgb(desc.emissive.max(Vec3::ZERO)).extend(0.0),
         }
     }
@@ -114,8 +146,10 @@ pub struct Material {
     pub double_sided: bool,
     /// The diffuse colour, linear, and alpha (each instance's colour is this × its tint).
     pub(crate) diffuse: Vec4,
-    /// Samples a diffuse map / a specular map; Phong-lit (what its shader variant shades).
-    pub(crate) maps: (bool, bool),
+    /// Which maps it samples, in [`MaterialBinding::maps`] order (what its shader variant shades).
+    pub(crate) maps: [bool; MATERIAL_MAPS],
     pub(crate) lit: bool,
+    /// Its debug name (named in errors about its draws).
+    pub(crate) name: String,
     pub(crate) id: u64,
 }

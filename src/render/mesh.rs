@@ -5,6 +5,8 @@ use std::sync::atomic::{AtomicU64, Ordering};
 
 use glam::{Vec2, Vec3, Vec4};
 
+use crate::backend::batch::ATTRIBUTE_STREAMS;
+
 use super::mesh_data::{Bounds, MeshData, Topology};
 use super::resources::Buffer;
 
@@ -25,6 +27,8 @@ pub enum Attribute {
     Color = 2,
     /// `vec2` texture coordinate, location 3.
     Uv = 3,
+    /// `vec4` tangent and bitangent sign, location 10 (normal-mapped variants only).
+    Tangent = 4,
 }
 
 /// A mesh on the GPU: one vertex buffer holding each present attribute as its own stream, and
@@ -33,7 +37,7 @@ pub struct Mesh {
     pub(crate) vertices: Buffer,
     pub(crate) indices: Buffer,
     /// Byte offset of each attribute's stream in `vertices`, by [`Attribute`].
-    pub(crate) offsets: [Option<u64>; 4],
+    pub(crate) offsets: [Option<u64>; ATTRIBUTE_STREAMS],
     /// Number of indices.
     pub index_count: u32,
     /// How indices form primitives.
@@ -42,10 +46,17 @@ pub struct Mesh {
     pub point_size: f32,
     /// Bounds of the positions.
     pub bounds: Option<Bounds>,
+    /// Its debug name (named in errors about its draws).
+    pub(crate) name: String,
     pub(crate) id: u64,
 }
 
 impl Mesh {
+    /// Whether it has tangents (normal-mapped materials need them).
+    pub fn has_tangents(&self) -> bool {
+        self.offsets[Attribute::Tangent as usize].is_some()
+    }
+
     /// Bit `a` set for each attribute present.
     pub fn attribute_mask(&self) -> u8 {
         self.offsets.iter().enumerate().filter(|(_, o)| o.is_some()).fold(0, |m, (i, _)| m | (1 << i))
@@ -53,9 +64,9 @@ impl Mesh {
 }
 
 /// The vertex streams of `data` back to back, and the offset of each.
-pub(crate) fn vertex_streams(data: &MeshData) -> (Vec<u8>, [Option<u64>; 4]) {
+pub(crate) fn vertex_streams(data: &MeshData) -> (Vec<u8>, [Option<u64>; ATTRIBUTE_STREAMS]) {
     let mut bytes = Vec::new();
-    let mut offsets = [None; 4];
+    let mut offsets = [None; ATTRIBUTE_STREAMS];
     let mut push = |slot: usize, stream: &[u8]| {
         offsets[slot] = Some(bytes.len() as u64);
         bytes.extend_from_slice(stream);
@@ -73,6 +84,9 @@ pub(crate) fn vertex_streams(data: &MeshData) -> (Vec<u8>, [Option<u64>; 4]) {
     if let Some(uv) = &data.uvs {
         push(3, bytemuck::cast_slice::<Vec2, u8>(uv));
     }
+    if let Some(t) = &data.tangents {
+        push(4, bytemuck::cast_slice::<Vec4, u8>(t));
+    }
     (bytes, offsets)
 }
 
@@ -86,6 +100,6 @@ mod tests {
             MeshData { positions: vec![Vec3::ZERO; 3], uvs: Some(vec![Vec2::ZERO; 3]), indices: vec![0, 1, 2], ..Default::default() };
         let (bytes, offsets) = vertex_streams(&data);
         assert_eq!(bytes.len(), 3 * 12 + 3 * 8);
-        assert_eq!(offsets, [Some(0), None, None, Some(36)]);
+        assert_eq!(offsets, [Some(0), None, None, Some(36), None]);
     }
 }

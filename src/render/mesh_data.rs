@@ -1,5 +1,6 @@
 //! `MeshData`: a mesh as plain CPU data (positions, optional normals, colours, texture
-//! coordinates, `u32` indices, topology), and the helpers that work on it without a device.
+//! coordinates, tangents, `u32` indices, topology), and the helpers that work on it without a
+//! device (tangents: `render::tangent`).
 //! `MeshData::cube` is lucerna's one cube; `procedural` builds the rest (planes, spheres,
 //! terrain).
 
@@ -46,6 +47,10 @@ pub struct MeshData {
     pub colors: Option<Vec<Vec4>>,
     /// Texture coordinates (u right, v down, as OBJ after its v flip).
     pub uvs: Option<Vec<Vec2>>,
+    /// Unit tangents (xyz, along +u) and the bitangent's sign (w, ±1: the bitangent is
+    /// `w · normal × tangent`, toward the top of the texture), as MikkTSpace makes them
+    /// ([`MeshData::compute_tangents`]). Normal-mapped materials need them.
+    pub tangents: Option<Vec<Vec4>>,
     /// Indices into the vertex arrays.
     pub indices: Vec<u32>,
     /// How the indices form primitives.
@@ -61,6 +66,7 @@ impl Default for MeshData {
             normals: None,
             colors: None,
             uvs: None,
+            tangents: None,
             indices: Vec::new(),
             topology: Topology::Triangles,
             point_size: 1.0,
@@ -103,11 +109,13 @@ impl MeshData {
     pub fn validate(&self, name: &str) -> Result<()> {
         let n = self.positions.len();
         let bad = |why: String| Err(Error::InvalidArgument(format!("mesh {name}: {why}")));
-        if let Some(len) = [self.normals.as_ref().map(Vec::len), self.colors.as_ref().map(Vec::len), self.uvs.as_ref().map(Vec::len)]
-            .into_iter()
-            .flatten()
-            .find(|&len| len != n)
-        {
+        let lengths = [
+            self.normals.as_ref().map(Vec::len),
+            self.colors.as_ref().map(Vec::len),
+            self.uvs.as_ref().map(Vec::len),
+            self.tangents.as_ref().map(Vec::len),
+        ];
+        if let Some(len) = lengths.into_iter().flatten().find(|&len| len != n) {
             return bad(format!("an attribute has {len} entries for {n} positions"));
         }
         let restart_ok = self.topology.is_strip();
@@ -166,7 +174,8 @@ impl MeshData {
     }
 
     /// Flat normals: every triangle gets its own three vertices carrying the face normal.
-    /// Turns the mesh into an unshared triangle list.
+    /// Turns the mesh into an unshared triangle list. Tangents are dropped (they belonged to the
+    /// old normals): compute them again if a normal map needs them.
     pub fn compute_flat_normals(&mut self) {
         let triangles = self.triangles();
         let mut out = MeshData { topology: Topology::Triangles, ..MeshData::default() };
@@ -200,7 +209,8 @@ impl MeshData {
         Some(self.positions.iter().fold(Bounds { min: first, max: first }, |b, &p| Bounds { min: b.min.min(p), max: b.max.max(p) }))
     }
 
-    /// Transforms positions by `m` and normals by its inverse transpose (renormalised).
+    /// Transforms positions by `m`, normals by its inverse transpose and tangents by `m`
+    /// (renormalised; a mirroring `m` flips the bitangent sign, as it flips handedness).
     pub fn transform(&mut self, m: Mat4) {
         for p in &mut self.positions {
             *p = m.transform_point3(*p);
@@ -211,10 +221,18 @@ impl MeshData {
                 *n = (nm * *n).try_normalize().unwrap_or(Vec3::Y);
             }
         }
+        if let Some(tangents) = &mut self.tangents {
+            let m3 = Mat3::from_mat4(m);
+            let sign = m3.determinant().signum();
+            for t in tangents {
+                *t = (m3 * t.truncate()).try_normalize().unwrap_or(Vec3::X).extend(t.w * sign);
+            }
+        }
     }
 
     /// Appends `other` (same topology). An attribute only one side has is filled with a neutral
-    /// value on the other (normal +Y, white, uv 0); strips are joined with a restart index.
+    /// value on the other (normal +Y, white, uv 0, tangent +X); strips are joined with a
+    /// restart index.
     pub fn merge(&mut self, other: &MeshData) -> Result<()> {
         if self.topology != other.topology {
             return Err(Error::InvalidArgument(format!("cannot merge a {:?} mesh into a {:?} mesh", other.topology, self.topology)));
@@ -223,6 +241,7 @@ impl MeshData {
         merge_attribute(&mut self.normals, &other.normals, n_self, n_other, Vec3::Y);
         merge_attribute(&mut self.colors, &other.colors, n_self, n_other, Vec4::ONE);
         merge_attribute(&mut self.uvs, &other.uvs, n_self, n_other, Vec2::ZERO);
+        merge_attribute(&mut self.tangents, &other.tangents, n_self, n_other, Vec4::new(1.0, 0.0, 0.0, 1.0));
         self.positions.extend_from_slice(&other.positions);
         if self.topology.is_strip() && !self.indices.is_empty() && !other.indices.is_empty() {
             self.indices.push(RESTART_INDEX);

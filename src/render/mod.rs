@@ -18,6 +18,7 @@ pub mod raw_vulkan;
 pub mod resources;
 pub mod shadow;
 pub mod sky;
+pub mod tangent;
 pub mod text;
 pub mod texture;
 

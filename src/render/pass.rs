@@ -163,6 +163,15 @@ impl<'a> Pass<'a> {
     pub(crate) fn draw_mesh_linear(&mut self, mesh: &Mesh, material: &Material, transform: Mat4, linear_tint: Vec4) {
         let blend = material.alpha == AlphaMode::Blend;
         let wireframe = self.scene.wireframe;
+        let [diffuse_map, specular_map, wants_normal_map, emissive_map, occlusion_map] = material.maps;
+        let normal_map = wants_normal_map && mesh.topology.is_triangles() && mesh.has_tangents();
+        if wants_normal_map && mesh.topology.is_triangles() && !mesh.has_tangents() && self.error.is_none() {
+            self.error = Some(crate::Error::InvalidArgument(format!(
+                "mesh {} has no tangents, which material {}'s normal map needs (drawn without it): call \
+                 MeshData::compute_tangents before Gfx::create_mesh (Model::from_mesh and OBJ loading do)",
+                mesh.name, material.name
+            )));
+        }
         // Only a draw that starts a group (or is blended) needs its header.
         let header = || DrawHeader {
             key: PipelineKey {
@@ -172,8 +181,11 @@ impl<'a> Pass<'a> {
                 cutout: matches!(material.alpha, AlphaMode::Mask(_)),
                 double_sided: material.double_sided,
                 wireframe,
-                diffuse_map: material.maps.0,
-                specular_map: material.maps.1,
+                diffuse_map,
+                specular_map,
+                normal_map,
+                emissive_map,
+                occlusion_map,
                 lit: material.lit,
             },
             vertex_buffer: mesh.vertices.raw_handle(),

@@ -2,6 +2,7 @@
 //! `MeshData`; `Entity`: a model placed in the world. Loading the same file twice shares the
 //! GPU resources (the context's asset cache, keyed by path and options).
 
+use std::borrow::Cow;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
@@ -9,7 +10,7 @@ use glam::{Mat4, Vec4};
 
 use super::transform::Transform;
 use crate::asset::{MaterialData, ModelData, ObjOptions, load_obj};
-use crate::error::Result;
+use crate::error::{Error, Result};
 use crate::render::gfx::canonical;
 use crate::render::texture::TextureAlpha;
 use crate::render::{AlphaMode, Bounds, Gfx, Material, MaterialDesc, Mesh, MeshData, Pass, Texture, TextureOptions};
@@ -61,16 +62,20 @@ impl Model {
         }
         let mut meshes = Vec::new();
         for (i, mesh) in data.meshes.iter().enumerate() {
-            let gpu = gfx.create_mesh(&format!("{name}.mesh {i} ({})", mesh.name), &mesh.data)?;
-            meshes.push((gpu, mesh.material.unwrap_or(fallback)));
+            let material = mesh.material.unwrap_or(fallback);
+            let mesh_name = format!("{name}.mesh {i} ({})", mesh.name);
+            let normal_mapped = materials.get(material).is_some_and(|m| m.maps[2]);
+            let gpu = gfx.create_mesh(&mesh_name, &*with_tangents(&mesh_name, &mesh.data, normal_mapped)?)?;
+            meshes.push((gpu, material));
         }
         Ok(Model { meshes, materials, bounds: data.bounds() })
     }
 
     /// A model of one mesh and one material (shared like a loaded one: `Arc<Model>`, which
     /// entities hold).
+    /// A normal-mapped material gets tangents made for the mesh where it has none.
     pub fn from_mesh(gfx: &Gfx, name: &str, data: &MeshData, material: &MaterialDesc) -> Result<Arc<Model>> {
-        let mesh = gfx.create_mesh(name, data)?;
+        let mesh = gfx.create_mesh(name, &*with_tangents(name, data, material.normal_map.is_some())?)?;
         let material = Arc::new(gfx.create_material(&format!("{name}.material"), material)?);
         Ok(Arc::new(Model { bounds: mesh.bounds, meshes: vec![(mesh, 0)], materials: vec![material] }))
     }
@@ -138,6 +143,17 @@ impl Entity {
     }
 }
 
+/// `data`, with MikkTSpace tangents added when a normal map needs them and it has none
+/// (borrowed as it is otherwise). A mesh that cannot have them fails naming it.
+fn with_tangents<'a>(name: &str, data: &'a MeshData, normal_mapped: bool) -> Result<Cow<'a, MeshData>> {
+    if !normal_mapped || data.tangents.is_some() || !data.topology.is_triangles() {
+        return Ok(Cow::Borrowed(data));
+    }
+    let mut data = data.clone();
+    data.compute_tangents().map_err(|e| Error::InvalidArgument(format!("mesh {name} has a normal-mapped material, but {e}")))?;
+    Ok(Cow::Owned(data))
+}
+
 /// A texture file, shared with every other user of the same file; `None` (with a warning
 /// naming the file) when it cannot be loaded, so the model still loads.
 fn texture(gfx: &Gfx, path: &Path, srgb: bool) -> Option<Arc<Texture>> {
@@ -154,6 +170,8 @@ fn upload_material(gfx: &Gfx, name: &str, m: &MaterialData, options: &ModelOptio
     let diffuse_path = m.diffuse_map.clone().or_else(|| options.diffuse_map.clone());
     let diffuse = diffuse_path.as_deref().and_then(|p| texture(gfx, p, true));
     let specular = m.specular_map.as_deref().and_then(|p| texture(gfx, p, false));
+    let normal = m.normal_map.as_deref().and_then(|p| texture(gfx, p, false));
+    let emissive_map = m.emissive_map.as_deref().and_then(|p| texture(gfx, p, true));
     let alpha = match diffuse.as_ref().map(|t| t.alpha) {
         _ if m.alpha < 1.0 => AlphaMode::Blend,
         Some(TextureAlpha::Translucent) => AlphaMode::Blend,
@@ -170,10 +188,15 @@ fn upload_material(gfx: &Gfx, name: &str, m: &MaterialData, options: &ModelOptio
             shininess: m.shininess,
             diffuse_map: diffuse,
             specular_map: specular,
+            normal_map: normal,
+            normal_scale: m.normal_scale,
+            // map_Ke with a black (or no) Ke: the map is meant to show.
+            emissive: if emissive_map.is_some() && m.emissive == glam::Vec3::ZERO { glam::Vec3::ONE } else { m.emissive },
+            emissive_map,
+            occlusion_map: None,
             alpha,
             lit: true,
             double_sided: alpha != AlphaMode::Opaque,
-            emissive: m.emissive,
         },
     )
 }

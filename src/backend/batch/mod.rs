@@ -12,9 +12,9 @@ pub mod text;
 
 pub use arena::InstanceArena;
 pub use scene::{
-    ABSENT_COLOR, ABSENT_NORMAL, ABSENT_UV, ATTRIBUTE_SIZES, DrawHeader, FRAME_UNIFORMS_SIZE, FrameUniforms, GpuFog, GpuLight, GpuSky,
-    INSTANCE_SIZE, Instance, LIGHT_SIZE, LightLayout, MAX_FIXED_LIGHTS, MAX_UNIFORM_LIGHTS, PipelineKey, PreparedDraw, SKY_STATE,
-    SceneBatch, SceneSpecialization, scene_specialization,
+    ABSENT_COLOR, ABSENT_NORMAL, ABSENT_UV, ATTRIBUTE_SIZES, ATTRIBUTE_STREAMS, DrawHeader, FRAME_UNIFORMS_SIZE, FrameUniforms, GpuFog,
+    GpuLight, GpuSky, INSTANCE_SIZE, Instance, LIGHT_SIZE, LightLayout, MAX_FIXED_LIGHTS, MAX_UNIFORM_LIGHTS, PipelineKey, PreparedDraw,
+    SKY_STATE, SceneBatch, SceneSpecialization, TANGENT_LOCATION, scene_specialization,
 };
 pub use shadow::{GpuShadowView, MAX_SHADOW_VIEWS, MAX_SHADOWED_LIGHTS, SHADOW_STATE, SHADOW_VIEWS_SIZE, ShadowView};
 pub use text::{TEXT_STATE, TEXT_VERTEX_SIZE, TextBatch, TextDraw, TextVertex};
@@ -29,7 +29,10 @@ pub struct TextureHandle {
     pub sampler: u64,
 }
 
-/// What a material binds: its uniform block and two maps, and the backend's object that binds
+/// Maps a material binds.
+pub const MATERIAL_MAPS: usize = 5;
+
+/// What a material binds: its uniform block and its maps, and the backend's object that binds
 /// them together (Vulkan's descriptor set; 0 on GL, which binds each one).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
 pub struct MaterialBinding {
@@ -37,10 +40,9 @@ pub struct MaterialBinding {
     pub set: u64,
     /// The uniform buffer.
     pub uniforms: u64,
-    /// The diffuse map.
-    pub diffuse: TextureHandle,
-    /// The specular map.
-    pub specular: TextureHandle,
+    /// Diffuse, specular, normal, emissive and occlusion map (a white texture where the
+    /// material has none): set 1, bindings 1–5 of `shaders/include/lit_frag.glsl`.
+    pub maps: [TextureHandle; MATERIAL_MAPS],
 }
 
 /// What a font atlas binds: the texture, and the backend's object binding it (Vulkan's

@@ -15,11 +15,18 @@ use super::arena::InstanceArena;
 use super::shadow::ShadowView;
 use crate::backend::desc::{Blend, Cull, RenderState, Topology};
 
-/// Bytes per vertex of each attribute stream of a mesh: position, normal, colour, uv.
-pub const ATTRIBUTE_SIZES: [u32; 4] = [12, 12, 16, 8];
+/// Attribute streams a mesh can have: position, normal, colour, uv, tangent.
+pub const ATTRIBUTE_STREAMS: usize = 5;
+
+/// Bytes per vertex of each attribute stream of a mesh: position, normal, colour, uv, tangent.
+pub const ATTRIBUTE_SIZES: [u32; ATTRIBUTE_STREAMS] = [12, 12, 16, 8, 16];
+
+/// The vertex-shader location of the tangent stream (`shaders/include/lit_vert.glsl`): after
+/// the instance's (4–8) and the point size (9), read by the normal-mapped variants only.
+pub const TANGENT_LOCATION: u32 = 10;
 
 /// What the lit shaders read for an attribute a mesh lacks (both backends): normal +Y, white,
-/// uv 0.
+/// uv 0. (Tangents are never absent where they are read: see [`PipelineKey::normal_map`].)
 pub const ABSENT_NORMAL: Vec3 = Vec3::Y;
 /// See [`ABSENT_NORMAL`].
 pub const ABSENT_COLOR: Vec4 = Vec4::ONE;
@@ -174,12 +181,12 @@ impl LightLayout {
 }
 
 /// A scene pipeline's specialization constants: `(constant_id, value)`.
-pub type SceneSpecialization = [(u32, u32); 15];
+pub type SceneSpecialization = [(u32, u32); 17];
 
 /// All specialization constants of a scene pipeline: the draw's and the frame's lights'.
 pub fn scene_specialization(key: &PipelineKey, lights: &LightLayout) -> SceneSpecialization {
     let (k, l) = (key.specialization(), lights.specialization());
-    [k[0], k[1], k[2], k[3], l[0], l[1], l[2], l[3], l[4], l[5], l[6], l[7], l[8], l[9], l[10]]
+    [k[0], k[1], k[2], k[3], k[4], k[5], l[0], l[1], l[2], l[3], l[4], l[5], l[6], l[7], l[8], l[9], l[10]]
 }
 
 /// A light's kind as `shaders/include/phong.glsl` numbers it: 0 directional, 1 point, 2 spot.
@@ -238,6 +245,13 @@ pub struct PipelineKey {
     pub diffuse_map: bool,
     /// The material samples a specular map.
     pub specular_map: bool,
+    /// The material samples a normal map (and the mesh has tangents: without them the draw
+    /// is made without the map, and the frame fails naming both).
+    pub normal_map: bool,
+    /// The material samples an emissive map.
+    pub emissive_map: bool,
+    /// The material samples an ambient-occlusion map.
+    pub occlusion_map: bool,
     /// Phong-lit (else the unlit colour).
     pub lit: bool,
 }
@@ -245,20 +259,24 @@ pub struct PipelineKey {
 /// The lit fragment shader's specialization constants (`shaders/include/lit_frag.glsl`).
 const SPEC_DIFFUSE_MAP: u32 = 0;
 const SPEC_SPECULAR_MAP: u32 = 1;
+const SPEC_EMISSIVE_MAP: u32 = 2;
 const SPEC_LIT: u32 = 3;
 const SPEC_BACK_FACES: u32 = 10;
+const SPEC_OCCLUSION_MAP: u32 = 16;
 
 impl PipelineKey {
     /// The lit shaders' specialization constants for this key: only what the draw uses is
     /// shaded (no sampling of absent maps, no lights for unlit materials, no facing test where
     /// back faces are culled). Vertex colours select the shader files instead
     /// ([`Self::vertex_shader`]): they change the stages' interface.
-    pub fn specialization(&self) -> [(u32, u32); 4] {
+    pub fn specialization(&self) -> [(u32, u32); 6] {
         [
             (SPEC_DIFFUSE_MAP, self.diffuse_map as u32),
             (SPEC_SPECULAR_MAP, self.specular_map as u32),
+            (SPEC_EMISSIVE_MAP, self.emissive_map as u32),
             (SPEC_LIT, self.lit as u32),
             (SPEC_BACK_FACES, (self.state().cull == Cull::None) as u32),
+            (SPEC_OCCLUSION_MAP, self.occlusion_map as u32),
         ]
     }
 
@@ -284,29 +302,38 @@ impl PipelineKey {
     /// The built-in vertex shader this key uses: with a point size for points, the colour
     /// interpolated (`_colored`) for meshes with vertex colours, else flat per instance (a
     /// varying written or not costs llvmpipe per vertex, so each variant declares only its own).
+    /// Normal-mapped meshes add a tangent (`_normal_mapped`, triangles only).
     pub fn vertex_shader(&self) -> &'static str {
-        match (self.topology == Topology::Points, self.vertex_colors()) {
-            (false, false) => "lit.vert",
-            (false, true) => "lit_colored.vert",
-            (true, false) => "lit_points.vert",
-            (true, true) => "lit_points_colored.vert",
+        match (self.topology == Topology::Points, self.vertex_colors(), self.normal_map) {
+            (false, false, false) => "lit.vert",
+            (false, true, false) => "lit_colored.vert",
+            (false, false, true) => "lit_normal_mapped.vert",
+            (false, true, true) => "lit_colored_normal_mapped.vert",
+            (true, false, _) => "lit_points.vert",
+            (true, true, _) => "lit_points_colored.vert",
         }
     }
 
-    /// The built-in fragment shader this key uses (matching [`Self::vertex_shader`]'s colour).
+    /// The built-in fragment shader this key uses (matching [`Self::vertex_shader`]'s colour
+    /// and tangent).
     pub fn fragment_shader(&self) -> &'static str {
-        match (self.cutout, self.vertex_colors()) {
-            (false, false) => "lit.frag",
-            (false, true) => "lit_colored.frag",
-            (true, false) => "lit_mask.frag",
-            (true, true) => "lit_mask_colored.frag",
+        let normal_map = self.normal_map && self.topology != Topology::Points;
+        match (self.cutout, self.vertex_colors(), normal_map) {
+            (false, false, false) => "lit.frag",
+            (false, true, false) => "lit_colored.frag",
+            (true, false, false) => "lit_mask.frag",
+            (true, true, false) => "lit_mask_colored.frag",
+            (false, false, true) => "lit_normal_mapped.frag",
+            (false, true, true) => "lit_colored_normal_mapped.frag",
+            (true, false, true) => "lit_mask_normal_mapped.frag",
+            (true, true, true) => "lit_mask_colored_normal_mapped.frag",
         }
     }
 
     /// A debug name for the pipeline.
     pub fn name(&self) -> String {
         format!(
-            "scene.lit mask{:04b} {:?} blend{} ds{} wire{} maps{}{} lit{}",
+            "scene.lit mask{:05b} {:?} blend{} ds{} wire{} maps{}{}{}{}{} lit{}",
             self.mask,
             self.topology,
             self.blend as u8,
@@ -314,6 +341,9 @@ impl PipelineKey {
             self.wireframe as u8,
             self.diffuse_map as u8,
             self.specular_map as u8,
+            self.normal_map as u8,
+            self.emissive_map as u8,
+            self.occlusion_map as u8,
             self.lit as u8
         )
     }
@@ -326,8 +356,9 @@ pub struct DrawHeader {
     pub key: PipelineKey,
     /// The mesh's vertex buffer (every present attribute stream in it).
     pub vertex_buffer: u64,
-    /// Byte offset of each attribute stream in it (position, normal, colour, uv), `None` when absent.
-    pub offsets: [Option<u64>; 4],
+    /// Byte offset of each attribute stream in it (position, normal, colour, uv, tangent),
+    /// `None` when absent.
+    pub offsets: [Option<u64>; ATTRIBUTE_STREAMS],
     /// The mesh's `u32` index buffer.
     pub index_buffer: u64,
     /// Indices to draw.
@@ -618,6 +649,9 @@ mod tests {
         wireframe: false,
         diffuse_map: false,
         specular_map: false,
+        normal_map: false,
+        emissive_map: false,
+        occlusion_map: false,
         lit: true,
     };
 
@@ -675,12 +709,23 @@ mod tests {
     #[test]
     fn specialization_says_what_the_draw_uses() {
         let plain = KEY.specialization();
-        assert_eq!(plain, [(0, 0), (1, 0), (3, 1), (10, 0)], "no maps, lit, back faces culled");
-        let full =
-            PipelineKey { mask: 0b1111, diffuse_map: true, specular_map: true, lit: false, double_sided: true, ..KEY }.specialization();
-        assert_eq!(full, [(0, 1), (1, 1), (3, 0), (10, 1)]);
+        assert_eq!(plain, [(0, 0), (1, 0), (2, 0), (3, 1), (10, 0), (16, 0)], "no maps, lit, back faces culled");
+        let full = PipelineKey {
+            mask: 0b1111,
+            diffuse_map: true,
+            specular_map: true,
+            emissive_map: true,
+            occlusion_map: true,
+            lit: false,
+            double_sided: true,
+            ..KEY
+        }
+        .specialization();
+        assert_eq!(full, [(0, 1), (1, 1), (2, 1), (3, 0), (10, 1), (16, 1)]);
         let lines = PipelineKey { topology: Topology::Lines, ..KEY }.specialization();
-        assert_eq!(lines[3], (10, 1), "lines are never culled");
+        assert_eq!(lines[4], (10, 1), "lines are never culled");
+        let mapped = PipelineKey { mask: 0b11011, normal_map: true, ..KEY };
+        assert_eq!((mapped.vertex_shader(), mapped.fragment_shader()), ("lit_normal_mapped.vert", "lit_normal_mapped.frag"), "a tangent");
         assert_eq!(PipelineKey { topology: Topology::Points, ..KEY }.vertex_shader(), "lit_points.vert", "only points write a size");
         assert_eq!(KEY.vertex_shader(), "lit.vert");
         let colored = PipelineKey { mask: 0b0111, ..KEY };
@@ -695,7 +740,7 @@ mod tests {
         DrawHeader {
             key,
             vertex_buffer: 1,
-            offsets: [Some(0), None, None, None],
+            offsets: [Some(0), None, None, None, None],
             index_buffer: 2,
             index_count: 3,
             material,

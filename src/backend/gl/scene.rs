@@ -15,7 +15,7 @@ use super::stream::Stream;
 use super::target::Target;
 use crate::backend::batch::{
     ABSENT_COLOR, ABSENT_NORMAL, ABSENT_UV, ATTRIBUTE_SIZES, GpuSky, INSTANCE_SIZE, LIGHT_SIZE, LightLayout, MAX_UNIFORM_LIGHTS,
-    MaterialBinding, PipelineKey, PreparedDraw, SKY_STATE, SceneBatch, SceneSpecialization, scene_specialization, shadow,
+    MaterialBinding, PipelineKey, PreparedDraw, SKY_STATE, SceneBatch, SceneSpecialization, TANGENT_LOCATION, scene_specialization, shadow,
 };
 use crate::backend::desc::Topology;
 use crate::backend::shader::specialize_gl;
@@ -28,14 +28,16 @@ const UNIFORM_LIGHTS: u32 = 1;
 const STORAGE_LIGHTS: u32 = 2;
 const SHADOW_VIEWS: u32 = 3;
 const MATERIAL_UNIFORMS: u32 = 8;
-const DIFFUSE_UNIT: u32 = 9;
-const SPECULAR_UNIT: u32 = 10;
+/// The material's maps (diffuse, specular, normal, emissive, occlusion) at units 9–13.
+const FIRST_MAP_UNIT: u32 = 9;
 /// Bytes of the lit shaders' uniform light block.
 const UNIFORM_LIGHTS_SIZE: usize = MAX_UNIFORM_LIGHTS * LIGHT_SIZE as usize;
 /// The vertex-buffer binding of the instance stream (locations 4–8).
 const INSTANCE_BINDING: u32 = 4;
 /// The points vertex stage's size attribute: a constant generic value per draw.
 const POINT_SIZE_LOCATION: u32 = 9;
+/// The vertex-buffer binding of a normal-mapped mesh's tangents (location 10).
+const TANGENT_BINDING: u32 = 5;
 
 /// What selects a program: the fragment shader and its specialization (the pipeline key's
 /// render state is set per draw instead).
@@ -78,6 +80,8 @@ impl GlScene {
                 gl.vertex_attrib_binding(4 + column, INSTANCE_BINDING);
             }
             gl.vertex_binding_divisor(INSTANCE_BINDING, 1);
+            gl.vertex_attrib_format_f32(TANGENT_LOCATION, 4, glow::FLOAT, false, 0);
+            gl.vertex_attrib_binding(TANGENT_LOCATION, TANGENT_BINDING);
             gl.bind_vertex_array(None);
             Ok(GlScene {
                 programs: HashMap::new(),
@@ -176,6 +180,12 @@ impl GlScene {
                 if item.key.topology == Topology::Points {
                     gl.vertex_attrib_1_f32(POINT_SIZE_LOCATION, item.point_size);
                 }
+                if item.key.normal_map {
+                    // Keys ask for a normal map only where the mesh has tangents (render::Pass).
+                    let offset = item.offsets[4].unwrap_or(0) as i32;
+                    gl.enable_vertex_attrib_array(TANGENT_LOCATION);
+                    gl.bind_vertex_buffer(TANGENT_BINDING, vertices, offset, ATTRIBUTE_SIZES[4] as i32);
+                }
                 gl.bind_buffer(glow::ELEMENT_ARRAY_BUFFER, state::buffer(item.index_buffer));
                 gl.draw_elements_instanced(state::mode(item.key.topology), item.index_count as i32, glow::UNSIGNED_INT, 0, count as i32);
             }
@@ -184,6 +194,8 @@ impl GlScene {
             {
                 self.record_sky(gl, sky)?;
             }
+            // Only normal-mapped programs read it: leave no array enabled on a buffer that may go.
+            gl.disable_vertex_attrib_array(TANGENT_LOCATION);
             gl.bind_vertex_array(None);
             gl.polygon_mode(glow::FRONT_AND_BACK, glow::FILL);
         }
@@ -294,7 +306,8 @@ unsafe fn bind_material(gl: &glow::Context, material: MaterialBinding) {
     // SAFETY: the caller guarantees a current context; the names are alive this frame.
     unsafe {
         gl.bind_buffer_base(glow::UNIFORM_BUFFER, MATERIAL_UNIFORMS, state::buffer(material.uniforms));
-        bind_texture(gl, DIFFUSE_UNIT, material.diffuse);
-        bind_texture(gl, SPECULAR_UNIT, material.specular);
+        for (unit, map) in (FIRST_MAP_UNIT..).zip(material.maps) {
+            bind_texture(gl, unit, map);
+        }
     }
 }

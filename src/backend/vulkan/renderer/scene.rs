@@ -14,7 +14,7 @@ use super::shadow::ShadowRenderer;
 use crate::backend::batch::{
     ABSENT_COLOR, ABSENT_NORMAL, ABSENT_UV, ATTRIBUTE_SIZES, FRAME_UNIFORMS_SIZE, GpuSky, INSTANCE_SIZE, InstanceArena, LIGHT_SIZE,
     LightLayout, MAX_UNIFORM_LIGHTS, MaterialBinding, PipelineKey, PreparedDraw, SHADOW_VIEWS_SIZE, SKY_STATE, SceneBatch,
-    scene_specialization, shadow,
+    TANGENT_LOCATION, scene_specialization, shadow,
 };
 use crate::backend::desc::{Topology, VertexAttribute, VertexFormat, VertexLayout};
 use crate::backend::vulkan::descriptor::PooledSet;
@@ -42,6 +42,9 @@ const UNIFORM_LIGHTS_SIZE: u64 = MAX_UNIFORM_LIGHTS as u64 * LIGHT_SIZE;
 /// The vertex binding of a point draw's size: one `f32` read by every vertex (stride 0),
 /// written after the frame's instances.
 const POINT_SIZE_BINDING: u32 = 5;
+
+/// The vertex binding of a normal-mapped mesh's tangent stream (its own buffer's).
+const TANGENT_BINDING: u32 = 6;
 
 /// Where each absent attribute's default sits in the defaults buffer (normal +Y, white, uv 0).
 const DEFAULT_OFFSETS: [u64; 4] = [0, 0, 12, 28];
@@ -84,6 +87,9 @@ impl SceneRenderer {
                 (0, vk::DescriptorType::UNIFORM_BUFFER, f),
                 (1, vk::DescriptorType::COMBINED_IMAGE_SAMPLER, f),
                 (2, vk::DescriptorType::COMBINED_IMAGE_SAMPLER, f),
+                (3, vk::DescriptorType::COMBINED_IMAGE_SAMPLER, f),
+                (4, vk::DescriptorType::COMBINED_IMAGE_SAMPLER, f),
+                (5, vk::DescriptorType::COMBINED_IMAGE_SAMPLER, f),
             ],
         )?;
         let mut defaults = Vec::new();
@@ -170,33 +176,33 @@ impl SceneRenderer {
         unsafe { self.device.raw.update_descriptor_sets(&writes, &[]) };
     }
 
-    /// A material's descriptor set: its uniform block and two maps.
+    /// A material's descriptor set: its uniform block (binding 0) and its maps (1–5).
     pub fn material_set(&self, name: &str, material: &MaterialBinding) -> Result<Owned<PooledSet>> {
         let set = Owned::new(&self.device, self.device.allocate_set(self.material_layout, &format!("{name}.set"))?);
         let buffer_info = [vk::DescriptorBufferInfo { buffer: vk::Buffer::from_raw(material.uniforms), offset: 0, range: vk::WHOLE_SIZE }];
-        let image = |t: crate::backend::batch::TextureHandle| vk::DescriptorImageInfo {
-            sampler: vk::Sampler::from_raw(t.sampler),
-            image_view: vk::ImageView::from_raw(t.image),
-            image_layout: vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL,
-        };
-        let (d, s) = ([image(material.diffuse)], [image(material.specular)]);
-        let writes = [
+        let images = material.maps.map(|t| {
+            [vk::DescriptorImageInfo {
+                sampler: vk::Sampler::from_raw(t.sampler),
+                image_view: vk::ImageView::from_raw(t.image),
+                image_layout: vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL,
+            }]
+        });
+        let mut writes = vec![
             vk::WriteDescriptorSet::default()
                 .dst_set(set.set)
                 .dst_binding(0)
                 .descriptor_type(vk::DescriptorType::UNIFORM_BUFFER)
                 .buffer_info(&buffer_info),
-            vk::WriteDescriptorSet::default()
-                .dst_set(set.set)
-                .dst_binding(1)
-                .descriptor_type(vk::DescriptorType::COMBINED_IMAGE_SAMPLER)
-                .image_info(&d),
-            vk::WriteDescriptorSet::default()
-                .dst_set(set.set)
-                .dst_binding(2)
-                .descriptor_type(vk::DescriptorType::COMBINED_IMAGE_SAMPLER)
-                .image_info(&s),
         ];
+        for (binding, image) in (1..).zip(&images) {
+            writes.push(
+                vk::WriteDescriptorSet::default()
+                    .dst_set(set.set)
+                    .dst_binding(binding)
+                    .descriptor_type(vk::DescriptorType::COMBINED_IMAGE_SAMPLER)
+                    .image_info(image),
+            );
+        }
         // SAFETY: the set is new and unused.
         unsafe { self.device.raw.update_descriptor_sets(&writes, &[]) };
         Ok(set)
@@ -227,6 +233,10 @@ impl SceneRenderer {
         if key.topology == Topology::Points {
             attributes.push(VertexAttribute { location: 9, binding: POINT_SIZE_BINDING, format: VertexFormat::Float32, offset: 0 });
             strides.push(0);
+        } else if key.normal_map {
+            let binding = TANGENT_BINDING;
+            attributes.push(VertexAttribute { location: TANGENT_LOCATION, binding, format: VertexFormat::Float32x4, offset: 0 });
+            strides.extend([0, ATTRIBUTE_SIZES[4]]); // binding 5 (the point size) unused
         }
         let vertex_layout = VertexLayout { strides, instance_bindings: vec![4], attributes };
         let name = key.name();
@@ -307,8 +317,8 @@ impl SceneRenderer {
                     bound_material = material_set;
                 }
                 let (attributes, attribute_offsets) = attribute_buffers(&item, defaults);
-                let mut buffers = [defaults; 6];
-                let mut offsets = [0u64; 6];
+                let mut buffers = [defaults; 7];
+                let mut offsets = [0u64; 7];
                 buffers[..4].copy_from_slice(&attributes);
                 offsets[..4].copy_from_slice(&attribute_offsets);
                 buffers[4] = instance_buffer;
@@ -317,6 +327,11 @@ impl SceneRenderer {
                     buffers[5] = instance_buffer;
                     offsets[5] = point_size_offset;
                     point_size_offset += 4;
+                }
+                if item.key.normal_map {
+                    // Keys ask for a normal map only where the mesh has tangents (render::Pass).
+                    buffers[TANGENT_BINDING as usize] = vk::Buffer::from_raw(item.vertex_buffer);
+                    offsets[TANGENT_BINDING as usize] = item.offsets[4].unwrap_or(0);
                 }
                 raw.cmd_bind_vertex_buffers(cmd, 0, &buffers, &offsets);
                 raw.cmd_bind_index_buffer(cmd, vk::Buffer::from_raw(item.index_buffer), 0, vk::IndexType::UINT32);
