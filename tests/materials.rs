@@ -1,5 +1,5 @@
 //! Materials on lavapipe: cut-out discards, blending mixes back to front, emissive colour
-//! shows with no light at all.
+//! shows with no light at all, emissive maps colour it, occlusion maps dim ambient light only.
 
 use std::sync::Arc;
 
@@ -65,6 +65,85 @@ fn emissive_colour_shows_without_any_light_and_adds_to_lit_colour() {
     for (c, srgb) in [(0, 1.0), (1, 0.5), (2, 0.0)] {
         assert!((unlit[c] as i32 - expected(srgb, 51)).abs() <= 2, "unlit channel {c}: {unlit:?}");
     }
+}
+
+/// The quad under an ambient light and optionally a light straight at it, one material.
+struct Lit {
+    mesh: Mesh,
+    material: Material,
+    ambient: Vec3,
+    light: bool,
+}
+
+impl App for Lit {
+    fn render(&mut self, frame: &mut Frame<'_>) -> lucerna::Result<()> {
+        let eye = Vec3::new(0.0, 0.0, 5.0);
+        frame.set_camera(Mat4::orthographic_rh(-1.0, 1.0, -1.0, 1.0, 0.1, 10.0) * Mat4::look_at_rh(eye, Vec3::ZERO, Vec3::Y), eye);
+        frame.set_ambient(self.ambient);
+        if self.light {
+            frame.add_light(Light::Directional { direction: Vec3::NEG_Z, color: Vec3::ONE, intensity: 0.5 });
+        }
+        frame.draw_mesh(&self.mesh, &self.material, Mat4::IDENTITY);
+        Ok(())
+    }
+}
+
+/// Renders the quad (normals +Z) with `desc` whose map is a 2×1 texture of `left` and `right`
+/// texels (nearest filtering); returns the pixels over the left and the right half.
+fn two_texels(
+    left: [u8; 4],
+    right: [u8; 4],
+    srgb: bool,
+    ambient: Vec3,
+    light: bool,
+    desc: impl Fn(Arc<lucerna::render::Texture>) -> MaterialDesc,
+) -> ([u8; 4], [u8; 4]) {
+    let report = render_scene(&settings(), |gfx| {
+        let options = TextureOptions { srgb, mipmaps: false, linear: false, wrap: Wrap::Clamp };
+        let texels = [left, right].concat();
+        let map = Arc::new(gfx.create_texture_rgba("two texels", 2, 1, &texels, options)?);
+        let mut data = quad();
+        data.normals = Some(vec![Vec3::Z; 4]);
+        Ok(Lit { mesh: gfx.create_mesh("quad", &data)?, material: gfx.create_material("mapped", &desc(map))?, ambient, light })
+    })
+    .unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(report.validation.errors + report.validation.warnings, 0);
+    (report.image.get_pixel(6, 16).0, report.image.get_pixel(26, 16).0)
+}
+
+fn srgb_byte(linear: f32) -> i32 {
+    (lucerna::color::linear_to_srgb(Vec3::splat(linear)).x * 255.0).round() as i32
+}
+
+#[test]
+fn an_emissive_map_colours_the_emitted_light() {
+    // Black diffuse, no light: what shows is emissive colour × map (both sRGB).
+    let (left, right) = two_texels([255, 0, 0, 255], [0, 128, 255, 255], true, Vec3::ZERO, false, |map| MaterialDesc {
+        diffuse: Vec4::new(0.0, 0.0, 0.0, 1.0),
+        emissive: Vec3::new(1.0, 1.0, 0.5),
+        emissive_map: Some(map),
+        ..Default::default()
+    });
+    let expected_right = [0, srgb_byte(lucerna::color::srgb_to_linear(128.0 / 255.0)), srgb_byte(lucerna::color::srgb_to_linear(0.5))];
+    for c in 0..3 {
+        assert!((i32::from(left[c]) - [255, 0, 0][c]).abs() <= 1, "left {left:?}");
+        assert!((i32::from(right[c]) - expected_right[c]).abs() <= 1, "right {right:?}, expected {expected_right:?}");
+    }
+}
+
+#[test]
+fn an_occlusion_map_dims_ambient_light_only() {
+    // White diffuse under a 0.6 sRGB ambient; the map's red is 255 on the left, 64 on the right.
+    let ambient = Vec3::splat(0.6);
+    let desc = |map| MaterialDesc { diffuse: Vec4::ONE, specular: Vec3::ZERO, occlusion_map: Some(map), ..Default::default() };
+    let (open, creased) = two_texels([255, 0, 0, 255], [64, 255, 255, 255], false, ambient, false, desc);
+    let a = lucerna::color::srgb_to_linear(0.6);
+    assert!((i32::from(open[0]) - srgb_byte(a)).abs() <= 1, "unoccluded: the ambient as it is ({open:?})");
+    assert!((i32::from(creased[0]) - srgb_byte(a * 64.0 / 255.0)).abs() <= 1, "occluded by 64/255 ({creased:?})");
+    // A light straight on adds its full 0.5 to both: occlusion leaves direct light alone.
+    let (open, creased) = two_texels([255, 0, 0, 255], [64, 255, 255, 255], false, ambient, true, desc);
+    assert!((i32::from(open[0]) - srgb_byte(a + 0.5)).abs() <= 1, "{open:?}");
+    assert!((i32::from(creased[0]) - srgb_byte(a * 64.0 / 255.0 + 0.5)).abs() <= 1, "{creased:?}");
 }
 
 #[test]
