@@ -78,6 +78,10 @@ pub trait Backend {
     /// sizes 1..=16384, `rgba.len() == width × height × 4`).
     fn create_texture(&self, name: &str, width: u32, height: u32, rgba: &[u8], options: TextureOptions) -> Result<GpuTexture>;
 
+    /// A sampled cube map from six `size × size` RGBA8 faces back to back, in the order +X,
+    /// −X, +Y, −Y, +Z, −Z, each with rows top-first (already checked, as for textures).
+    fn create_cube_texture(&self, name: &str, size: u32, faces: &[u8], options: TextureOptions) -> Result<GpuTexture>;
+
     /// A pipeline drawing into the target (its colour and depth formats and samples), from
     /// shaders already checked against `desc` (`shader::check_pipeline`).
     fn create_pipeline(&self, desc: &PipelineDesc<'_>) -> Result<GpuPipeline>;
@@ -86,7 +90,8 @@ pub trait Backend {
     /// shaders' set 1.
     fn create_material_binding(&self, name: &str, material: &MaterialBinding) -> Result<GpuBinding>;
 
-    /// Binds a font atlas for the text shader's set 0.
+    /// Binds one texture for set 0 of the shaders that sample just one: the text shader's
+    /// font atlas, the sky's cube map.
     fn create_atlas_binding(&self, name: &str, atlas: &TextureHandle) -> Result<GpuBinding>;
 
     /// The window's new physical size (the target follows at the next frame).

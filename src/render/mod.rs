@@ -5,6 +5,7 @@
 //! fills the batches of `backend::batch`; the raw escape hatches are the only modules here
 //! that name a backend ([`raw_vulkan`], and `raw_gl` with the `opengl` feature).
 
+pub mod cube_map;
 pub mod fog;
 pub mod gfx;
 pub mod light;
@@ -25,6 +26,7 @@ pub mod texture;
 pub use crate::backend::{Blend, Cull, GfxDesc, Msaa, PipelineDesc, VertexAttribute, VertexFormat, VertexLayout};
 pub use crate::color::srgb_to_linear;
 pub use crate::shaders;
+pub use cube_map::CubeMap;
 pub use fog::{Fog, FogFalloff};
 pub use gfx::{Gfx, save_png};
 pub use light::{Attenuation, Light};

@@ -222,7 +222,8 @@ impl<'a> Pass<'a> {
             self.draw_text(&lines, 6.0, 6.0, &style);
         }
         shadow::plan(&mut self.scene, &self.shadowed, !self.untracked_casters);
-        self.scene.sky = self.sky.map(|s| s.to_gpu(self.scene.view_projection));
+        self.scene.sky = self.sky.as_ref().map(|s| s.to_gpu(self.scene.view_projection));
+        self.scene.sky_map = self.sky.as_ref().and_then(Sky::map_binding);
         let drawn = self.gfx.draw_batches(&mut self.scene, &self.text);
         self.gfx.recycle_batches(std::mem::take(&mut self.scene), std::mem::take(&mut self.text));
         match self.error.take() {

@@ -45,8 +45,8 @@ pub struct MaterialBinding {
     pub maps: [TextureHandle; MATERIAL_MAPS],
 }
 
-/// What a font atlas binds: the texture, and the backend's object binding it (Vulkan's
-/// descriptor set; 0 on GL).
+/// What a font atlas or a sky's cube map binds: the texture, and the backend's object binding
+/// it (Vulkan's descriptor set; 0 on GL).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
 pub struct TextureBinding {
     /// The descriptor set (Vulkan), or 0.

@@ -69,7 +69,8 @@ impl GpuFog {
     pub const EXPONENTIAL_SQUARED: u32 = 3;
 }
 
-/// The frame's sky as `shaders/sky.vert` and `sky.frag` read it (push constants, 112 bytes):
+/// The frame's sky as `shaders/sky.vert`, `sky.frag` and `sky_cube.frag` read it (push
+/// constants, 112 bytes; a cube map reads `zenith` as its tint):
 /// drawn after the opaque draws, before the blended ones.
 #[repr(C)]
 #[derive(Debug, Clone, Copy, Pod, Zeroable, PartialEq)]
@@ -422,6 +423,8 @@ pub struct SceneBatch {
     pub caster_bounds: Option<(Vec3, Vec3)>,
     /// This frame's sky, if it has one.
     pub sky: Option<GpuSky>,
+    /// Its cube map (`shaders/sky_cube.frag`), when it has one: else the gradient (`sky.frag`).
+    pub sky_map: Option<super::TextureBinding>,
     /// Tint pixels by shadow cascade (a debug view).
     pub debug_cascades: bool,
 }
@@ -445,6 +448,7 @@ impl Default for SceneBatch {
             shadow_views: Vec::new(),
             caster_bounds: None,
             sky: None,
+            sky_map: None,
             debug_cascades: false,
         }
     }
@@ -533,6 +537,7 @@ impl SceneBatch {
         self.shadow_views.clear();
         self.caster_bounds = None;
         self.sky = None;
+        self.sky_map = None;
         self.debug_cascades = false;
         let defaults = SceneBatch::default();
         (self.view_projection, self.camera_position, self.ambient, self.wireframe, self.fog) =

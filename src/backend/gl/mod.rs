@@ -106,6 +106,8 @@ impl GlGfx {
             (ctx.clip_control)(glow::UPPER_LEFT, glow::ZERO_TO_ONE);
             gl.enable(glow::PRIMITIVE_RESTART_FIXED_INDEX);
             gl.enable(glow::PROGRAM_POINT_SIZE);
+            // Filter across cube-map faces, as Vulkan always does.
+            gl.enable(glow::TEXTURE_CUBE_MAP_SEAMLESS);
             gl.front_face(glow::CCW);
             let max_anisotropy = gl
                 .supported_extensions()
@@ -184,6 +186,11 @@ impl Backend for GlGfx {
     fn create_texture(&self, name: &str, width: u32, height: u32, rgba: &[u8], options: TextureOptions) -> Result<GpuTexture> {
         // SAFETY: the context is current on this thread.
         unsafe { self.textures.texture(self.gl(), name, width, height, rgba, options) }
+    }
+
+    fn create_cube_texture(&self, name: &str, size: u32, faces: &[u8], options: TextureOptions) -> Result<GpuTexture> {
+        // SAFETY: the context is current on this thread.
+        unsafe { self.textures.cube_texture(self.gl(), name, size, faces, options) }
     }
 
     fn create_pipeline(&self, desc: &PipelineDesc<'_>) -> Result<GpuPipeline> {

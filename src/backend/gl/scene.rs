@@ -15,7 +15,8 @@ use super::stream::Stream;
 use super::target::Target;
 use crate::backend::batch::{
     ABSENT_COLOR, ABSENT_NORMAL, ABSENT_UV, ATTRIBUTE_SIZES, GpuSky, INSTANCE_SIZE, LIGHT_SIZE, LightLayout, MAX_UNIFORM_LIGHTS,
-    MaterialBinding, PipelineKey, PreparedDraw, SKY_STATE, SceneBatch, SceneSpecialization, TANGENT_LOCATION, scene_specialization, shadow,
+    MaterialBinding, PipelineKey, PreparedDraw, SKY_STATE, SceneBatch, SceneSpecialization, TANGENT_LOCATION, TextureBinding,
+    scene_specialization, shadow,
 };
 use crate::backend::desc::Topology;
 use crate::backend::shader::specialize_gl;
@@ -38,6 +39,8 @@ const INSTANCE_BINDING: u32 = 4;
 const POINT_SIZE_LOCATION: u32 = 9;
 /// The vertex-buffer binding of a normal-mapped mesh's tangents (location 10).
 const TANGENT_BINDING: u32 = 5;
+/// The sky's cube map (`sky_cube.frag`, set 0 binding 0).
+const SKY_MAP_UNIT: u32 = 0;
 
 /// What selects a program: the fragment shader and its specialization (the pipeline key's
 /// render state is set per draw instead).
@@ -53,8 +56,8 @@ pub(crate) struct GlScene {
     instances: Stream,
     shadow_views: Stream,
     shadows: GlShadows,
-    /// The sky's program (made at first use) and its uniforms.
-    sky: Option<glow::Program>,
+    /// The sky's programs, gradient and cube map (each made at first use), and its uniforms.
+    sky: [Option<glow::Program>; 2],
     sky_uniforms: Stream,
     draws: Vec<PreparedDraw>,
     casters: Vec<PreparedDraw>,
@@ -92,7 +95,7 @@ impl GlScene {
                 instances: Stream::new(gl, "scene.instances", glow::ARRAY_BUFFER)?,
                 shadow_views: Stream::new(gl, "scene.shadow views", glow::UNIFORM_BUFFER)?,
                 shadows: GlShadows::new(gl)?,
-                sky: None,
+                sky: [None; 2],
                 sky_uniforms: Stream::new(gl, "sky uniforms", glow::UNIFORM_BUFFER)?,
                 draws: Vec::new(),
                 casters: Vec::new(),
@@ -144,7 +147,7 @@ impl GlScene {
                 if sky_at == Some(i)
                     && let Some(sky) = &frame.sky
                 {
-                    self.record_sky(gl, sky)?;
+                    self.record_sky(gl, sky, frame.sky_map)?;
                     bound = None;
                 }
                 let (item, first_instance, count) = self.draws[i];
@@ -192,7 +195,7 @@ impl GlScene {
             if sky_at == Some(self.draws.len())
                 && let Some(sky) = &frame.sky
             {
-                self.record_sky(gl, sky)?;
+                self.record_sky(gl, sky, frame.sky_map)?;
             }
             // Only normal-mapped programs read it: leave no array enabled on a buffer that may go.
             gl.disable_vertex_attrib_array(TANGENT_LOCATION);
@@ -202,23 +205,27 @@ impl GlScene {
         Ok(())
     }
 
-    /// Draws the sky: one triangle at the far plane, its colours through the push-constant block.
+    /// Draws the sky: one triangle at the far plane, its colours through the push-constant
+    /// block, its cube map (if it has one) at unit 0.
     ///
     /// # Safety
     /// `gl` is current; the scene's vertex array is bound.
-    unsafe fn record_sky(&mut self, gl: &glow::Context, sky: &GpuSky) -> Result<()> {
+    unsafe fn record_sky(&mut self, gl: &glow::Context, sky: &GpuSky, map: Option<TextureBinding>) -> Result<()> {
         // SAFETY: the caller guarantees a current context.
         unsafe {
-            let program = match self.sky {
+            let (slot, fragment) = if map.is_some() { (1, "sky_cube.frag") } else { (0, "sky.frag") };
+            let program = match self.sky[slot] {
                 Some(p) => p,
                 None => {
-                    let (vertex, fragment) = (builtin_gl("sky.vert")?, builtin_gl("sky.frag")?);
-                    let p = program::link(gl, "sky", ("sky.vert", vertex), ("sky.frag", fragment))?;
-                    self.sky = Some(p);
+                    let p = program::link(gl, "sky", ("sky.vert", builtin_gl("sky.vert")?), (fragment, builtin_gl(fragment)?))?;
+                    self.sky[slot] = Some(p);
                     p
                 }
             };
             gl.use_program(Some(program));
+            if let Some(map) = map {
+                state::bind_cube_texture(gl, SKY_MAP_UNIT, map.texture);
+            }
             state::apply(gl, &SKY_STATE);
             self.sky_uniforms.upload(gl, bytemuck::bytes_of(sky));
             gl.bind_buffer_base(glow::UNIFORM_BUFFER, super::PUSH_CONSTANT_BINDING, Some(self.sky_uniforms.buffer));
@@ -284,7 +291,7 @@ impl GlScene {
             self.shadow_views.destroy(gl);
             self.shadows.destroy(gl);
             self.sky_uniforms.destroy(gl);
-            if let Some(p) = self.sky {
+            for p in self.sky.into_iter().flatten() {
                 gl.delete_program(p);
             }
         }

@@ -66,6 +66,19 @@ pub(crate) unsafe fn bind_texture(gl: &glow::Context, unit: u32, texture: crate:
     }
 }
 
+/// Binds a cube map and its sampler to `unit`.
+///
+/// # Safety
+/// `gl` is current; the names are alive.
+pub(crate) unsafe fn bind_cube_texture(gl: &glow::Context, unit: u32, texture: crate::backend::batch::TextureHandle) {
+    // SAFETY: the caller guarantees a current context.
+    unsafe {
+        gl.active_texture(glow::TEXTURE0 + unit);
+        gl.bind_texture(glow::TEXTURE_CUBE_MAP, std::num::NonZeroU32::new(texture.image as u32).map(glow::NativeTexture));
+        gl.bind_sampler(unit, std::num::NonZeroU32::new(texture.sampler as u32).map(glow::NativeSampler));
+    }
+}
+
 /// A buffer name from its raw handle (`None` for 0).
 pub(crate) fn buffer(raw: u64) -> Option<glow::Buffer> {
     std::num::NonZeroU32::new(raw as u32).map(glow::NativeBuffer)

@@ -33,30 +33,71 @@ impl TextureMaker {
         rgba: &[u8],
         options: TextureOptions,
     ) -> Result<GpuTexture> {
+        // SAFETY: the caller guarantees a current context.
+        unsafe { self.texture_of(gl, glow::TEXTURE_2D, name, width, height, rgba, options) }
+    }
+
+    /// A cube map from six `size × size` RGBA8 faces back to back (+X, −X, +Y, −Y, +Z, −Z),
+    /// rows top-first as Vulkan takes them (the two APIs pick faces and texels alike).
+    ///
+    /// # Safety
+    /// `gl` is current on this thread.
+    pub unsafe fn cube_texture(
+        &self,
+        gl: &glow::Context,
+        name: &str,
+        size: u32,
+        faces: &[u8],
+        options: TextureOptions,
+    ) -> Result<GpuTexture> {
+        // SAFETY: the caller guarantees a current context.
+        unsafe { self.texture_of(gl, glow::TEXTURE_CUBE_MAP, name, size, size, faces, options) }
+    }
+
+    /// # Safety
+    /// `gl` is current on this thread; `rgba` holds one image (2D) or six (a cube map).
+    #[allow(clippy::too_many_arguments)]
+    unsafe fn texture_of(
+        &self,
+        gl: &glow::Context,
+        target: u32,
+        name: &str,
+        width: u32,
+        height: u32,
+        rgba: &[u8],
+        options: TextureOptions,
+    ) -> Result<GpuTexture> {
         let levels = if options.mipmaps { 32 - width.max(height).leading_zeros() } else { 1 };
+        let (faces, layer_targets) = match target {
+            glow::TEXTURE_CUBE_MAP => (6, glow::TEXTURE_CUBE_MAP_POSITIVE_X..glow::TEXTURE_CUBE_MAP_POSITIVE_X + 6),
+            _ => (1, target..target + 1),
+        };
+        let face_bytes = rgba.len() / faces;
         // SAFETY: the caller guarantees a current context.
         unsafe {
             let texture = gl.create_texture().map_err(|e| Error::Gl(format!("glCreateTexture {name}: {e}")))?;
             gl.active_texture(glow::TEXTURE0);
-            gl.bind_texture(glow::TEXTURE_2D, Some(texture));
+            gl.bind_texture(target, Some(texture));
             let format = if options.srgb { glow::SRGB8_ALPHA8 } else { glow::RGBA8 };
-            gl.tex_storage_2d(glow::TEXTURE_2D, levels as i32, format, width as i32, height as i32);
+            gl.tex_storage_2d(target, levels as i32, format, width as i32, height as i32);
             gl.pixel_store_i32(glow::UNPACK_ALIGNMENT, 1);
-            gl.tex_sub_image_2d(
-                glow::TEXTURE_2D,
-                0,
-                0,
-                0,
-                width as i32,
-                height as i32,
-                glow::RGBA,
-                glow::UNSIGNED_BYTE,
-                glow::PixelUnpackData::Slice(Some(rgba)),
-            );
-            if levels > 1 {
-                gl.generate_mipmap(glow::TEXTURE_2D);
+            for (layer_target, pixels) in layer_targets.zip(rgba.chunks_exact(face_bytes)) {
+                gl.tex_sub_image_2d(
+                    layer_target,
+                    0,
+                    0,
+                    0,
+                    width as i32,
+                    height as i32,
+                    glow::RGBA,
+                    glow::UNSIGNED_BYTE,
+                    glow::PixelUnpackData::Slice(Some(pixels)),
+                );
             }
-            gl.bind_texture(glow::TEXTURE_2D, None);
+            if levels > 1 {
+                gl.generate_mipmap(target);
+            }
+            gl.bind_texture(target, None);
             gl.object_label(glow::TEXTURE, texture.0.get(), Some(name));
             let sampler = match gl.create_sampler() {
                 Ok(s) => s,
@@ -80,6 +121,7 @@ impl TextureMaker {
             } as i32;
             gl.sampler_parameter_i32(sampler, glow::TEXTURE_WRAP_S, wrap);
             gl.sampler_parameter_i32(sampler, glow::TEXTURE_WRAP_T, wrap);
+            gl.sampler_parameter_i32(sampler, glow::TEXTURE_WRAP_R, wrap);
             if let (true, Some(max)) = (options.linear, self.max_anisotropy) {
                 gl.sampler_parameter_f32(sampler, glow::TEXTURE_MAX_ANISOTROPY_EXT, max.min(16.0));
             }

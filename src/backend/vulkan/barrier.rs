@@ -79,7 +79,8 @@ pub fn image_barrier_levels(image: vk::Image, from: ImageState, to: ImageState, 
         base_mip_level: base,
         level_count: count,
         base_array_layer: 0,
-        layer_count: 1,
+        // Every layer: one for 2D textures, the six faces of a cube map.
+        layer_count: vk::REMAINING_ARRAY_LAYERS,
     })
 }
 

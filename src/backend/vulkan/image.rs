@@ -30,6 +30,9 @@ pub struct ImageDesc<'a> {
     /// `None`: one 2D image. `Some(n)`: an array of `n` layers, viewed whole as a 2D array and
     /// each layer as a 2D image ([`RawImage::layer_views`]).
     pub layers: Option<u32>,
+    /// A cube map: six square layers (+X, −X, +Y, −Y, +Z, −Z) viewed as a cube, every mip
+    /// level (`layers` is then ignored).
+    pub cube: bool,
 }
 
 impl Default for ImageDesc<'_> {
@@ -42,6 +45,7 @@ impl Default for ImageDesc<'_> {
             samples: vk::SampleCountFlags::TYPE_1,
             mip_levels: 1,
             layers: None,
+            cube: false,
         }
     }
 }
@@ -64,6 +68,8 @@ pub struct RawImage {
     pub samples: vk::SampleCountFlags,
     /// Mip levels.
     pub mip_levels: u32,
+    /// Array layers (6 for a cube map).
+    pub layers: u32,
     /// Debug name.
     pub name: String,
     allocation: Option<Allocation>,
@@ -87,12 +93,15 @@ impl Device {
                 desc.name, desc.extent.width, desc.extent.height
             )));
         }
+        let layers = if desc.cube { 6 } else { desc.layers.unwrap_or(1).max(1) };
+        let flags = if desc.cube { vk::ImageCreateFlags::CUBE_COMPATIBLE } else { vk::ImageCreateFlags::empty() };
         let info = vk::ImageCreateInfo::default()
+            .flags(flags)
             .image_type(vk::ImageType::TYPE_2D)
             .format(desc.format)
             .extent(vk::Extent3D { width: desc.extent.width, height: desc.extent.height, depth: 1 })
             .mip_levels(desc.mip_levels.max(1))
-            .array_layers(desc.layers.unwrap_or(1).max(1))
+            .array_layers(layers)
             .samples(desc.samples)
             .tiling(vk::ImageTiling::OPTIMAL)
             .usage(desc.usage)
@@ -124,6 +133,7 @@ impl Device {
             aspect: aspect_of(desc.format),
             samples: desc.samples,
             mip_levels: desc.mip_levels.max(1),
+            layers,
             name: desc.name.to_string(),
             allocation: None,
         };
@@ -135,6 +145,7 @@ impl Device {
         }
         let levels = desc.mip_levels.max(1);
         let views = match desc.layers {
+            _ if desc.cube => self.create_cube_view(handle, desc.format, levels, &format!("{}.view", desc.name)).map(|v| image.view = v),
             None => self.create_view_levels(handle, desc.format, levels, &format!("{}.view", desc.name)).map(|v| image.view = v),
             Some(n) => (|| {
                 let all = vk::ImageViewType::TYPE_2D_ARRAY;
@@ -172,6 +183,23 @@ impl Device {
         };
         let info = vk::ImageViewCreateInfo::default().image(image).view_type(view_type).format(format).subresource_range(range);
         // SAFETY: `image` is a live image of this device with these layers.
+        let view = unsafe { self.raw.create_image_view(&info, None) }.vk("vkCreateImageView", name)?;
+        self.set_name(view, name);
+        Ok(view)
+    }
+
+    /// A cube view of the six layers and first `levels` mip levels of a cube-compatible image.
+    fn create_cube_view(&self, image: vk::Image, format: vk::Format, levels: u32, name: &str) -> Result<vk::ImageView> {
+        let range = vk::ImageSubresourceRange {
+            aspect_mask: aspect_of(format),
+            base_mip_level: 0,
+            level_count: levels,
+            base_array_layer: 0,
+            layer_count: 6,
+        };
+        let info =
+            vk::ImageViewCreateInfo::default().image(image).view_type(vk::ImageViewType::CUBE).format(format).subresource_range(range);
+        // SAFETY: `image` is a live cube-compatible image of this device with six layers.
         let view = unsafe { self.raw.create_image_view(&info, None) }.vk("vkCreateImageView", name)?;
         self.set_name(view, name);
         Ok(view)

@@ -31,6 +31,7 @@ impl Attachments {
             samples,
             mip_levels: 1,
             layers: None,
+            cube: false,
         })?;
         let msaa_color = if samples == vk::SampleCountFlags::TYPE_1 {
             None
@@ -43,6 +44,7 @@ impl Attachments {
                 samples,
                 mip_levels: 1,
                 layers: None,
+                cube: false,
             }) {
                 Ok(i) => Some(i),
                 Err(e) => {
@@ -183,6 +185,7 @@ impl OffscreenTarget {
             samples: vk::SampleCountFlags::TYPE_1,
             mip_levels: 1,
             layers: None,
+            cube: false,
         })?;
         match Attachments::new(device, name, extent, COLOR_FORMAT, samples) {
             Ok(attachments) => Ok(OffscreenTarget { color, attachments, color_state: ImageState::Undefined }),

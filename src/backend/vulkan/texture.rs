@@ -18,11 +18,32 @@ impl Device {
     /// `R8G8B8A8_SRGB` (colour maps) or `R8G8B8A8_UNORM` (data maps); `mipmaps` builds the
     /// whole chain with linear blits when the format allows it.
     pub fn create_texture(&self, name: &str, width: u32, height: u32, rgba: &[u8], srgb: bool, mipmaps: bool) -> Result<RawImage> {
-        if rgba.len() as u64 != u64::from(width) * u64::from(height) * 4 {
+        self.create_texture_layers(name, width, height, rgba, srgb, mipmaps, false)
+    }
+
+    /// [`Device::create_texture`] for a cube map: `rgba` holds six `size × size` faces back to
+    /// back (+X, −X, +Y, −Y, +Z, −Z).
+    pub fn create_cube_texture(&self, name: &str, size: u32, rgba: &[u8], srgb: bool, mipmaps: bool) -> Result<RawImage> {
+        self.create_texture_layers(name, size, size, rgba, srgb, mipmaps, true)
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn create_texture_layers(
+        &self,
+        name: &str,
+        width: u32,
+        height: u32,
+        rgba: &[u8],
+        srgb: bool,
+        mipmaps: bool,
+        cube: bool,
+    ) -> Result<RawImage> {
+        let layers: u64 = if cube { 6 } else { 1 };
+        if rgba.len() as u64 != u64::from(width) * u64::from(height) * 4 * layers {
             return Err(Error::InvalidArgument(format!(
-                "texture {name}: {} bytes for {width}x{height} RGBA8 (needs {})",
+                "texture {name}: {} bytes for {layers} × {width}x{height} RGBA8 (needs {})",
                 rgba.len(),
-                width as u64 * height as u64 * 4
+                width as u64 * height as u64 * 4 * layers
             )));
         }
         let format = if srgb { vk::Format::R8G8B8A8_SRGB } else { vk::Format::R8G8B8A8_UNORM };
@@ -39,6 +60,7 @@ impl Device {
             samples: vk::SampleCountFlags::TYPE_1,
             mip_levels: levels,
             layers: None,
+            cube,
         })?;
         let staging_name = format!("{name}.staging");
         let staging = self.create_buffer(&BufferDesc {
@@ -70,7 +92,7 @@ impl Device {
 
     /// # Safety
     /// `cmd` is recording; `image` was just created with `mip_levels` levels in the undefined
-    /// layout and `staging` holds its `width × height` RGBA8 pixels.
+    /// layout and `staging` holds its `width × height` RGBA8 pixels, each layer's in turn.
     unsafe fn record_upload_and_mips(&self, cmd: vk::CommandBuffer, image: &RawImage, staging: vk::Buffer, width: u32, height: u32) {
         let levels = image.mip_levels;
         let raw = &self.raw;
@@ -81,7 +103,7 @@ impl Device {
                     aspect_mask: vk::ImageAspectFlags::COLOR,
                     mip_level: 0,
                     base_array_layer: 0,
-                    layer_count: 1,
+                    layer_count: image.layers,
                 },
                 image_extent: vk::Extent3D { width, height, depth: 1 },
                 ..Default::default()
@@ -95,7 +117,7 @@ impl Device {
                     aspect_mask: vk::ImageAspectFlags::COLOR,
                     mip_level,
                     base_array_layer: 0,
-                    layer_count: 1,
+                    layer_count: image.layers,
                 };
                 let blit = vk::ImageBlit {
                     src_subresource: layers(level - 1),

@@ -214,6 +214,16 @@ impl Backend for VulkanGfx {
         Ok(GpuTexture { handle, width, height, mip_levels, object: Box::new((image, sampler)) })
     }
 
+    fn create_cube_texture(&self, name: &str, size: u32, faces: &[u8], options: TextureOptions) -> Result<GpuTexture> {
+        let image: Owned<RawImage> =
+            Owned::new(&self.device, self.device.create_cube_texture(name, size, faces, options.srgb, options.mipmaps)?);
+        let sampler =
+            Owned::new(&self.device, self.device.create_sampler(&format!("{name}.sampler"), options.linear, map::wrap(options.wrap))?);
+        let handle = TextureHandle { image: image.view.as_raw(), sampler: sampler.as_raw() };
+        let mip_levels = image.mip_levels;
+        Ok(GpuTexture { handle, width: size, height: size, mip_levels, object: Box::new((image, sampler)) })
+    }
+
     fn create_pipeline(&self, desc: &PipelineDesc<'_>) -> Result<GpuPipeline> {
         let raw = self.device.create_graphics_pipeline(&GraphicsPipelineDesc {
             name: desc.name,

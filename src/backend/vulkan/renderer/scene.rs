@@ -14,7 +14,7 @@ use super::shadow::ShadowRenderer;
 use crate::backend::batch::{
     ABSENT_COLOR, ABSENT_NORMAL, ABSENT_UV, ATTRIBUTE_SIZES, FRAME_UNIFORMS_SIZE, GpuSky, INSTANCE_SIZE, InstanceArena, LIGHT_SIZE,
     LightLayout, MAX_UNIFORM_LIGHTS, MaterialBinding, PipelineKey, PreparedDraw, SHADOW_VIEWS_SIZE, SKY_STATE, SceneBatch,
-    TANGENT_LOCATION, scene_specialization, shadow,
+    TANGENT_LOCATION, TextureBinding, scene_specialization, shadow,
 };
 use crate::backend::desc::{Topology, VertexAttribute, VertexFormat, VertexLayout};
 use crate::backend::vulkan::descriptor::PooledSet;
@@ -62,8 +62,11 @@ pub(crate) struct SceneRenderer {
     draws: Vec<PreparedDraw>,
     /// The frame's shadow casters (reused likewise).
     casters: Vec<PreparedDraw>,
-    /// The sky's pipeline, made at first use.
-    sky: Option<Owned<RawPipeline>>,
+    /// The sky's pipelines, gradient and cube map, each made at first use.
+    sky: [Option<Owned<RawPipeline>>; 2],
+    /// The cube-map sky's set layout: one sampled texture, as the text atlas's (whose sets
+    /// `Backend::create_atlas_binding` makes: identically defined layouts are compatible).
+    sky_map_layout: vk::DescriptorSetLayout,
     shadows: ShadowRenderer,
 }
 
@@ -98,6 +101,7 @@ impl SceneRenderer {
         defaults.extend_from_slice(bytemuck::bytes_of(&ABSENT_UV));
         let defaults = device.create_buffer_with_data("scene.default attributes", vk::BufferUsageFlags::VERTEX_BUFFER, &defaults)?;
         let shadows = ShadowRenderer::new(device.clone())?;
+        let sky_map_layout = device.create_set_layout("sky.map layout", &[(0, vk::DescriptorType::COMBINED_IMAGE_SAMPLER, f)])?;
         let mut renderer = SceneRenderer {
             defaults: Owned::new(&device, defaults),
             device,
@@ -108,7 +112,8 @@ impl SceneRenderer {
             target,
             draws: Vec::new(),
             casters: Vec::new(),
-            sky: None,
+            sky: [None, None],
+            sky_map_layout,
             shadows,
         };
         for i in 0..FRAMES_IN_FLIGHT {
@@ -299,7 +304,7 @@ impl SceneRenderer {
             if sky_at == Some(i)
                 && let Some(sky) = &batch.sky
             {
-                self.record_sky(cmd, sky)?;
+                self.record_sky(cmd, sky, batch.sky_map)?;
                 bound_pipeline = vk::Pipeline::null();
             }
             let pipeline = self.pipeline(item.key, lights)?;
@@ -341,32 +346,41 @@ impl SceneRenderer {
         if sky_at == Some(draws.len())
             && let Some(sky) = &batch.sky
         {
-            self.record_sky(cmd, sky)?;
+            self.record_sky(cmd, sky, batch.sky_map)?;
         }
         self.draws = draws;
         Ok(())
     }
 
-    /// Draws the sky (one triangle at the far plane, its own pipeline made at first use).
-    fn record_sky(&mut self, cmd: vk::CommandBuffer, sky: &GpuSky) -> Result<()> {
-        if self.sky.is_none() {
+    /// Draws the sky (one triangle at the far plane, its own pipeline made at first use), with
+    /// its cube map's set when it has one.
+    fn record_sky(&mut self, cmd: vk::CommandBuffer, sky: &GpuSky, map: Option<TextureBinding>) -> Result<()> {
+        let slot = usize::from(map.is_some());
+        if self.sky[slot].is_none() {
+            let layouts = [self.sky_map_layout];
             let pipeline = self.device.create_graphics_pipeline(&GraphicsPipelineDesc {
-                name: "sky",
+                name: if map.is_some() { "sky.cube map" } else { "sky" },
                 vertex_spirv: builtin("sky.vert")?,
-                fragment_spirv: builtin("sky.frag")?,
+                fragment_spirv: builtin(if map.is_some() { "sky_cube.frag" } else { "sky.frag" })?,
                 state: SKY_STATE,
                 push_constant_size: std::mem::size_of::<GpuSky>() as u32,
+                set_layouts: if map.is_some() { &layouts } else { &[] },
                 color_format: self.target.color,
                 samples: self.target.samples,
                 ..Default::default()
             })?;
-            self.sky = Some(Owned::new(&self.device, pipeline));
+            self.sky[slot] = Some(Owned::new(&self.device, pipeline));
         }
-        let Some(pipeline) = &self.sky else { return Ok(()) };
+        let Some(pipeline) = &self.sky[slot] else { return Ok(()) };
         let raw = &self.device.raw;
-        // SAFETY: cmd is recording inside rendering; the pipeline outlives the frame (deferred).
+        // SAFETY: cmd is recording inside rendering; the pipeline and the cube map's set outlive
+        // the frame (deferred destruction).
         unsafe {
             raw.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, pipeline.handle);
+            if let Some(map) = map {
+                let set = vk::DescriptorSet::from_raw(map.set);
+                raw.cmd_bind_descriptor_sets(cmd, vk::PipelineBindPoint::GRAPHICS, pipeline.layout, 0, &[set], &[]);
+            }
             let stages = vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::FRAGMENT;
             raw.cmd_push_constants(cmd, pipeline.layout, stages, 0, bytemuck::bytes_of(sky));
             raw.cmd_draw(cmd, 3, 1, 0, 0);
@@ -503,6 +517,7 @@ impl Drop for SceneRenderer {
         unsafe {
             self.device.raw.destroy_descriptor_set_layout(self.frame_layout, None);
             self.device.raw.destroy_descriptor_set_layout(self.material_layout, None);
+            self.device.raw.destroy_descriptor_set_layout(self.sky_map_layout, None);
         }
     }
 }

@@ -269,6 +269,7 @@ fn create_maps(device: &Arc<Device>, size: u32, layers: u32) -> Result<Maps> {
         samples: vk::SampleCountFlags::TYPE_1,
         mip_levels: 1,
         layers: Some(layers),
+        cube: false,
     })?;
     Ok(Maps { image: Owned::new(device, image), size, layers })
 }
