@@ -1,12 +1,15 @@
 //! The thesis' second exploratory test, "02 Meshes": a 20-sided die (an icosahedron built here,
 //! with a generated texture numbering its faces by dots) inside a ring of 12 textured cubes —
 //! one cube model drawn 12 times with different transforms, merged into one instanced draw —
-//! lit by 4 coloured point lights and a directional light. FPS camera (mouse look, WASD, Space /
-//! Shift); F3 toggles the debug mode (wireframe).
+//! lit by 4 coloured point lights and a directional light. Past the thesis: the ring stands on a
+//! normal-mapped stone floor, the sun casts shadows, and a dusk sky fills the background. FPS
+//! camera (mouse look, WASD, Space / Shift); F3 toggles the debug mode (wireframe).
 
 use std::sync::Arc;
 
 use lucerna::prelude::*;
+use lucerna::procedural::plane;
+use lucerna::render::ShadowSettings;
 
 /// Atlas layout of the die texture: 5 × 4 cells of 64 px, one per face.
 const CELL: u32 = 64;
@@ -111,6 +114,7 @@ fn hue_to_rgb(h: f32) -> Vec3 {
 pub struct Meshes {
     die: Arc<Model>,
     cubes: Vec<Entity>,
+    floor: Arc<Model>,
     camera: FpsCamera,
     /// Always draw wireframe (F3, the engine's debug mode, does so too).
     pub wireframe: bool,
@@ -131,7 +135,29 @@ impl Meshes {
             gfx,
             "cube",
             &MeshData::cube(1.0),
-            &MaterialDesc { diffuse: Vec4::ONE, diffuse_map: Some(stone), specular: Vec3::splat(0.3), ..Default::default() },
+            &MaterialDesc { diffuse: Vec4::ONE, diffuse_map: Some(stone.clone()), specular: Vec3::splat(0.3), ..Default::default() },
+        )?;
+        // The floor: the same stone, tiled, with its normal map (data: not sRGB); Model makes
+        // the tangents it needs.
+        let bumps = gfx.load_texture_with(
+            concat!(env!("CARGO_MANIFEST_DIR"), "/assets/textures/stone_normal.png"),
+            TextureOptions { srgb: false, ..Default::default() },
+        )?;
+        let mut ground = plane(2, 2, Vec2::splat(24.0));
+        for uv in ground.uvs.iter_mut().flatten() {
+            *uv *= 8.0;
+        }
+        let floor = Model::from_mesh(
+            gfx,
+            "floor",
+            &ground,
+            &MaterialDesc {
+                diffuse: Vec4::ONE,
+                diffuse_map: Some(stone),
+                normal_map: Some(bumps),
+                specular: Vec3::splat(0.25),
+                ..Default::default()
+            },
         )?;
         let cubes = (0..12)
             .map(|i| {
@@ -141,7 +167,7 @@ impl Meshes {
             })
             .collect();
         let camera = FpsCamera { position: Vec3::new(0.0, 3.0, 10.0), pitch: -15.0, ..FpsCamera::default() };
-        Ok(Meshes { die, cubes, camera, wireframe: false })
+        Ok(Meshes { die, cubes, floor, camera, wireframe: false })
     }
 }
 
@@ -159,7 +185,10 @@ impl App for Meshes {
             frame.set_wireframe(true); // F3 (the engine's debug mode) turns it on too
         }
         frame.set_ambient(Vec3::splat(0.08));
-        frame.add_light(Light::directional(Vec3::new(-0.4, -1.0, -0.3)).with_color(Vec3::new(1.0, 0.97, 0.9)).with_intensity(0.5));
+        // Dusk: deep blue overhead, a warm band at the horizon, the floor's edge fading into it.
+        frame.set_sky(Sky::gradient(Vec3::new(0.03, 0.05, 0.15), Vec3::new(0.45, 0.3, 0.32), Vec3::new(0.06, 0.05, 0.06)));
+        let sun = Light::directional(Vec3::new(-0.4, -1.0, -0.3)).with_color(Vec3::new(1.0, 0.97, 0.9)).with_intensity(0.9);
+        frame.add_shadowed_light(sun, ShadowSettings { distance: 30.0, cascades: 2, ..ShadowSettings::default() });
         let colors = [Vec3::new(1.0, 0.3, 0.2), Vec3::new(0.2, 1.0, 0.3), Vec3::new(0.3, 0.4, 1.0), Vec3::new(1.0, 0.9, 0.3)];
         for (i, color) in colors.into_iter().enumerate() {
             let a = i as f32 * std::f32::consts::FRAC_PI_2 + t * 0.5;
@@ -168,6 +197,7 @@ impl App for Meshes {
         }
         let spin = Mat4::from_rotation_y(t * 0.6) * Mat4::from_rotation_x(t * 0.35) * Mat4::from_scale(Vec3::splat(1.5));
         self.die.draw(frame, Mat4::from_translation(Vec3::new(0.0, 0.5, 0.0)) * spin);
+        self.floor.draw(frame, Mat4::from_translation(Vec3::new(0.0, -0.5, 0.0)));
         for (i, cube) in self.cubes.iter().enumerate() {
             let wobble = Mat4::from_rotation_y(t + i as f32);
             cube.model.draw(frame, cube.transform.matrix() * wobble);

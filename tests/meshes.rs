@@ -31,10 +31,12 @@ fn meshes_in_debug_mode_draws_wireframe() {
         },
         tolerance,
     );
-    // Most of the picture is background in wireframe: far more dark pixels than when filled.
-    let dark = |img: &lucerna::image::RgbaImage| img.pixels().filter(|p| p.0[0] < 20 && p.0[1] < 20).count();
-    let filled = lucerna::testing::render_scene(&small(), meshes::Meshes::new).map(|r| dark(&r.image)).unwrap_or(0);
-    assert!(dark(&wire) > filled + 2000, "wireframe {} vs filled {filled} dark pixels", dark(&wire));
+    // In wireframe the sky shows between the lines where the floor, the die and the cubes were
+    // filled: most of the picture changes.
+    let filled = lucerna::testing::render_scene(&small(), meshes::Meshes::new).map(|r| r.image).unwrap_or_default();
+    let changed = wire.pixels().zip(filled.pixels()).filter(|(a, b)| a.0.iter().zip(b.0).any(|(x, y)| x.abs_diff(y) > 24)).count();
+    let total = (wire.width() * wire.height()) as usize;
+    assert!(changed > total / 2, "wireframe changes {changed} of {total} pixels of the filled picture");
 }
 
 #[test]
