@@ -30,6 +30,9 @@ pub struct AnchorScene {
     /// Lights added with shadows (the `shadows` bench scene), or without when `None`.
     shadowed: Vec<(Light, Option<ShadowSettings>)>,
     ambient: Vec3,
+    /// One cube turns a little every frame (`shadows` with `moving`): no frame's shadow maps
+    /// are the last frame's, so they are drawn every frame.
+    spinning: bool,
 }
 
 impl AnchorScene {
@@ -73,7 +76,7 @@ impl AnchorScene {
         }
         let c = scene.camera;
         let camera = Camera { position: c.eye, forward: (c.target - c.eye).normalize(), fov_y: anchor::FOVY, near: c.near, far: c.far };
-        let scene = AnchorScene { entities, camera, lights, shadowed: Vec::new(), ambient: srgb(Vec3::splat(l.ambient)) };
+        let scene = AnchorScene { entities, camera, lights, shadowed: Vec::new(), ambient: srgb(Vec3::splat(l.ambient)), spinning: false };
         // The pipelines are known now (the draws and the lights of every frame): build them
         // before the first frame, not in it.
         gfx.warm_up(|pass| scene.record(pass))?;
@@ -82,9 +85,11 @@ impl AnchorScene {
 
     /// The `shadows` bench scene: `cubes-1k` whose sun casts cascaded shadows (2048² maps,
     /// reaching past the whole wall), with a spot light on the wall's middle casting one
-    /// (1024²) — or, with `cast` false, the same lights casting none.
-    pub fn with_shadows(gfx: &mut Gfx, cast: bool) -> lucerna::Result<Self> {
+    /// (1024²) — or, with `cast` false, the same lights casting none. With `moving`, one cube
+    /// turns every frame, so the maps are drawn anew every frame (still, they are drawn once).
+    pub fn with_shadows(gfx: &mut Gfx, cast: bool, moving: bool) -> lucerna::Result<Self> {
         let mut scene = AnchorScene::new(gfx, "cubes-1k")?;
+        scene.spinning = moving;
         let sun = scene.lights.remove(0);
         let spot = Light::spot(Vec3::new(0.0, 4.0, 25.0), Vec3::new(0.0, -0.15, -1.0))
             .with_cone(0.3, 0.4)
@@ -124,6 +129,9 @@ fn mesh(g: &anchor::Geometry) -> MeshData {
 
 impl App for AnchorScene {
     fn render(&mut self, frame: &mut Frame<'_>) -> lucerna::Result<()> {
+        if let (true, Some(first)) = (self.spinning, self.entities.first_mut()) {
+            first.transform.rotation *= Quat::from_rotation_y(0.01);
+        }
         self.record(frame);
         Ok(())
     }
@@ -144,7 +152,7 @@ fn main() -> std::process::ExitCode {
         let started = std::time::Instant::now();
         Ok(move |gfx: &mut Gfx| {
             let app = match scene.as_str() {
-                "shadows" | "shadows-off" => AnchorScene::with_shadows(gfx, scene == "shadows")?,
+                "shadows" | "shadows-off" => AnchorScene::with_shadows(gfx, scene == "shadows", false)?,
                 name => AnchorScene::new(gfx, name)?,
             };
             Ok(Reporting { app, scene, started, last: None, frames: 0 })

@@ -261,35 +261,38 @@ fn list(values: &[f64]) -> String {
 
 /// `cubes-1k` with a cascaded sun shadow and a spot shadow, against the same scene and lights
 /// casting none, alternated `ANCHOR_ROUNDS` times (and on GL when compiled in); medians and the
-/// share of the shadowed frame the shadows take (`1 − fps_shadowed / fps_plain`).
+/// share of the shadowed frame the shadows take (`1 − fps_shadowed / fps_plain`). Twice: the
+/// scene still (its maps drawn once, then reused) and with one cube turning (drawn every frame).
 fn shadows_bench(frames: u32) -> lucerna::Result<()> {
-    let settings = Settings { frames, headless: true, validation: ValidationMode::Off, ..anchor_scenes::settings() };
-    let (mut on, mut off, mut gl_on, mut gl_off) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
-    for round in 0..ANCHOR_ROUNDS {
-        let shadowed = || engine(&settings, |gfx| anchor_scenes::AnchorScene::with_shadows(gfx, true));
-        let plain = || engine(&settings, |gfx| anchor_scenes::AnchorScene::with_shadows(gfx, false));
-        if round % 2 == 0 {
-            on.push(shadowed()?);
-            off.push(plain()?);
-        } else {
-            off.push(plain()?);
-            on.push(shadowed()?);
+    for moving in [false, true] {
+        let settings = Settings { frames, headless: true, validation: ValidationMode::Off, ..anchor_scenes::settings() };
+        let (mut on, mut off, mut gl_on, mut gl_off) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+        let scene = move |cast| move |gfx: &mut lucerna::render::Gfx| anchor_scenes::AnchorScene::with_shadows(gfx, cast, moving);
+        for round in 0..ANCHOR_ROUNDS {
+            if round % 2 == 0 {
+                on.push(engine(&settings, scene(true))?);
+                off.push(engine(&settings, scene(false))?);
+            } else {
+                off.push(engine(&settings, scene(false))?);
+                on.push(engine(&settings, scene(true))?);
+            }
+            let (mut side_on, mut side_off) = (GlSide::default(), GlSide::default());
+            side_on.round(&settings, scene(true))?;
+            side_off.round(&settings, scene(false))?;
+            gl_on.extend(side_on.0);
+            gl_off.extend(side_off.0);
         }
-        let (mut side_on, mut side_off) = (GlSide::default(), GlSide::default());
-        side_on.round(&settings, |gfx| anchor_scenes::AnchorScene::with_shadows(gfx, true))?;
-        side_off.round(&settings, |gfx| anchor_scenes::AnchorScene::with_shadows(gfx, false))?;
-        gl_on.extend(side_on.0);
-        gl_off.extend(side_off.0);
-    }
-    for (backend, on, off) in [("vulkan", on, off), ("gl", gl_on, gl_off)] {
-        let shares: Vec<f64> = paired_ratios(&on, &off).iter().map(|r| 1.0 - r).collect();
-        let (Some(a), Some(b)) = (median(on), median(off)) else {
-            println!("scene=shadows backend={backend} skipped (build with --features opengl)");
-            continue;
-        };
-        println!("{}", a.line_on("shadows", "engine", backend));
-        println!("{}", b.line_on("shadows-off", "engine", backend));
-        println!("scene=shadows backend={backend} shadow_share_of_frame={:.3} rounds={}", median_of(&shares), list(&shares));
+        let name = if moving { "shadows-moving" } else { "shadows" };
+        for (backend, on, off) in [("vulkan", on, off), ("gl", gl_on, gl_off)] {
+            let shares: Vec<f64> = paired_ratios(&on, &off).iter().map(|r| 1.0 - r).collect();
+            let (Some(a), Some(b)) = (median(on), median(off)) else {
+                println!("scene={name} backend={backend} skipped (build with --features opengl)");
+                continue;
+            };
+            println!("{}", a.line_on(name, "engine", backend));
+            println!("{}", b.line_on(&format!("{name}-off"), "engine", backend));
+            println!("scene={name} backend={backend} shadow_share_of_frame={:.3} rounds={}", median_of(&shares), list(&shares));
+        }
     }
     Ok(())
 }

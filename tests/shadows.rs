@@ -50,6 +50,8 @@ struct Scene {
     light: Light,
     lit: Lit,
     camera: Camera,
+    /// Where the cube is (CUBE's centre unless a test moves it).
+    cube_at: Vec3,
 }
 
 impl App for Scene {
@@ -71,8 +73,26 @@ impl App for Scene {
             }
         }
         frame.draw_mesh(&self.ground, &self.material, Mat4::IDENTITY);
-        frame.draw_mesh(&self.cube, &self.material, Mat4::from_translation(CUBE.0));
+        frame.draw_mesh(&self.cube, &self.material, Mat4::from_translation(self.cube_at));
         Ok(())
+    }
+}
+
+/// A scene whose cube moves to `to` at frame `at` (1-based), standing still before and after.
+struct Moving {
+    scene: Scene,
+    frame: u32,
+    at: u32,
+    to: Vec3,
+}
+
+impl App for Moving {
+    fn render(&mut self, frame: &mut Frame<'_>) -> lucerna::Result<()> {
+        self.frame += 1;
+        if self.frame >= self.at {
+            self.scene.cube_at = self.to;
+        }
+        self.scene.render(frame)
     }
 }
 
@@ -99,6 +119,7 @@ fn init(light: Light, lit: Lit, camera: Camera) -> impl FnOnce(&mut Gfx) -> luce
             light,
             lit,
             camera,
+            cube_at: CUBE.0,
         })
     }
 }
@@ -291,21 +312,46 @@ fn bad_shadow_settings_fail_the_frame_with_the_reason() {
 }
 
 #[test]
+fn still_frames_reuse_their_shadow_maps_and_a_moved_caster_redraws_them() {
+    // Frames after the first draw the same views of the same casters: the maps are kept, and
+    // each frame must still equal a frame drawn from scratch. Then the cube moves (frame 3 of
+    // 5): the maps must follow it.
+    let moved = CUBE.0 + Vec3::new(0.8, 0.0, -0.5);
+    let five = Settings { frames: 5, ..settings() };
+    for (name, light) in lights() {
+        let fresh = render(light, Lit::Shadowed, camera());
+        let still =
+            render_scene(&five, |gfx| init(light, Lit::Shadowed, camera())(gfx).map(|scene| Moving { scene, frame: 0, at: 99, to: moved }));
+        let still = still.expect("renders").image;
+        assert!(fresh == still, "{name}: five still frames differ from one fresh frame");
+        let moving =
+            render_scene(&five, |gfx| init(light, Lit::Shadowed, camera())(gfx).map(|scene| Moving { scene, frame: 0, at: 3, to: moved }));
+        let moving = moving.expect("renders").image;
+        let fresh_moved =
+            render_scene(&settings(), |gfx| init(light, Lit::Shadowed, camera())(gfx).map(|scene| Scene { cube_at: moved, ..scene }));
+        let fresh_moved = fresh_moved.expect("renders").image;
+        let stale = moving.pixels().zip(fresh_moved.pixels()).filter(|(a, b)| a != b).count();
+        assert_eq!(stale, 0, "{name}: pixels of the moved cube's frame that differ from a fresh frame of it");
+        assert!(fresh_moved != fresh, "{name}: moving the cube changes the picture");
+    }
+}
+
+#[test]
 fn the_shadows_example_at_frame_30_matches_its_reference() {
     let settings = Settings { width: 200, height: 150, frames: 30, ..shadows_example::settings() };
     assert_scene("shadows_example", &settings, shadows_example::Shadows::new, Tolerance::default());
 }
 
 /// The cascade (0 nearest) of `light` a ground point reads, computed on the CPU from the same
-/// plan; `None` beyond them all.
+/// plan: the first whose end along the camera's axis lies beyond the point (and whose view
+/// holds it); `None` beyond them all.
 fn cascade_of(light: &Light, camera: &Camera, g: Vec3) -> Option<usize> {
     let vp = camera.view_projection(SIZE.0 as f32 / SIZE.1 as f32);
     let views = light_views(light, &ShadowSettings::default(), &CameraFrustum::of(vp, camera.position));
-    views.iter().position(|v| {
-        let p = v.view_projection.project_point3(g);
-        let margin = 4.0 / v.resolution as f32;
-        p.x.abs() < 1.0 - margin && p.y.abs() < 1.0 - margin && (0.0..=1.0).contains(&p.z)
-    })
+    let chosen = views.iter().position(|v| (g - camera.position).dot(v.cascade.truncate()) <= v.cascade.w)?;
+    let p = views[chosen].view_projection.project_point3(g);
+    assert!(p.x.abs() < 1.0 && p.y.abs() < 1.0 && (0.0..=1.0).contains(&p.z), "cascade {chosen} holds the ground point {g}");
+    Some(chosen)
 }
 
 #[test]

@@ -116,27 +116,27 @@ void main() {
         // Shadowed lights come first in each kind; the count is fixed when the pipeline is
         // built (llvmpipe would run a branch on the light's data for every light).
         if (i < SHADOWED_DIRECTIONAL) {
-            light.color.rgb *= directional_visibility(light, v_world.xyz, n);
+            light.color.rgb *= directional_visibility(light, i, v_world.xyz, n);
         }
         add_directional_light(sum, light, n, v, shininess);
     }
     for (uint i = directional; i < directional + points; i++) {
         Light light = light_at(i);
         if (i - directional < SHADOWED_POINT) {
-            light.color.rgb *= point_visibility(light, v_world.xyz, n);
+            light.color.rgb *= point_visibility(light, i - directional, v_world.xyz, n);
         }
         add_point_light(sum, light, v_world.xyz, n, v, shininess);
     }
     for (uint i = directional + points; i < directional + points + spots; i++) {
         Light light = light_at(i);
         if (i - directional - points < SHADOWED_SPOT) {
-            light.color.rgb *= spot_visibility(light, v_world.xyz, n);
+            light.color.rgb *= spot_visibility(light, i - directional - points, v_world.xyz, n);
         }
         add_spot_light(sum, light, v_world.xyz, n, v, shininess);
     }
     vec3 color = base.rgb * sum.diffuse + ks * sum.specular + emissive;
     if (DEBUG_CASCADES && SHADOWED_DIRECTIONAL > 0u) {
-        color = mix(color, cascade_tint(directional_cascade(light_at(0u), v_world.xyz, n)), 0.4);
+        color = mix(color, cascade_tint(directional_cascade(light_at(0u), 0u, v_world.xyz)), 0.4);
     }
     out_color = vec4(apply_fog(color, v_world.xyz), base.a);
 }

@@ -4,15 +4,19 @@
 #ifndef LUCERNA_SHADOW_GLSL
 #define LUCERNA_SHADOW_GLSL
 
+#include "frame.glsl"
 #include "phong.glsl"
 
-// backend::batch::MAX_SHADOW_VIEWS.
+// backend::batch::MAX_SHADOW_VIEWS, CASCADE_SLOTS: a shadowed directional light d has views
+// CASCADE_SLOTS·d.., then come the spot lights' (one each), then the point lights' (six each).
 #define MAX_SHADOW_VIEWS 24
+#define CASCADE_SLOTS 4
 
 // Layout mirrors backend::batch::GpuShadowView.
 struct ShadowView {
     mat4 view_projection; // world → the light's clip space
     vec4 params;          // x layer, y coordinate scale (resolution / map size), z 1/resolution, w normal offset
+    vec4 cascade;         // cascades: xyz the camera's axis, w where the cascade ends along it
 };
 
 layout(std140, set = 0, binding = 3) uniform ShadowViews {
@@ -54,10 +58,10 @@ bool view_coords(int index, vec3 world, vec3 n, float offset, out vec3 coords) {
     return all(greaterThan(uv, vec2(2.0 * texel))) && all(lessThan(uv, vec2(1.0 - 2.0 * texel))) && ndc.z <= 1.0 && clip.w > 0.0;
 }
 
-// How much of view `index`'s light reaches `coords` (1 lit … 0 shadowed; an empty view lights
-// everything): four bilinear comparisons half a texel around it (a 3×3-texel tent).
-float view_visibility(int index, vec3 coords) {
-    vec4 params = shadow_views[index].params;
+// How much light of the view with `params` reaches `coords` (1 lit … 0 shadowed; an empty
+// view lights everything): four bilinear comparisons half a texel around it (a 3×3-texel
+// tent). view_visibility: the same for the view at `index`.
+float params_visibility(vec4 params, vec3 coords) {
     // The layer's side: this view's resolution over the share of the layer it uses.
     float size = 1.0 / (params.z * params.y);
     float h = 0.5 / size;
@@ -70,32 +74,40 @@ float view_visibility(int index, vec3 coords) {
     return params.x < 0.0 ? 1.0 : sum * 0.25;
 }
 
-// A directional light's cascades: the first one the point lies well inside, chosen without
-// branching on it (llvmpipe runs every side of a branch that differs between pixels), then
-// sampled once; lit beyond them.
-float directional_visibility(Light light, vec3 world, vec3 n) {
-    int first = int(light.shadow.x);
-    int count = int(light.shadow.y);
-    int chosen = -1;
-    vec3 coords = vec3(0.0);
-    for (int i = count - 1; i >= 0; i--) {
-        vec3 c;
-        bool inside = view_coords(first + i, world, n, 1.0, c);
-        chosen = inside ? first + i : chosen;
-        coords = inside ? c : coords;
-    }
-    return chosen < 0 ? 1.0 : view_visibility(max(chosen, 0), coords);
+float view_visibility(int index, vec3 coords) {
+    return params_visibility(shadow_views[index].params, coords);
 }
 
-// Which cascade of a directional light `world` uses (0 the nearest; -1 beyond them all).
-int directional_cascade(Light light, vec3 world, vec3 n) {
-    int count = int(light.shadow.y);
-    int chosen = -1;
-    for (int i = count - 1; i >= 0; i--) {
-        vec3 c;
-        chosen = view_coords(int(light.shadow.x) + i, world, n, 1.0, c) ? i : chosen;
+// A directional light's cascade for `world`: the first whose end along the camera's axis lies
+// beyond it (unused slots end at the largest float, so they are never passed); count when it
+// lies beyond them all. Comparisons at fixed slots, no branch, no per-pixel index: choosing by
+// testing each cascade's box instead cost llvmpipe four view transforms per pixel.
+int directional_cascade(Light light, uint d, vec3 world) {
+    int first = CASCADE_SLOTS * int(d);
+    float along = dot(world - frame.camera_position.xyz, shadow_views[first].cascade.xyz);
+    int chosen = 0;
+    for (int i = 0; i < CASCADE_SLOTS; i++) {
+        chosen += along > shadow_views[first + i].cascade.w ? 1 : 0;
     }
-    return chosen;
+    return chosen < int(light.shadow.y) ? chosen : -1;
+}
+
+// A directional light (the `d`-th shadowed one): its cascade's view and parameters picked by
+// selects from the fixed slots, then one orthographic lookup (no divide); lit beyond them.
+float directional_visibility(Light light, uint d, vec3 world, vec3 n) {
+    int first = CASCADE_SLOTS * int(d);
+    int chosen = directional_cascade(light, d, world);
+    mat4 view_projection = shadow_views[first].view_projection;
+    vec4 params = shadow_views[first].params;
+    for (int i = 1; i < CASCADE_SLOTS; i++) {
+        view_projection = chosen == i ? shadow_views[first + i].view_projection : view_projection;
+        params = chosen == i ? shadow_views[first + i].params : params;
+    }
+    vec3 ndc = (view_projection * vec4(world + n * params.w, 1.0)).xyz;
+    vec2 uv = vec2(0.5 + 0.5 * ndc.x, 0.5 - 0.5 * ndc.y);
+    float margin = 2.0 * params.z;
+    vec3 coords = vec3(clamp(uv, vec2(margin), vec2(1.0 - margin)) * params.y, ndc.z);
+    return chosen < 0 ? 1.0 : params_visibility(params, coords);
 }
 
 // The debug view's tint of cascade `i`: red, green, blue, yellow; white beyond them.
@@ -104,16 +116,17 @@ vec3 cascade_tint(int i) {
     return i < 0 ? vec3(1.0) : tints[min(i, 3)];
 }
 
-// A spot light's one view (outside it the cone gives no light anyway).
-float spot_visibility(Light light, vec3 world, vec3 n) {
-    int index = int(light.shadow.x);
+// The `s`-th shadowed spot light's one view (outside it the cone gives no light anyway).
+float spot_visibility(Light light, uint s, vec3 world, vec3 n) {
+    int index = CASCADE_SLOTS * int(SHADOWED_DIRECTIONAL) + int(s);
     vec3 coords;
     view_coords(index, world, n, distance(light.position.xyz, world), coords);
     return view_visibility(index, coords);
 }
 
-// A point light's cube face along the major axis from the light (render::shadow::CUBE_FACES).
-float point_visibility(Light light, vec3 world, vec3 n) {
+// The `p`-th shadowed point light's cube face along the major axis from the light
+// (render::shadow::CUBE_FACES).
+float point_visibility(Light light, uint p, vec3 world, vec3 n) {
     vec3 d = world - light.position.xyz;
     vec3 a = abs(d);
     int face;
@@ -124,7 +137,7 @@ float point_visibility(Light light, vec3 world, vec3 n) {
     } else {
         face = d.z > 0.0 ? 4 : 5;
     }
-    int index = int(light.shadow.x) + face;
+    int index = CASCADE_SLOTS * int(SHADOWED_DIRECTIONAL) + int(SHADOWED_SPOT) + 6 * int(p) + face;
     vec3 coords;
     view_coords(index, world, n, length(d), coords);
     return view_visibility(index, coords);

@@ -19,7 +19,8 @@ use glam::{Mat4, Vec3, Vec4};
 
 use super::light::{Attenuation, Light};
 use crate::backend::batch::shadow::box_in_view;
-use crate::backend::batch::{MAX_SHADOWED_LIGHTS, SceneBatch, ShadowView};
+use crate::backend::batch::shadow::view_slots;
+use crate::backend::batch::{CASCADE_SLOTS, MAX_SHADOWED_LIGHTS, SceneBatch, ShadowView};
 use crate::error::{Error, Result};
 
 /// What the frame shows instead of (or over) its plain shading, to see how it is made.
@@ -126,17 +127,43 @@ pub(crate) fn plan(batch: &mut SceneBatch, lights: &[ShadowedLight], bounds_know
         );
     }
     let camera = CameraFrustum::of(batch.view_projection, batch.camera_position);
-    for shadowed in lights.iter().take(MAX_SHADOWED_LIGHTS) {
-        let first = batch.shadow_views.len();
-        let mut views = light_views(&shadowed.light, &shadowed.settings, &camera);
-        for view in &mut views {
-            view.empty = bounds_known && batch.caster_bounds.is_none_or(|(min, max)| !box_in_view(&view.view_projection, min, max));
-        }
+    let taken = &lights[..lights.len().min(MAX_SHADOWED_LIGHTS)];
+    // Each light's views at its fixed slots (backend::batch::shadow::view_slots): by kind, in
+    // the order added, as the lights' shader loops meet them (the sort keeps that order).
+    let mut counts = [0u32; 3];
+    for s in taken {
+        counts[kind(&s.light)] += 1;
+    }
+    let starts = view_slots(counts);
+    let slots_of = [CASCADE_SLOTS, 6, 1];
+    batch.shadow_views.clear();
+    batch.shadow_views.resize(starts[1] + 6 * counts[1] as usize, ShadowView::unused_cascade(1));
+    let mut rank = [0usize; 3];
+    for shadowed in taken {
+        let k = kind(&shadowed.light);
+        let first = starts[k] + rank[k] * slots_of[k];
+        rank[k] += 1;
+        let views = light_views(&shadowed.light, &shadowed.settings, &camera);
         let count = views.len();
-        batch.shadow_views.extend(views);
+        for (slot, mut view) in batch.shadow_views[first..].iter_mut().zip(views) {
+            view.empty = bounds_known && batch.caster_bounds.is_none_or(|(min, max)| !box_in_view(&view.view_projection, min, max));
+            *slot = view;
+        }
         if let Some(gpu) = batch.lights.get_mut(shadowed.index) {
             gpu.shadow = Vec4::new(first as f32, count as f32, 0.0, 0.0);
         }
+    }
+    // Casters drawn before the first shadowed light were not tracked: draw the maps anew.
+    batch.shadow_signature =
+        (bounds_known && !batch.shadow_views.is_empty()).then(|| batch.caster_signature.with_views(&batch.shadow_views));
+}
+
+/// A light's kind as the shaders' loops order them: 0 directional, 1 point, 2 spot.
+fn kind(light: &Light) -> usize {
+    match light {
+        Light::Directional { .. } => 0,
+        Light::Point { .. } => 1,
+        Light::Spot { .. } => 2,
     }
 }
 
@@ -150,11 +177,12 @@ pub fn light_views(light: &Light, settings: &ShadowSettings, camera: &CameraFrus
         slope_bias: settings.slope_bias,
         normal_offset,
         empty: false,
+        cascade: Vec4::ZERO,
     };
     match *light {
         Light::Directional { direction, .. } => cascades(direction, settings, resolution, camera)
             .into_iter()
-            .map(|(m, texel)| view(m, texel * settings.normal_offset))
+            .map(|(m, texel, end)| ShadowView { cascade: camera.axis.extend(end), ..view(m, texel * settings.normal_offset) })
             .collect(),
         Light::Spot { position, direction, outer, color, intensity, attenuation, .. } => {
             let far = reach(attenuation, color * intensity).max(settings.near * 2.0);
@@ -215,6 +243,9 @@ pub struct CameraFrustum {
     far_corners: [Vec3; 4],
     near: f32,
     far: f32,
+    /// The unit direction it looks along (distances `near`, `far` and the cascade splits are
+    /// measured along it from the camera's position).
+    axis: Vec3,
 }
 
 impl CameraFrustum {
@@ -230,7 +261,7 @@ impl CameraFrustum {
         let axis = (cf - cn).try_normalize().unwrap_or(Vec3::NEG_Z);
         let near = (cn - position).dot(axis).max(1e-4);
         let far = (cf - position).dot(axis).max(near * 1.001);
-        CameraFrustum { near_corners, far_corners, near, far }
+        CameraFrustum { near_corners, far_corners, near, far, axis }
     }
 
     /// The eight corners of the slice from `from` to `to` (distances along the axis).
@@ -261,8 +292,9 @@ pub fn cascade_splits(near: f32, distance: f32, cascades: u32) -> Vec<f32> {
         .collect()
 }
 
-/// Each cascade's view-projection and the world size of one of its texels.
-fn cascades(direction: Vec3, settings: &ShadowSettings, resolution: u32, camera: &CameraFrustum) -> Vec<(Mat4, f32)> {
+/// Each cascade's view-projection, the world size of one of its texels and the distance along
+/// the camera's axis where it ends.
+fn cascades(direction: Vec3, settings: &ShadowSettings, resolution: u32, camera: &CameraFrustum) -> Vec<(Mat4, f32, f32)> {
     let light_view = look_to(Vec3::ZERO, direction);
     let splits = cascade_splits(camera.near, settings.distance.min(camera.far), settings.cascades);
     splits
@@ -286,7 +318,7 @@ fn cascades(direction: Vec3, settings: &ShadowSettings, resolution: u32, camera:
                 -(snapped.z + toward_light),
                 -(snapped.z - radius),
             );
-            (projection * light_view, texel)
+            (projection * light_view, texel, pair[1])
         })
         .collect()
 }
@@ -322,7 +354,7 @@ mod tests {
         let f = camera();
         let splits = cascade_splits(f.near, settings.distance, settings.cascades);
         let views = cascades(Vec3::new(-0.3, -1.0, -0.5), &settings, 2048, &f);
-        for (i, (m, _)) in views.iter().enumerate() {
+        for (i, (m, _, _)) in views.iter().enumerate() {
             for c in f.slice(splits[i], splits[i + 1]) {
                 let p = m.project_point3(c);
                 assert!(p.x.abs() <= 1.0 && p.y.abs() <= 1.0 && (0.0..=1.0).contains(&p.z), "cascade {i}: {p}");
@@ -337,7 +369,7 @@ mod tests {
         let b = Camera { position: a.position + Vec3::new(0.001, 0.0, 0.0), ..a };
         let va = cascades(Vec3::new(-0.3, -1.0, -0.5), &settings, 2048, &CameraFrustum::of(a.view_projection(1.5), a.position));
         let vb = cascades(Vec3::new(-0.3, -1.0, -0.5), &settings, 2048, &CameraFrustum::of(b.view_projection(1.5), b.position));
-        for ((ma, ta), (mb, _)) in va.iter().zip(&vb) {
+        for ((ma, ta, _), (mb, _, _)) in va.iter().zip(&vb) {
             // The same world point lands a whole number of texels apart (here: the same texel).
             let texels = |m: &Mat4| m.project_point3(Vec3::new(1.0, 0.0, 1.0)).truncate() * 1024.0;
             let d = texels(ma) - texels(mb);
@@ -364,6 +396,34 @@ mod tests {
     }
 
     #[test]
+    fn views_sit_at_fixed_slots_by_kind_whatever_order_lights_come_in() {
+        let mut batch = SceneBatch::default();
+        let cam = Camera::look_at(Vec3::new(0.0, 5.0, 10.0), Vec3::ZERO);
+        (batch.view_projection, batch.camera_position) = (cam.view_projection(1.5), cam.position);
+        let lamp = Light::point(Vec3::new(0.0, 3.0, 0.0)).with_attenuation(Attenuation::range(10.0));
+        let sun = Light::directional(Vec3::new(-0.3, -1.0, -0.2));
+        let spot = Light::spot(Vec3::new(0.0, 4.0, 2.0), Vec3::NEG_Y);
+        let two = ShadowSettings { cascades: 2, ..ShadowSettings::default() };
+        let lights = [(lamp, ShadowSettings::default()), (sun, two), (spot, ShadowSettings::default())];
+        let shadowed: Vec<ShadowedLight> =
+            lights.iter().enumerate().map(|(index, &(light, settings))| ShadowedLight { index, light, settings }).collect();
+        for (light, _) in lights {
+            batch.lights.push(light.to_gpu());
+        }
+        plan(&mut batch, &shadowed, false);
+        // The sun's two cascades and two unused slots, the spot, then the lamp's six faces.
+        assert_eq!(batch.shadow_views.len(), 4 + 1 + 6);
+        assert_eq!(batch.lights[1].shadow, Vec4::new(0.0, 2.0, 0.0, 0.0), "the sun: slots 0-1");
+        assert_eq!(batch.lights[2].shadow, Vec4::new(4.0, 1.0, 0.0, 0.0), "the spot: slot 4");
+        assert_eq!(batch.lights[0].shadow, Vec4::new(5.0, 6.0, 0.0, 0.0), "the lamp: slots 5-10");
+        let unused = &batch.shadow_views[2..4];
+        assert!(unused.iter().all(|v| v.empty && v.cascade.w == f32::MAX), "unused cascade slots are never picked or drawn");
+        let ends: Vec<f32> = batch.shadow_views[..2].iter().map(|v| v.cascade.w).collect();
+        assert!(ends[0] > 0.0 && ends[1] > ends[0], "cascades end further and further along the camera's axis: {ends:?}");
+        assert!((batch.shadow_views[0].cascade.truncate() - (Vec3::ZERO - cam.position).normalize()).length() < 1e-4);
+    }
+
+    #[test]
     fn views_without_a_caster_in_them_are_marked_empty() {
         let mut batch = SceneBatch::default();
         let cam = Camera::look_at(Vec3::new(0.0, 5.0, 10.0), Vec3::ZERO);
@@ -371,7 +431,7 @@ mod tests {
         let lamp = Light::point(Vec3::new(0.0, 3.0, 0.0)).with_attenuation(Attenuation::range(10.0));
         batch.lights.push(lamp.to_gpu());
         // Everything lies below the lamp: its +Y face sees nothing.
-        batch.add_caster_bounds(Vec3::new(-5.0, -1.0, -5.0), Vec3::new(5.0, 1.0, 5.0));
+        batch.add_caster(Vec3::new(-5.0, -1.0, -5.0), Vec3::new(5.0, 1.0, 5.0), 1, &Mat4::IDENTITY);
         plan(&mut batch, &[ShadowedLight { index: 0, light: lamp, settings: ShadowSettings::default() }], true);
         let empty: Vec<bool> = batch.shadow_views.iter().map(|v| v.empty).collect();
         assert_eq!(empty, [false, false, true, false, false, false], "faces +X, -X, +Y, -Y, +Z, -Z");

@@ -16,7 +16,9 @@ pub use scene::{
     GpuLight, GpuSky, INSTANCE_SIZE, Instance, LIGHT_SIZE, LightLayout, MAX_FIXED_LIGHTS, MAX_UNIFORM_LIGHTS, PipelineKey, PreparedDraw,
     SKY_STATE, SceneBatch, SceneSpecialization, TANGENT_LOCATION, scene_specialization,
 };
-pub use shadow::{GpuShadowView, MAX_SHADOW_VIEWS, MAX_SHADOWED_LIGHTS, SHADOW_STATE, SHADOW_VIEWS_SIZE, ShadowView};
+pub use shadow::{
+    CASCADE_SLOTS, GpuShadowView, MAX_SHADOW_VIEWS, MAX_SHADOWED_LIGHTS, SHADOW_STATE, SHADOW_VIEWS_SIZE, ShadowSignature, ShadowView,
+};
 pub use text::{TEXT_STATE, TEXT_VERTEX_SIZE, TextBatch, TextDraw, TextVertex};
 
 /// A sampled texture as raw handles: Vulkan's image view and sampler, or GL's texture and

@@ -12,7 +12,7 @@ use glam::{Mat4, UVec4, Vec2, Vec3, Vec4};
 
 use super::MaterialBinding;
 use super::arena::InstanceArena;
-use super::shadow::ShadowView;
+use super::shadow::{ShadowSignature, ShadowView};
 use crate::backend::desc::{Blend, Cull, RenderState, Topology};
 
 /// Attribute streams a mesh can have: position, normal, colour, uv, tangent.
@@ -421,6 +421,11 @@ pub struct SceneBatch {
     /// World-space box around every shadow caster drawn this frame (`min`, `max`), for
     /// skipping views that hold none.
     pub caster_bounds: Option<(Vec3, Vec3)>,
+    /// The casters added so far ([`Self::add_caster`]).
+    pub caster_signature: ShadowSignature,
+    /// What this frame's shadow maps hold (its views over its casters), when every caster was
+    /// tracked: the backends skip drawing maps that already hold it.
+    pub shadow_signature: Option<ShadowSignature>,
     /// This frame's sky, if it has one.
     pub sky: Option<GpuSky>,
     /// Its cube map (`shaders/sky_cube.frag`), when it has one: else the gradient (`sky.frag`).
@@ -447,6 +452,8 @@ impl Default for SceneBatch {
             fog: GpuFog::default(),
             shadow_views: Vec::new(),
             caster_bounds: None,
+            caster_signature: ShadowSignature::default(),
+            shadow_signature: None,
             sky: None,
             sky_map: None,
             debug_cascades: false,
@@ -502,12 +509,14 @@ impl SceneBatch {
         group.instances.push(instance);
     }
 
-    /// Grows [`Self::caster_bounds`] by a caster's world box.
-    pub fn add_caster_bounds(&mut self, min: Vec3, max: Vec3) {
+    /// Adds a caster drawn while the frame has shadowed lights: grows [`Self::caster_bounds`]
+    /// by its world box and folds its mesh and transform into the casters' signature.
+    pub fn add_caster(&mut self, min: Vec3, max: Vec3, mesh_id: u64, transform: &Mat4) {
         self.caster_bounds = Some(match self.caster_bounds {
             Some((a, b)) => (a.min(min), b.max(max)),
             None => (min, max),
         });
+        self.caster_signature.add_caster(mesh_id, transform);
     }
 
     /// Lets the batch write instances straight into `arena` (from the backend, for this frame).
@@ -536,6 +545,8 @@ impl SceneBatch {
         self.lights.clear();
         self.shadow_views.clear();
         self.caster_bounds = None;
+        self.caster_signature = ShadowSignature::default();
+        self.shadow_signature = None;
         self.sky = None;
         self.sky_map = None;
         self.debug_cascades = false;

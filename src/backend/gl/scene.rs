@@ -136,7 +136,7 @@ impl GlScene {
             if !frame.shadow_views.is_empty() {
                 self.casters.clear();
                 self.casters.extend(shadow::shadow_casters(&self.draws).copied());
-                self.shadows.record(gl, &frame.shadow_views, &self.casters, self.instances.buffer, target)?;
+                self.shadows.record(gl, (&frame.shadow_views, frame.shadow_signature), &self.casters, self.instances.buffer, target)?;
                 self.shadow_views.upload(gl, bytemuck::cast_slice(&shadow::gpu_shadow_views(&frame.shadow_views)));
                 gl.bind_buffer_base(glow::UNIFORM_BUFFER, SHADOW_VIEWS, Some(self.shadow_views.buffer));
             }

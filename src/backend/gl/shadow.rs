@@ -10,7 +10,7 @@ use super::program;
 use super::state;
 use super::stream::Stream;
 use super::target::Target;
-use crate::backend::batch::{ATTRIBUTE_SIZES, INSTANCE_SIZE, PreparedDraw, SHADOW_STATE, ShadowView, shadow};
+use crate::backend::batch::{ATTRIBUTE_SIZES, INSTANCE_SIZE, PreparedDraw, SHADOW_STATE, ShadowSignature, ShadowView, shadow};
 use crate::error::{Error, Result};
 use crate::shaders::builtin_gl;
 
@@ -22,6 +22,8 @@ pub(crate) struct GlShadows {
     framebuffer: glow::Framebuffer,
     program: Option<glow::Program>,
     push: Stream,
+    /// What the array holds: the signature of the views last drawn into it.
+    drawn: Option<ShadowSignature>,
 }
 
 impl GlShadows {
@@ -32,20 +34,21 @@ impl GlShadows {
         unsafe {
             let framebuffer = gl.create_framebuffer().map_err(|e| Error::Gl(format!("glCreateFramebuffer shadow maps: {e}")))?;
             let push = Stream::new(gl, "shadow view", glow::UNIFORM_BUFFER)?;
-            Ok(GlShadows { texture: None, framebuffer, program: None, push })
+            Ok(GlShadows { texture: None, framebuffer, program: None, push, drawn: None })
         }
     }
 
     /// Draws every view's depth pass of the `casters` (instances from `instances`), then binds
     /// `target` again and the array at [`SHADOW_UNIT`]. (The target is passed in, not queried:
-    /// a `glGet` waits for Mesa's GL thread to drain.)
+    /// a `glGet` waits for Mesa's GL thread to drain.) When the array already holds what
+    /// `signature` names, it is only bound.
     ///
     /// # Safety
     /// `gl` is current; the scene's vertex array is bound; every name drawn with is alive.
     pub unsafe fn record(
         &mut self,
         gl: &glow::Context,
-        views: &[ShadowView],
+        (views, signature): (&[ShadowView], Option<ShadowSignature>),
         casters: &[PreparedDraw],
         instances: glow::Buffer,
         target: &Target,
@@ -57,7 +60,14 @@ impl GlShadows {
                 // Every view is empty: nothing to draw, the shaders read them as lit.
                 return Ok(());
             }
-            let texture = self.maps(gl, size, views.len() as u32)?;
+            let texture = self.maps(gl, size, shadow::layer_count(views))?;
+            if signature.is_some() && signature == self.drawn {
+                gl.active_texture(glow::TEXTURE0 + SHADOW_UNIT);
+                gl.bind_texture(glow::TEXTURE_2D_ARRAY, Some(texture));
+                gl.bind_sampler(SHADOW_UNIT, None);
+                return Ok(());
+            }
+            self.drawn = None;
             let program = self.program(gl)?;
             gl.bind_framebuffer(glow::FRAMEBUFFER, Some(self.framebuffer));
             gl.draw_buffer(glow::NONE);
@@ -66,7 +76,7 @@ impl GlShadows {
             state::apply(gl, &SHADOW_STATE);
             gl.enable(glow::POLYGON_OFFSET_FILL);
             gl.enable(glow::SCISSOR_TEST);
-            for (layer, view) in views.iter().enumerate().filter(|(_, v)| !v.empty) {
+            for (layer, view) in shadow::drawn_views(views) {
                 gl.framebuffer_texture_layer(glow::FRAMEBUFFER, glow::DEPTH_ATTACHMENT, Some(texture), 0, layer as i32);
                 let status = gl.check_framebuffer_status(glow::FRAMEBUFFER);
                 if status != glow::FRAMEBUFFER_COMPLETE {
@@ -94,6 +104,7 @@ impl GlShadows {
             }
             gl.disable(glow::SCISSOR_TEST);
             gl.disable(glow::POLYGON_OFFSET_FILL);
+            self.drawn = signature;
             target.rebind(gl);
             gl.active_texture(glow::TEXTURE0 + SHADOW_UNIT);
             gl.bind_texture(glow::TEXTURE_2D_ARRAY, Some(texture));
@@ -125,6 +136,7 @@ impl GlShadows {
             if let Some((old, _, _)) = self.texture.take() {
                 gl.delete_texture(old);
             }
+            self.drawn = None;
             let texture = gl.create_texture().map_err(|e| Error::Gl(format!("glCreateTexture shadow maps: {e}")))?;
             gl.bind_texture(glow::TEXTURE_2D_ARRAY, Some(texture));
             gl.tex_storage_3d(glow::TEXTURE_2D_ARRAY, 1, glow::DEPTH_COMPONENT32F, size as i32, size as i32, layers as i32);

@@ -396,7 +396,9 @@ impl SceneRenderer {
         casters.extend(shadow::shadow_casters(draws).copied());
         let instances = self.slots[slot_index].instances.handle;
         let defaults = self.defaults.handle;
-        let recorded = self.shadows.record(slot_index, &batch.shadow_views, &casters, instances, |d| attribute_buffers(&d.0, defaults));
+        let recorded = self
+            .shadows
+            .record(slot_index, (&batch.shadow_views, batch.shadow_signature), &casters, instances, |d| attribute_buffers(&d.0, defaults));
         self.casters = casters;
         recorded?;
         write(&mut self.slots[slot_index].shadow_views, bytemuck::cast_slice(&shadow::gpu_shadow_views(&batch.shadow_views)))?;

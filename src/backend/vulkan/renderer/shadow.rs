@@ -13,7 +13,7 @@ use std::sync::Arc;
 use ash::vk;
 use ash::vk::Handle;
 
-use crate::backend::batch::{INSTANCE_SIZE, PreparedDraw, SHADOW_STATE, ShadowView, shadow};
+use crate::backend::batch::{INSTANCE_SIZE, PreparedDraw, SHADOW_STATE, ShadowSignature, ShadowView, shadow};
 use crate::backend::desc::{RenderState, Topology, VertexAttribute, VertexFormat, VertexLayout};
 use crate::backend::vulkan::barrier::{ImageState, image_barrier, transition};
 use crate::backend::vulkan::{DEPTH_FORMAT, Device, FRAMES_IN_FLIGHT, GraphicsPipelineDesc, ImageDesc, Owned, RawImage, RawPipeline};
@@ -28,6 +28,8 @@ struct Commands {
     cmd: vk::CommandBuffer,
     /// Recorded this frame, not yet taken for submission.
     pending: bool,
+    /// What they draw.
+    signature: Option<ShadowSignature>,
 }
 
 /// The depth array and what it holds.
@@ -43,6 +45,8 @@ pub(crate) struct ShadowRenderer {
     maps: Maps,
     sampler: Owned<vk::Sampler>,
     commands: Vec<Commands>,
+    /// What the array holds: the signature of the views last drawn into it.
+    drawn: Option<ShadowSignature>,
 }
 
 impl ShadowRenderer {
@@ -70,7 +74,7 @@ impl ShadowRenderer {
         let sampler = unsafe { device.raw.create_sampler(&info, None) }.vk("vkCreateSampler", "shadow maps.sampler")?;
         device.set_name(sampler, "shadow maps.sampler");
         let sampler = Owned::new(&device, sampler);
-        let mut renderer = ShadowRenderer { device, pipelines: HashMap::new(), maps, sampler, commands: Vec::new() };
+        let mut renderer = ShadowRenderer { device, pipelines: HashMap::new(), maps, sampler, commands: Vec::new(), drawn: None };
         for i in 0..FRAMES_IN_FLIGHT {
             let commands = renderer.create_commands(i)?;
             renderer.commands.push(commands);
@@ -91,7 +95,7 @@ impl ShadowRenderer {
             match raw.allocate_command_buffers(&alloc) {
                 Ok(c) => {
                     self.device.set_name(c[0], &format!("frame {i} shadow commands"));
-                    Ok(Commands { pool, cmd: c[0], pending: false })
+                    Ok(Commands { pool, cmd: c[0], pending: false, signature: None })
                 }
                 Err(r) => {
                     raw.destroy_command_pool(pool, None);
@@ -111,18 +115,25 @@ impl ShadowRenderer {
     }
 
     /// The frame's shadow commands, once recorded (for the submit, before the frame's own).
+    /// From then on the array holds what they draw.
     pub fn take_commands(&mut self, slot: usize) -> Option<vk::CommandBuffer> {
         let c = self.commands.get_mut(slot)?;
-        std::mem::take(&mut c.pending).then_some(c.cmd)
+        let taken = std::mem::take(&mut c.pending).then_some(c.cmd);
+        if taken.is_some() {
+            self.drawn = c.signature;
+        }
+        taken
     }
 
     /// Makes sure the array holds `views` (growing it), then records every view's depth pass of
-    /// the `casters` into slot `slot`'s shadow commands. Vertex buffers 0–3 come as in the
+    /// the `casters` into slot `slot`'s shadow commands — unless the array already holds what
+    /// `signature` names (an earlier frame drew the same views of the same casters: nothing is
+    /// recorded, and the frame reads the maps as they are). Vertex buffers 0–3 come as in the
     /// scene draws (`buffers_of`), the instances from `instances`.
     pub fn record(
         &mut self,
         slot: usize,
-        views: &[ShadowView],
+        (views, signature): (&[ShadowView], Option<ShadowSignature>),
         casters: &[PreparedDraw],
         instances: vk::Buffer,
         buffers_of: impl Fn(&PreparedDraw) -> ([vk::Buffer; 4], [u64; 4]),
@@ -132,7 +143,7 @@ impl ShadowRenderer {
             // Every view is empty: nothing to draw, the shaders read them as lit.
             return Ok(());
         }
-        let layers = views.len() as u32;
+        let layers = shadow::layer_count(views);
         if size > self.maps.size || layers > self.maps.layers {
             let max = self.device.properties.limits.max_image_dimension2_d;
             if size > max {
@@ -140,7 +151,13 @@ impl ShadowRenderer {
             }
             // Grown, not shrunk: a frame with fewer views reuses the larger array.
             self.maps = create_maps(&self.device, size.max(self.maps.size), layers.max(self.maps.layers))?;
+            self.drawn = None;
         }
+        if signature.is_some() && signature == self.drawn {
+            return Ok(());
+        }
+        // Until these commands have run, the array holds neither the old nor the new views.
+        self.drawn = None;
         let device = self.device.clone();
         let raw = &device.raw;
         let commands = &mut self.commands[slot];
@@ -158,7 +175,7 @@ impl ShadowRenderer {
             image_barrier(image, depth, ImageState::ShaderRead, ImageState::DepthAttachment).old_layout(vk::ImageLayout::UNDEFINED);
         // SAFETY: cmd is recording.
         unsafe { transition(raw, cmd, &[to_write]) };
-        for (layer, view) in views.iter().enumerate().filter(|(_, v)| !v.empty) {
+        for (layer, view) in shadow::drawn_views(views) {
             let target = self.maps.image.layer_views[layer];
             // SAFETY: cmd is recording; the layer view is of the image just transitioned.
             unsafe { self.record_view(cmd, target, view, casters, instances, &buffers_of)? };
@@ -170,6 +187,7 @@ impl ShadowRenderer {
             raw.end_command_buffer(cmd).vk("vkEndCommandBuffer", "shadow commands")?;
         }
         self.commands[slot].pending = true;
+        self.commands[slot].signature = signature;
         Ok(())
     }
 
