@@ -41,6 +41,8 @@ enum Lit {
     ShadowedInLargerLayers,
     /// The light with its shadow, in the shadow-cascade debug view.
     CascadeView,
+    /// The light with its shadow, its maps shown small along the bottom.
+    MapsView,
 }
 
 struct Scene {
@@ -64,6 +66,10 @@ impl App for Scene {
             Lit::Shadowed => frame.add_shadowed_light(self.light, ShadowSettings::default()),
             Lit::CascadeView => {
                 frame.set_debug_view(DebugView::ShadowCascades);
+                frame.add_shadowed_light(self.light, ShadowSettings::default());
+            }
+            Lit::MapsView => {
+                frame.set_debug_view(DebugView::ShadowMaps);
                 frame.add_shadowed_light(self.light, ShadowSettings::default());
             }
             Lit::ShadowedInLargerLayers => {
@@ -333,6 +339,44 @@ fn still_frames_reuse_their_shadow_maps_and_a_moved_caster_redraws_them() {
         let stale = moving.pixels().zip(fresh_moved.pixels()).filter(|(a, b)| a != b).count();
         assert_eq!(stale, 0, "{name}: pixels of the moved cube's frame that differ from a fresh frame of it");
         assert!(fresh_moved != fresh, "{name}: moving the cube changes the picture");
+    }
+}
+
+#[test]
+fn the_shadow_map_debug_view_shows_each_map_along_the_bottom() {
+    for (name, light) in lights() {
+        let (shown, plain) = (render(light, Lit::MapsView, camera()), render(light, Lit::Shadowed, camera()));
+        // Insets: squares of a quarter of the height at most (less when many), 4 px apart, from
+        // the bottom-left corner. The first one's top: where the picture stops changing above it.
+        let (w, h) = SIZE;
+        let top = (0..h - 4).rev().take_while(|&y| shown.get_pixel(10, y) != plain.get_pixel(10, y)).last().unwrap_or(h);
+        let side = h - 4 - top;
+        assert!((16..=h / 4).contains(&side), "{name}: the first inset is {side} px high");
+        let changed: Vec<(u32, u32)> =
+            shown.enumerate_pixels().zip(plain.pixels()).filter(|((_, _, a), b)| a != b).map(|((x, y, _), _)| (x, y)).collect();
+        assert!(
+            changed.iter().all(|&(_, y)| y >= top - 1),
+            "{name}: only the insets' rows change: {:?}",
+            changed.iter().find(|p| p.1 < top - 1)
+        );
+        // The first inset's frame, and inside it depth in grey, with the cube nearer the light
+        // (darker) than the ground.
+        let [r, g, b] = rgb(&shown, (4, top + side / 2));
+        assert!(r > 200 && g > 150 && b < 160, "{name}: the first inset's frame ({r}, {g}, {b})");
+        let inside: Vec<[i32; 3]> =
+            (top + 3..top + side - 3).flat_map(|y| (7..side + 1).map(move |x| (x, y))).map(|p| rgb(&shown, p)).collect();
+        assert!(inside.iter().all(|[r, g, b]| r == g && g == b), "{name}: the map is shown in grey");
+        // Over every inset's middle rows, the grey pixels: the cube, nearer the light, shows
+        // darker than the ground (or than nothing drawn, white).
+        let band: Vec<i32> = (top + side / 3..top + 2 * side / 3)
+            .flat_map(|y| (0..w).map(move |x| (x, y)))
+            .map(|p| rgb(&shown, p))
+            .filter(|[r, g, b]| r == g && g == b)
+            .map(|[v, _, _]| v)
+            .collect();
+        let (darkest, lightest) = band.iter().fold((255, 0), |(lo, hi), v| (lo.min(*v), hi.max(*v)));
+        println!("{name}: greys {darkest}..{lightest} over {} pixels", band.len());
+        assert!(lightest > darkest + 60, "{name}: the cube shows darker than the ground in its maps ({darkest}..{lightest})");
     }
 }
 

@@ -146,7 +146,8 @@ pub(crate) fn step<A: App>(
             if ctx.input.key_pressed(crate::input::Key::F4) {
                 ctx.debug_view = match ctx.debug_view {
                     DebugView::Off => DebugView::ShadowCascades,
-                    DebugView::ShadowCascades => DebugView::Off,
+                    DebugView::ShadowCascades => DebugView::ShadowMaps,
+                    DebugView::ShadowMaps => DebugView::Off,
                 };
             }
         }

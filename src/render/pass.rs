@@ -34,6 +34,8 @@ pub struct Pass<'a> {
     untracked_casters: bool,
     /// The frame's sky (its GPU form needs the camera, which may be set after it).
     sky: Option<Sky>,
+    /// `DebugView::ShadowMaps`: the maps are shown once they are planned.
+    show_shadow_maps: bool,
     pub(crate) overlay_on: bool,
     /// The first error of a draw that could not be recorded, returned when the pass finishes.
     error: Option<crate::Error>,
@@ -52,6 +54,7 @@ impl<'a> Pass<'a> {
             shadowed: Vec::new(),
             untracked_casters: false,
             sky: None,
+            show_shadow_maps: false,
             overlay_on: false,
             error: None,
         }
@@ -119,6 +122,7 @@ impl<'a> Pass<'a> {
     /// Shows `view` this frame (see [`DebugView`]; in a window, F4 cycles them in debug mode).
     pub fn set_debug_view(&mut self, view: DebugView) {
         self.scene.debug_cascades = view == DebugView::ShadowCascades;
+        self.show_shadow_maps = view == DebugView::ShadowMaps;
     }
 
     /// Adds a light for this frame (any number).
@@ -222,6 +226,9 @@ impl<'a> Pass<'a> {
             self.draw_text(&lines, 6.0, 6.0, &style);
         }
         shadow::plan(&mut self.scene, &self.shadowed, !self.untracked_casters);
+        if self.show_shadow_maps {
+            shadow::plan_insets(&mut self.scene, self.size);
+        }
         self.scene.sky = self.sky.as_ref().map(|s| s.to_gpu(self.scene.view_projection));
         self.scene.sky_map = self.sky.as_ref().and_then(Sky::map_binding);
         let drawn = self.gfx.draw_batches(&mut self.scene, &self.text);

@@ -15,12 +15,12 @@
 
 use std::sync::atomic::{AtomicBool, Ordering};
 
-use glam::{Mat4, Vec3, Vec4};
+use glam::{Mat4, Vec2, Vec3, Vec4};
 
 use super::light::{Attenuation, Light};
 use crate::backend::batch::shadow::box_in_view;
 use crate::backend::batch::shadow::view_slots;
-use crate::backend::batch::{CASCADE_SLOTS, MAX_SHADOWED_LIGHTS, SceneBatch, ShadowView};
+use crate::backend::batch::{CASCADE_SLOTS, MAX_SHADOWED_LIGHTS, SceneBatch, ShadowInset, ShadowView};
 use crate::error::{Error, Result};
 
 /// What the frame shows instead of (or over) its plain shading, to see how it is made.
@@ -32,6 +32,39 @@ pub enum DebugView {
     /// Every lit pixel tinted by the shadow cascade of the frame's first shadowed directional
     /// light it reads: red, green, blue, yellow from the nearest; untinted beyond them.
     ShadowCascades,
+    /// The frame's shadow maps themselves, small along the bottom edge in the order of their
+    /// slots (nearest cascades first): depth in grey, near dark and far light.
+    ShadowMaps,
+}
+
+/// Lays out the insets of [`DebugView::ShadowMaps`] for a `size` target: one square per drawn
+/// view along the bottom edge, at most a quarter of the height, eight at most.
+pub(crate) fn plan_insets(batch: &mut SceneBatch, size: (u32, u32)) {
+    batch.shadow_insets.clear();
+    let drawn: Vec<(usize, &ShadowView)> = crate::backend::batch::shadow::drawn_views(&batch.shadow_views).take(8).collect();
+    if drawn.is_empty() || size.0 == 0 || size.1 == 0 {
+        return;
+    }
+    let map_size = crate::backend::batch::shadow::shadow_map_size(&batch.shadow_views).max(1) as f32;
+    let (w, h) = (size.0 as f32, size.1 as f32);
+    let gap = 4.0;
+    let side = (h / 4.0).min((w - gap) / drawn.len() as f32 - gap).max(8.0);
+    let insets: Vec<ShadowInset> = drawn
+        .iter()
+        .enumerate()
+        .map(|(i, (layer, view))| {
+            let x0 = gap + i as f32 * (side + gap);
+            let (y0, y1) = (h - gap - side, h - gap);
+            // Pixels (rows down) to clip space (+Y up).
+            let ndc = |x: f32, y: f32| Vec2::new(x / w * 2.0 - 1.0, 1.0 - y / h * 2.0);
+            let (a, b) = (ndc(x0, y1), ndc(x0 + side, y0));
+            ShadowInset {
+                rect: Vec4::new(a.x, a.y, b.x, b.y),
+                layer: Vec4::new(*layer as f32, view.resolution as f32 / map_size, 0.0, 0.0),
+            }
+        })
+        .collect();
+    batch.shadow_insets = insets;
 }
 
 /// How a light's shadow map is made. `ShadowSettings::default()` suits scenes measured in

@@ -17,7 +17,8 @@ pub use scene::{
     SKY_STATE, SceneBatch, SceneSpecialization, TANGENT_LOCATION, scene_specialization,
 };
 pub use shadow::{
-    CASCADE_SLOTS, GpuShadowView, MAX_SHADOW_VIEWS, MAX_SHADOWED_LIGHTS, SHADOW_STATE, SHADOW_VIEWS_SIZE, ShadowSignature, ShadowView,
+    CASCADE_SLOTS, GpuShadowView, INSET_STATE, MAX_SHADOW_VIEWS, MAX_SHADOWED_LIGHTS, SHADOW_STATE, SHADOW_VIEWS_SIZE, ShadowInset,
+    ShadowSignature, ShadowView,
 };
 pub use text::{TEXT_STATE, TEXT_VERTEX_SIZE, TextBatch, TextDraw, TextVertex};
 

@@ -12,7 +12,7 @@ use glam::{Mat4, UVec4, Vec2, Vec3, Vec4};
 
 use super::MaterialBinding;
 use super::arena::InstanceArena;
-use super::shadow::{ShadowSignature, ShadowView};
+use super::shadow::{ShadowInset, ShadowSignature, ShadowView};
 use crate::backend::desc::{Blend, Cull, RenderState, Topology};
 
 /// Attribute streams a mesh can have: position, normal, colour, uv, tangent.
@@ -421,6 +421,8 @@ pub struct SceneBatch {
     /// World-space box around every shadow caster drawn this frame (`min`, `max`), for
     /// skipping views that hold none.
     pub caster_bounds: Option<(Vec3, Vec3)>,
+    /// Shadow maps to show on screen this frame (`DebugView::ShadowMaps`), after the scene.
+    pub shadow_insets: Vec<ShadowInset>,
     /// The casters added so far ([`Self::add_caster`]).
     pub caster_signature: ShadowSignature,
     /// What this frame's shadow maps hold (its views over its casters), when every caster was
@@ -454,6 +456,7 @@ impl Default for SceneBatch {
             caster_bounds: None,
             caster_signature: ShadowSignature::default(),
             shadow_signature: None,
+            shadow_insets: Vec::new(),
             sky: None,
             sky_map: None,
             debug_cascades: false,
@@ -547,6 +550,7 @@ impl SceneBatch {
         self.caster_bounds = None;
         self.caster_signature = ShadowSignature::default();
         self.shadow_signature = None;
+        self.shadow_insets.clear();
         self.sky = None;
         self.sky_map = None;
         self.debug_cascades = false;
@@ -555,9 +559,9 @@ impl SceneBatch {
             (defaults.view_projection, defaults.camera_position, defaults.ambient, defaults.wireframe, defaults.fog);
     }
 
-    /// No draws queued, and no sky.
+    /// No draws queued, no sky and no insets.
     pub fn is_empty(&self) -> bool {
-        self.groups.is_empty() && self.blended.is_empty() && self.sky.is_none()
+        self.groups.is_empty() && self.blended.is_empty() && self.sky.is_none() && self.shadow_insets.is_empty()
     }
 
     /// Where the sky goes in [`Self::prepare`]'s list: before the first blended draw.

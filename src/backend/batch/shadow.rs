@@ -123,6 +123,28 @@ pub fn gpu_shadow_views(views: &[ShadowView]) -> [GpuShadowView; MAX_SHADOW_VIEW
     out
 }
 
+/// One shadow map shown small on screen (`DebugView::ShadowMaps`; `shaders/shadow_inset.vert`
+/// and `.frag` read it as push constants, 32 bytes).
+#[repr(C)]
+#[derive(Debug, Clone, Copy, Pod, Zeroable, PartialEq)]
+pub struct ShadowInset {
+    /// Clip-space corners: x, y of the bottom-left, z, w of the top-right.
+    pub rect: Vec4,
+    /// x the array layer, y the share of the layer the view uses (its resolution over the
+    /// array's side).
+    pub layer: Vec4,
+}
+
+/// The insets' render state (both backends): over everything drawn, no depth.
+pub const INSET_STATE: RenderState = RenderState {
+    topology: Topology::TriangleStrip,
+    cull: Cull::None,
+    wireframe: false,
+    depth_test: false,
+    depth_write: false,
+    blend: Blend::Opaque,
+};
+
 /// What a frame's shadow maps hold, as a 64-bit hash of its views and of every caster (mesh
 /// and transform): a frame whose signature equals the one last drawn reuses the maps instead of
 /// clearing and drawing them again (a still scene under still lights pays only the lookups).

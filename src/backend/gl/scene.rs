@@ -197,6 +197,9 @@ impl GlScene {
             {
                 self.record_sky(gl, sky, frame.sky_map)?;
             }
+            if !frame.shadow_insets.is_empty() {
+                self.shadows.draw_insets(gl, &frame.shadow_insets)?;
+            }
             // Only normal-mapped programs read it: leave no array enabled on a buffer that may go.
             gl.disable_vertex_attrib_array(TANGENT_LOCATION);
             gl.bind_vertex_array(None);

@@ -10,12 +10,16 @@ use super::program;
 use super::state;
 use super::stream::Stream;
 use super::target::Target;
-use crate::backend::batch::{ATTRIBUTE_SIZES, INSTANCE_SIZE, PreparedDraw, SHADOW_STATE, ShadowSignature, ShadowView, shadow};
+use crate::backend::batch::{
+    ATTRIBUTE_SIZES, INSET_STATE, INSTANCE_SIZE, PreparedDraw, SHADOW_STATE, ShadowInset, ShadowSignature, ShadowView, shadow,
+};
 use crate::error::{Error, Result};
 use crate::shaders::builtin_gl;
 
 /// The texture unit the lit shaders' `shadow_maps` reads (set 0, binding 4).
 pub const SHADOW_UNIT: u32 = 4;
+/// Where the insets read the array (`shadow_inset.frag`, set 0 binding 0), uncompared.
+const INSET_UNIT: u32 = 0;
 
 pub(crate) struct GlShadows {
     texture: Option<(glow::Texture, u32, u32)>,
@@ -24,6 +28,8 @@ pub(crate) struct GlShadows {
     push: Stream,
     /// What the array holds: the signature of the views last drawn into it.
     drawn: Option<ShadowSignature>,
+    /// The shadow-map insets' program and sampler (no comparison), made at first use.
+    insets: Option<(glow::Program, glow::Sampler)>,
 }
 
 impl GlShadows {
@@ -34,7 +40,7 @@ impl GlShadows {
         unsafe {
             let framebuffer = gl.create_framebuffer().map_err(|e| Error::Gl(format!("glCreateFramebuffer shadow maps: {e}")))?;
             let push = Stream::new(gl, "shadow view", glow::UNIFORM_BUFFER)?;
-            Ok(GlShadows { texture: None, framebuffer, program: None, push, drawn: None })
+            Ok(GlShadows { texture: None, framebuffer, program: None, push, drawn: None, insets: None })
         }
     }
 
@@ -113,6 +119,49 @@ impl GlShadows {
         Ok(())
     }
 
+    /// Draws the shadow maps small over the frame (`DebugView::ShadowMaps`): the array at unit
+    /// 0 through a sampler without comparison, one quad per inset.
+    ///
+    /// # Safety
+    /// `gl` is current; the target is bound.
+    pub unsafe fn draw_insets(&mut self, gl: &glow::Context, insets: &[ShadowInset]) -> Result<()> {
+        let Some((texture, _, _)) = self.texture else { return Ok(()) };
+        // SAFETY: the caller guarantees a current context.
+        unsafe {
+            let (program, sampler) = match self.insets {
+                Some(made) => made,
+                None => {
+                    let (vs, fs) = (builtin_gl("shadow_inset.vert")?, builtin_gl("shadow_inset.frag")?);
+                    let program = program::link(gl, "shadow insets", ("shadow_inset.vert", vs), ("shadow_inset.frag", fs))?;
+                    let sampler = gl.create_sampler().map_err(|e| Error::Gl(format!("glCreateSampler shadow insets: {e}")))?;
+                    for (name, value) in [
+                        (glow::TEXTURE_MIN_FILTER, glow::NEAREST),
+                        (glow::TEXTURE_MAG_FILTER, glow::NEAREST),
+                        (glow::TEXTURE_WRAP_S, glow::CLAMP_TO_EDGE),
+                        (glow::TEXTURE_WRAP_T, glow::CLAMP_TO_EDGE),
+                        (glow::TEXTURE_COMPARE_MODE, glow::NONE),
+                    ] {
+                        gl.sampler_parameter_i32(sampler, name, value as i32);
+                    }
+                    self.insets = Some((program, sampler));
+                    (program, sampler)
+                }
+            };
+            gl.use_program(Some(program));
+            state::apply(gl, &INSET_STATE);
+            gl.active_texture(glow::TEXTURE0 + INSET_UNIT);
+            gl.bind_texture(glow::TEXTURE_2D_ARRAY, Some(texture));
+            gl.bind_sampler(INSET_UNIT, Some(sampler));
+            for inset in insets {
+                self.push.upload(gl, bytemuck::bytes_of(inset));
+                gl.bind_buffer_base(glow::UNIFORM_BUFFER, super::PUSH_CONSTANT_BINDING, Some(self.push.buffer));
+                gl.draw_arrays(glow::TRIANGLE_STRIP, 0, 4);
+            }
+            gl.bind_sampler(INSET_UNIT, None);
+        }
+        Ok(())
+    }
+
     /// The depth array, grown to hold `size`² texels × `layers` (never shrunk).
     ///
     /// # Safety
@@ -180,6 +229,10 @@ impl GlShadows {
             }
             if let Some(program) = self.program {
                 gl.delete_program(program);
+            }
+            if let Some((program, sampler)) = self.insets {
+                gl.delete_program(program);
+                gl.delete_sampler(sampler);
             }
             gl.delete_framebuffer(self.framebuffer);
             self.push.destroy(gl);

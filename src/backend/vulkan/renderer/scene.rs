@@ -12,9 +12,9 @@ use ash::vk::Handle;
 use super::map::TargetFormat;
 use super::shadow::ShadowRenderer;
 use crate::backend::batch::{
-    ABSENT_COLOR, ABSENT_NORMAL, ABSENT_UV, ATTRIBUTE_SIZES, FRAME_UNIFORMS_SIZE, GpuSky, INSTANCE_SIZE, InstanceArena, LIGHT_SIZE,
-    LightLayout, MAX_UNIFORM_LIGHTS, MaterialBinding, PipelineKey, PreparedDraw, SHADOW_VIEWS_SIZE, SKY_STATE, SceneBatch,
-    TANGENT_LOCATION, TextureBinding, scene_specialization, shadow,
+    ABSENT_COLOR, ABSENT_NORMAL, ABSENT_UV, ATTRIBUTE_SIZES, FRAME_UNIFORMS_SIZE, GpuSky, INSET_STATE, INSTANCE_SIZE, InstanceArena,
+    LIGHT_SIZE, LightLayout, MAX_UNIFORM_LIGHTS, MaterialBinding, PipelineKey, PreparedDraw, SHADOW_VIEWS_SIZE, SKY_STATE, SceneBatch,
+    ShadowInset, TANGENT_LOCATION, TextureBinding, scene_specialization, shadow,
 };
 use crate::backend::desc::{Topology, VertexAttribute, VertexFormat, VertexLayout};
 use crate::backend::vulkan::descriptor::PooledSet;
@@ -34,6 +34,9 @@ struct Slot {
     /// The shadow array view the set binds (re-pointed when the array grows).
     shadow_image: vk::ImageView,
     set: Owned<PooledSet>,
+    /// The shadow-map insets' set (`DebugView::ShadowMaps`, made at first use) and the array
+    /// view it binds.
+    inset_set: Option<(Owned<PooledSet>, vk::ImageView)>,
 }
 
 /// Bytes of the lit shaders' uniform light block (all of it is bound, whatever the frame uses).
@@ -62,6 +65,8 @@ pub(crate) struct SceneRenderer {
     draws: Vec<PreparedDraw>,
     /// The frame's shadow casters (reused likewise).
     casters: Vec<PreparedDraw>,
+    /// The shadow-map insets' pipeline and sampler (no comparison), made at first use.
+    insets: Option<(Owned<RawPipeline>, Owned<vk::Sampler>)>,
     /// The sky's pipelines, gradient and cube map, each made at first use.
     sky: [Option<Owned<RawPipeline>>; 2],
     /// The cube-map sky's set layout: one sampled texture, as the text atlas's (whose sets
@@ -113,6 +118,7 @@ impl SceneRenderer {
             draws: Vec::new(),
             casters: Vec::new(),
             sky: [None, None],
+            insets: None,
             sky_map_layout,
             shadows,
         };
@@ -144,6 +150,7 @@ impl SceneRenderer {
             shadow_views,
             shadow_image: vk::ImageView::null(),
             set,
+            inset_set: None,
         };
         self.write_frame_set(&slot);
         write_shadow_binding(&self.device, self.shadows.binding(), &mut slot);
@@ -349,6 +356,65 @@ impl SceneRenderer {
             self.record_sky(cmd, sky, batch.sky_map)?;
         }
         self.draws = draws;
+        if !batch.shadow_insets.is_empty() {
+            self.record_insets(cmd, slot_index, &batch.shadow_insets)?;
+        }
+        Ok(())
+    }
+
+    /// Draws the shadow maps small over the frame (`DebugView::ShadowMaps`): the array through
+    /// a sampler without comparison, one quad per inset.
+    fn record_insets(&mut self, cmd: vk::CommandBuffer, slot_index: usize, insets: &[ShadowInset]) -> Result<()> {
+        if self.insets.is_none() {
+            let layouts = [self.sky_map_layout];
+            let pipeline = self.device.create_graphics_pipeline(&GraphicsPipelineDesc {
+                name: "shadow insets",
+                vertex_spirv: builtin("shadow_inset.vert")?,
+                fragment_spirv: builtin("shadow_inset.frag")?,
+                state: INSET_STATE,
+                push_constant_size: std::mem::size_of::<ShadowInset>() as u32,
+                set_layouts: &layouts,
+                color_format: self.target.color,
+                samples: self.target.samples,
+                ..Default::default()
+            })?;
+            let pipeline = Owned::new(&self.device, pipeline);
+            let sampler = self.device.create_sampler("shadow insets.sampler", false, vk::SamplerAddressMode::CLAMP_TO_EDGE)?;
+            self.insets = Some((pipeline, Owned::new(&self.device, sampler)));
+        }
+        let Some((pipeline, sampler)) = &self.insets else { return Ok(()) };
+        let view = self.shadows.binding().image_view;
+        let slot = &mut self.slots[slot_index];
+        if slot.inset_set.as_ref().is_none_or(|(_, bound)| *bound != view) {
+            // The slot's previous frame has finished (its fence was waited): its set is free.
+            let set = match slot.inset_set.take() {
+                Some((set, _)) => set,
+                None => Owned::new(&self.device, self.device.allocate_set(self.sky_map_layout, "shadow insets.set")?),
+            };
+            let image =
+                [vk::DescriptorImageInfo { sampler: **sampler, image_view: view, image_layout: vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL }];
+            let write = vk::WriteDescriptorSet::default()
+                .dst_set(set.set)
+                .dst_binding(0)
+                .descriptor_type(vk::DescriptorType::COMBINED_IMAGE_SAMPLER)
+                .image_info(&image);
+            // SAFETY: the set is not in use by any pending frame (see above).
+            unsafe { self.device.raw.update_descriptor_sets(&[write], &[]) };
+            slot.inset_set = Some((set, view));
+        }
+        let Some((set, _)) = &slot.inset_set else { return Ok(()) };
+        let raw = &self.device.raw;
+        // SAFETY: cmd is recording inside rendering; the array is in the shader-read layout
+        // (the shadow commands, submitted first, left it so) and outlives the frame.
+        unsafe {
+            raw.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, pipeline.handle);
+            raw.cmd_bind_descriptor_sets(cmd, vk::PipelineBindPoint::GRAPHICS, pipeline.layout, 0, &[set.set], &[]);
+            let stages = vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::FRAGMENT;
+            for inset in insets {
+                raw.cmd_push_constants(cmd, pipeline.layout, stages, 0, bytemuck::bytes_of(inset));
+                raw.cmd_draw(cmd, 4, 1, 0, 0);
+            }
+        }
         Ok(())
     }
 
