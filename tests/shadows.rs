@@ -15,7 +15,7 @@ use lucerna::image::RgbaImage;
 use lucerna::prelude::*;
 use lucerna::procedural::shapes::plane;
 use lucerna::render::shadow::{CameraFrustum, light_views};
-use lucerna::render::{Attenuation, DebugView, ShadowSettings};
+use lucerna::render::{AlphaMode, Attenuation, DebugView, ShadowSettings, TextureOptions, Wrap};
 use lucerna::testing::{Tolerance, assert_scene, render_scene};
 
 const SIZE: (u32, u32) = (160, 120);
@@ -229,6 +229,76 @@ fn each_light_type_darkens_exactly_its_shadow_on_the_ground() {
             }
         }
     }
+}
+
+/// A ground under a sun straight above, and a cut-out quad hovering over it whose texture is
+/// transparent on its left half (u < 0.5) and opaque on its right.
+struct Leaf {
+    ground: Mesh,
+    leaf: Mesh,
+    matte: Material,
+    cutout: Material,
+    light: Option<bool>, // None: no light; Some(shadows)
+}
+
+impl App for Leaf {
+    fn render(&mut self, frame: &mut Frame<'_>) -> lucerna::Result<()> {
+        camera().apply(frame);
+        frame.set_ambient(Vec3::splat(0.15));
+        let sun = Light::directional(Vec3::NEG_Y).with_intensity(0.8);
+        match self.light {
+            Some(true) => frame.add_shadowed_light(sun, ShadowSettings::default()),
+            Some(false) => frame.add_light(sun),
+            None => {}
+        }
+        frame.draw_mesh(&self.ground, &self.matte, Mat4::IDENTITY);
+        frame.draw_mesh(&self.leaf, &self.cutout, Mat4::from_translation(Vec3::new(0.0, 1.3, 0.0)));
+        Ok(())
+    }
+}
+
+#[test]
+fn cut_out_casters_let_light_through_their_holes() {
+    let leaf = |light: Option<bool>| {
+        let report = render_scene(&settings(), move |gfx| {
+            let matte = MaterialDesc { diffuse: Vec4::new(0.8, 0.8, 0.8, 1.0), specular: Vec3::ZERO, ..Default::default() };
+            let texels = [255, 255, 255, 0, 40, 120, 40, 255]; // transparent, then opaque green
+            let options = TextureOptions { mipmaps: false, linear: false, wrap: Wrap::Clamp, ..Default::default() };
+            let map = std::sync::Arc::new(gfx.create_texture_rgba("leaf", 2, 1, &texels, options)?);
+            let cutout = MaterialDesc { alpha: AlphaMode::Mask(0.5), double_sided: true, ..MaterialDesc::textured(map) };
+            Ok(Leaf {
+                ground: gfx.create_mesh("ground", &plane(2, 2, Vec2::splat(16.0)))?,
+                leaf: gfx.create_mesh("leaf", &plane(2, 2, Vec2::splat(1.6)))?,
+                matte: gfx.create_material("matte", &matte)?,
+                cutout: gfx.create_material("leaf", &cutout)?,
+                light,
+            })
+        });
+        let report = report.expect("renders");
+        assert_eq!(report.validation.errors + report.validation.warnings, 0);
+        report.image
+    };
+    let (off, unshadowed, shadowed) = (leaf(None), leaf(Some(false)), leaf(Some(true)));
+    let (mut under_hole, mut under_leaf) = (0, 0);
+    for i in -5..=5 {
+        for j in -5..=5 {
+            // The quad spans −0.8..0.8; its left half (x < 0) is the hole. Away from its edges.
+            let g = Vec3::new(i as f32 * 0.13, 0.0, j as f32 * 0.13);
+            if g.x.abs() < 0.12 {
+                continue;
+            }
+            let Some(p) = pixel(&camera(), g) else { continue };
+            let (o, u, s) = (rgb(&off, p), rgb(&unshadowed, p), rgb(&shadowed, p));
+            if g.x < 0.0 {
+                assert!((0..3).all(|c| (u[c] - s[c]).abs() <= TOLERANCE), "under the hole {g}: {s:?}, unshadowed {u:?}");
+                under_hole += 1;
+            } else {
+                assert!((0..3).all(|c| (s[c] - o[c]).abs() <= TOLERANCE), "under the leaf {g}: {s:?}, unlit {o:?}");
+                under_leaf += 1;
+            }
+        }
+    }
+    assert!(under_hole > 30 && under_leaf > 30, "{under_hole} points under the hole, {under_leaf} under the leaf");
 }
 
 #[test]

@@ -210,7 +210,7 @@ impl<'a> Pass<'a> {
                     let (c, e) = (transform.transform_point3(b.center()), (b.max - b.min) * 0.5);
                     let m = glam::Mat3::from_mat4(transform);
                     let half = m.x_axis.abs() * e.x + m.y_axis.abs() * e.y + m.z_axis.abs() * e.z;
-                    self.scene.add_caster(c - half, c + half, mesh.id, &transform);
+                    self.scene.add_caster(c - half, c + half, (mesh.id, material.id), &transform);
                 }
                 (None, false) => {}
             }

@@ -464,7 +464,7 @@ mod tests {
         let lamp = Light::point(Vec3::new(0.0, 3.0, 0.0)).with_attenuation(Attenuation::range(10.0));
         batch.lights.push(lamp.to_gpu());
         // Everything lies below the lamp: its +Y face sees nothing.
-        batch.add_caster(Vec3::new(-5.0, -1.0, -5.0), Vec3::new(5.0, 1.0, 5.0), 1, &Mat4::IDENTITY);
+        batch.add_caster(Vec3::new(-5.0, -1.0, -5.0), Vec3::new(5.0, 1.0, 5.0), (1, 1), &Mat4::IDENTITY);
         plan(&mut batch, &[ShadowedLight { index: 0, light: lamp, settings: ShadowSettings::default() }], true);
         let empty: Vec<bool> = batch.shadow_views.iter().map(|v| v.empty).collect();
         assert_eq!(empty, [false, false, true, false, false, false], "faces +X, -X, +Y, -Y, +Z, -Z");

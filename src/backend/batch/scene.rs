@@ -513,13 +513,14 @@ impl SceneBatch {
     }
 
     /// Adds a caster drawn while the frame has shadowed lights: grows [`Self::caster_bounds`]
-    /// by its world box and folds its mesh and transform into the casters' signature.
-    pub fn add_caster(&mut self, min: Vec3, max: Vec3, mesh_id: u64, transform: &Mat4) {
+    /// by its world box and folds its (mesh, material) ids and transform into the casters'
+    /// signature.
+    pub fn add_caster(&mut self, min: Vec3, max: Vec3, ids: (u64, u64), transform: &Mat4) {
         self.caster_bounds = Some(match self.caster_bounds {
             Some((a, b)) => (a.min(min), b.max(max)),
             None => (min, max),
         });
-        self.caster_signature.add_caster(mesh_id, transform);
+        self.caster_signature.add_caster(ids, transform);
     }
 
     /// Lets the batch write instances straight into `arena` (from the backend, for this frame).

@@ -170,9 +170,11 @@ impl ShadowSignature {
         }
     }
 
-    /// Folds in a caster: its mesh and where it stands.
-    pub fn add_caster(&mut self, mesh_id: u64, transform: &Mat4) {
+    /// Folds in a caster: its mesh and material (a cut-out one's holes let light through) and
+    /// where it stands.
+    pub fn add_caster(&mut self, (mesh_id, material_id): (u64, u64), transform: &Mat4) {
         self.add(mesh_id);
+        self.add(material_id);
         self.add_floats(&transform.to_cols_array());
     }
 
@@ -272,8 +274,8 @@ mod tests {
         };
         let casters = |moved: f32| {
             let mut s = ShadowSignature::default();
-            s.add_caster(7, &Mat4::IDENTITY);
-            s.add_caster(8, &Mat4::from_translation(Vec3::new(moved, 0.0, 0.0)));
+            s.add_caster((7, 1), &Mat4::IDENTITY);
+            s.add_caster((8, 1), &Mat4::from_translation(Vec3::new(moved, 0.0, 0.0)));
             s
         };
         let base = casters(1.0).with_views(&[view]);
@@ -283,8 +285,8 @@ mod tests {
         assert_ne!(base, casters(1.0).with_views(&[view, view]), "a view more");
         assert_eq!(view_slots([2, 3, 1]), [0, 9, 8], "two directional lights' 8 slots, a spot, then the points");
         let mut other_mesh = ShadowSignature::default();
-        other_mesh.add_caster(9, &Mat4::IDENTITY);
-        other_mesh.add_caster(8, &Mat4::from_translation(Vec3::X));
+        other_mesh.add_caster((9, 1), &Mat4::IDENTITY);
+        other_mesh.add_caster((8, 1), &Mat4::from_translation(Vec3::X));
         assert_ne!(base, other_mesh.with_views(&[view]), "another mesh");
     }
 

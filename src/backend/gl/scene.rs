@@ -312,7 +312,7 @@ const DEFAULTS: [Vec4; 4] = [
 /// # Safety
 /// `gl` is current on this thread; every name drawn with is alive until the frame's
 /// garbage collection.
-unsafe fn bind_material(gl: &glow::Context, material: MaterialBinding) {
+pub(crate) unsafe fn bind_material(gl: &glow::Context, material: MaterialBinding) {
     // SAFETY: the caller guarantees a current context; the names are alive this frame.
     unsafe {
         gl.bind_buffer_base(glow::UNIFORM_BUFFER, MATERIAL_UNIFORMS, state::buffer(material.uniforms));

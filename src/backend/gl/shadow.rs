@@ -24,7 +24,8 @@ const INSET_UNIT: u32 = 0;
 pub(crate) struct GlShadows {
     texture: Option<(glow::Texture, u32, u32)>,
     framebuffer: glow::Framebuffer,
-    program: Option<glow::Program>,
+    /// The casters' programs: opaque and cut out (made at first use).
+    programs: [Option<glow::Program>; 2],
     push: Stream,
     /// What the array holds: the signature of the views last drawn into it.
     drawn: Option<ShadowSignature>,
@@ -40,7 +41,7 @@ impl GlShadows {
         unsafe {
             let framebuffer = gl.create_framebuffer().map_err(|e| Error::Gl(format!("glCreateFramebuffer shadow maps: {e}")))?;
             let push = Stream::new(gl, "shadow view", glow::UNIFORM_BUFFER)?;
-            Ok(GlShadows { texture: None, framebuffer, program: None, push, drawn: None, insets: None })
+            Ok(GlShadows { texture: None, framebuffer, programs: [None; 2], push, drawn: None, insets: None })
         }
     }
 
@@ -74,11 +75,9 @@ impl GlShadows {
                 return Ok(());
             }
             self.drawn = None;
-            let program = self.program(gl)?;
             gl.bind_framebuffer(glow::FRAMEBUFFER, Some(self.framebuffer));
             gl.draw_buffer(glow::NONE);
             gl.read_buffer(glow::NONE);
-            gl.use_program(Some(program));
             state::apply(gl, &SHADOW_STATE);
             gl.enable(glow::POLYGON_OFFSET_FILL);
             gl.enable(glow::SCISSOR_TEST);
@@ -96,10 +95,30 @@ impl GlShadows {
                 gl.polygon_offset(view.slope_bias, view.depth_bias);
                 self.push.upload(gl, bytemuck::bytes_of(&view.view_projection));
                 gl.bind_buffer_base(glow::UNIFORM_BUFFER, super::PUSH_CONSTANT_BINDING, Some(self.push.buffer));
+                let mut bound = None;
                 for &(header, first_instance, count) in casters {
+                    let cutout = header.key.cutout;
+                    if bound != Some(cutout) {
+                        gl.use_program(Some(self.program(gl, cutout)?));
+                        bound = Some(cutout);
+                    }
                     gl.enable_vertex_attrib_array(0);
                     let offset = header.offsets[0].unwrap_or(0) as i32;
                     gl.bind_vertex_buffer(0, state::buffer(header.vertex_buffer), offset, ATTRIBUTE_SIZES[0] as i32);
+                    if cutout {
+                        // The material as the scene binds it, and the uv (location 3) or (0, 0).
+                        super::scene::bind_material(gl, header.material);
+                        match header.offsets[3] {
+                            Some(uv) => {
+                                gl.enable_vertex_attrib_array(3);
+                                gl.bind_vertex_buffer(3, state::buffer(header.vertex_buffer), uv as i32, ATTRIBUTE_SIZES[3] as i32);
+                            }
+                            None => {
+                                gl.disable_vertex_attrib_array(3);
+                                gl.vertex_attrib_4_f32(3, 0.0, 0.0, 0.0, 1.0);
+                            }
+                        }
+                    }
                     let instance_offset = i32::try_from(u64::from(first_instance) * INSTANCE_SIZE)
                         .map_err(|_| Error::InvalidArgument("more than 2 GiB of instances in one frame".into()))?;
                     gl.bind_vertex_buffer(4, Some(instances), instance_offset, INSTANCE_SIZE as i32);
@@ -208,14 +227,14 @@ impl GlShadows {
 
     /// # Safety
     /// `gl` is current.
-    unsafe fn program(&mut self, gl: &glow::Context) -> Result<glow::Program> {
-        if let Some(p) = self.program {
+    unsafe fn program(&mut self, gl: &glow::Context, cutout: bool) -> Result<glow::Program> {
+        if let Some(p) = self.programs[usize::from(cutout)] {
             return Ok(p);
         }
-        let (vertex, fragment) = (builtin_gl("shadow.vert")?, builtin_gl("shadow.frag")?);
+        let (vs, fs) = if cutout { ("shadow_mask.vert", "shadow_mask.frag") } else { ("shadow.vert", "shadow.frag") };
         // SAFETY: the caller guarantees a current context.
-        let program = unsafe { program::link(gl, "shadow view", ("shadow.vert", vertex), ("shadow.frag", fragment))? };
-        self.program = Some(program);
+        let program = unsafe { program::link(gl, "shadow view", (vs, builtin_gl(vs)?), (fs, builtin_gl(fs)?))? };
+        self.programs[usize::from(cutout)] = Some(program);
         Ok(program)
     }
 
@@ -227,7 +246,7 @@ impl GlShadows {
             if let Some((texture, _, _)) = self.texture {
                 gl.delete_texture(texture);
             }
-            if let Some(program) = self.program {
+            for program in self.programs.into_iter().flatten() {
                 gl.delete_program(program);
             }
             if let Some((program, sampler)) = self.insets {

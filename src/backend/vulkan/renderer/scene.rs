@@ -105,7 +105,7 @@ impl SceneRenderer {
         defaults.extend_from_slice(bytemuck::bytes_of(&ABSENT_COLOR));
         defaults.extend_from_slice(bytemuck::bytes_of(&ABSENT_UV));
         let defaults = device.create_buffer_with_data("scene.default attributes", vk::BufferUsageFlags::VERTEX_BUFFER, &defaults)?;
-        let shadows = ShadowRenderer::new(device.clone())?;
+        let shadows = ShadowRenderer::new(device.clone(), material_layout)?;
         let sky_map_layout = device.create_set_layout("sky.map layout", &[(0, vk::DescriptorType::COMBINED_IMAGE_SAMPLER, f)])?;
         let mut renderer = SceneRenderer {
             defaults: Owned::new(&device, defaults),

@@ -39,9 +39,15 @@ struct Maps {
     layers: u32,
 }
 
+/// What selects a caster pipeline: its topology, whether it is cut out (the alpha test), and
+/// whether its mesh has texture coordinates (their stream's stride).
+type CasterKey = (Topology, bool, bool);
+
 pub(crate) struct ShadowRenderer {
     device: Arc<Device>,
-    pipelines: HashMap<Topology, Owned<RawPipeline>>,
+    pipelines: HashMap<CasterKey, Owned<RawPipeline>>,
+    /// The scene's material set layout: cut-out casters bind their material as set 1.
+    material_layout: vk::DescriptorSetLayout,
     maps: Maps,
     sampler: Owned<vk::Sampler>,
     commands: Vec<Commands>,
@@ -50,7 +56,7 @@ pub(crate) struct ShadowRenderer {
 }
 
 impl ShadowRenderer {
-    pub fn new(device: Arc<Device>) -> Result<Self> {
+    pub fn new(device: Arc<Device>, material_layout: vk::DescriptorSetLayout) -> Result<Self> {
         // A 1×1 array until a frame has shadows: the lit shaders' set always binds one.
         let maps = create_maps(&device, 1, 1)?;
         device.one_shot("shadow maps.initial layout", |cmd| {
@@ -74,7 +80,8 @@ impl ShadowRenderer {
         let sampler = unsafe { device.raw.create_sampler(&info, None) }.vk("vkCreateSampler", "shadow maps.sampler")?;
         device.set_name(sampler, "shadow maps.sampler");
         let sampler = Owned::new(&device, sampler);
-        let mut renderer = ShadowRenderer { device, pipelines: HashMap::new(), maps, sampler, commands: Vec::new(), drawn: None };
+        let mut renderer =
+            ShadowRenderer { device, pipelines: HashMap::new(), material_layout, maps, sampler, commands: Vec::new(), drawn: None };
         for i in 0..FRAMES_IN_FLIGHT {
             let commands = renderer.create_commands(i)?;
             renderer.commands.push(commands);
@@ -225,7 +232,8 @@ impl ShadowRenderer {
         let mut bound = vk::Pipeline::null();
         for draw in casters {
             let (header, first_instance, count) = *draw;
-            let pipeline = self.pipeline(header.key.topology)?;
+            let cutout = header.key.cutout;
+            let pipeline = self.pipeline((header.key.topology, cutout, cutout && header.offsets[3].is_some()))?;
             let (handle, layout) = (pipeline.handle, pipeline.layout);
             let (buffers, offsets) = buffers_of(draw);
             // SAFETY: inside the rendering begun above.
@@ -235,6 +243,11 @@ impl ShadowRenderer {
                     let stages = vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::FRAGMENT;
                     raw.cmd_push_constants(cmd, layout, stages, 0, bytemuck::bytes_of(&view.view_projection));
                     bound = handle;
+                }
+                if cutout {
+                    // The material's set, as the scene binds it (set 1); set 0 is not used.
+                    let set = vk::DescriptorSet::from_raw(header.material.set);
+                    raw.cmd_bind_descriptor_sets(cmd, vk::PipelineBindPoint::GRAPHICS, layout, 1, &[set], &[]);
                 }
                 let all = [buffers[0], buffers[1], buffers[2], buffers[3], instances];
                 let all_offsets = [offsets[0], offsets[1], offsets[2], offsets[3], 0];
@@ -248,29 +261,40 @@ impl ShadowRenderer {
         Ok(())
     }
 
-    fn pipeline(&mut self, topology: Topology) -> Result<&RawPipeline> {
-        if !self.pipelines.contains_key(&topology) {
-            let pipeline = self.create_pipeline(topology)?;
-            self.pipelines.insert(topology, Owned::new(&self.device, pipeline));
+    fn pipeline(&mut self, key: CasterKey) -> Result<&RawPipeline> {
+        if !self.pipelines.contains_key(&key) {
+            let pipeline = self.create_pipeline(key)?;
+            self.pipelines.insert(key, Owned::new(&self.device, pipeline));
         }
-        self.pipelines.get(&topology).map(|p| &**p).ok_or_else(|| Error::InvalidArgument("shadow pipeline cache".into()))
+        self.pipelines.get(&key).map(|p| &**p).ok_or_else(|| Error::InvalidArgument("shadow pipeline cache".into()))
     }
 
-    fn create_pipeline(&self, topology: Topology) -> Result<RawPipeline> {
+    fn create_pipeline(&self, (topology, cutout, uv): CasterKey) -> Result<RawPipeline> {
         let mut attributes = vec![VertexAttribute { location: 0, binding: 0, format: VertexFormat::Float32x3, offset: 0 }];
         for column in 0..4u32 {
             attributes.push(VertexAttribute { location: 4 + column, binding: 4, format: VertexFormat::Float32x4, offset: column * 16 });
         }
-        // Bindings 1–3 (normal, colour, uv) are bound as for the scene draws but not read.
-        let vertex_layout = VertexLayout { strides: vec![12, 0, 0, 0, INSTANCE_SIZE as u32], instance_bindings: vec![4], attributes };
-        let name = format!("shadow view {topology:?}");
+        if cutout {
+            attributes.push(VertexAttribute { location: 3, binding: 3, format: VertexFormat::Float32x2, offset: 0 });
+            attributes.push(VertexAttribute { location: 8, binding: 4, format: VertexFormat::Float32x4, offset: 64 });
+        }
+        // Bindings 1–2 (normal, colour) are bound as for the scene draws but not read; the uv
+        // (3) is read by cut-out casters, from the defaults (stride 0) when the mesh has none.
+        let uv_stride = if uv { 8 } else { 0 };
+        let vertex_layout =
+            VertexLayout { strides: vec![12, 0, 0, uv_stride, INSTANCE_SIZE as u32], instance_bindings: vec![4], attributes };
+        let name = format!("shadow view {topology:?}{}", if cutout { " cut-out" } else { "" });
+        let layouts = [self.material_layout, self.material_layout];
+        let (vertex, fragment) = if cutout { ("shadow_mask.vert", "shadow_mask.frag") } else { ("shadow.vert", "shadow.frag") };
         self.device.create_graphics_pipeline(&GraphicsPipelineDesc {
             name: &name,
-            vertex_spirv: builtin("shadow.vert")?,
-            fragment_spirv: builtin("shadow.frag")?,
+            vertex_spirv: builtin(vertex)?,
+            fragment_spirv: builtin(fragment)?,
             vertex_layout,
             state: RenderState { topology, ..SHADOW_STATE },
             push_constant_size: PUSH_SIZE,
+            // Set 1 is the material's; set 0 is there only because sets count from it.
+            set_layouts: if cutout { &layouts } else { &[] },
             color_format: vk::Format::UNDEFINED,
             dynamic_depth_bias: true,
             ..Default::default()
