@@ -32,25 +32,13 @@ layout(constant_id = 14) const uint SHADOWED_SPOT = 0u;
 // Debug view: tint each pixel by the cascade of the first shadowed directional light it uses.
 layout(constant_id = 15) const bool DEBUG_CASCADES = false;
 
-// Bilinear filtering of four depth comparisons around `uv` (texels of the whole layer): one
-// gather and its weights, the same on every device (few filter depth formats linearly:
-// lavapipe does not, so the hardware filter would differ between backends).
-float bilinear_compare(vec2 uv, float layer, float depth, float size) {
-    vec2 t = uv * size - 0.5;
-    vec2 f = fract(t);
-    vec2 center = (floor(t) + 1.0) / size;
-    // x (0, 1), y (1, 1), z (1, 0), w (0, 0): the four texels around `center`.
-    vec4 lit = textureGather(shadow_maps, vec3(center, layer), depth);
-    return mix(mix(lit.w, lit.z, f.x), mix(lit.x, lit.y, f.x), f.y);
-}
-
 // Where `world` falls in view `index` (the receiver moved `offset` along its normal n first):
 // `coords` is its layer position and depth; false when it lies outside the view or too near
 // its edges to filter.
 bool view_coords(int index, vec3 world, vec3 n, float offset, out vec3 coords) {
     vec4 params = shadow_views[index].params;
     vec4 clip = shadow_views[index].view_projection * vec4(world + n * (params.w * offset), 1.0);
-    vec3 ndc = clip.xyz / clip.w;
+    vec3 ndc = clip.xyz * (1.0 / clip.w);
     // The maps are drawn +Y up like the frame: row 0 is the view's top (ndc y = +1).
     vec2 uv = vec2(0.5 + 0.5 * ndc.x, 0.5 - 0.5 * ndc.y);
     float texel = params.z;
@@ -59,19 +47,28 @@ bool view_coords(int index, vec3 world, vec3 n, float offset, out vec3 coords) {
 }
 
 // How much light of the view with `params` reaches `coords` (1 lit … 0 shadowed; an empty
-// view lights everything): four bilinear comparisons half a texel around it (a 3×3-texel
-// tent). view_visibility: the same for the view at `index`.
+// view lights everything): four bilinear comparisons half a texel around it, a 3×3-texel tent,
+// filtered here rather than by the sampler so every device filters alike (lavapipe cannot
+// filter depth formats linearly, so hardware filtering would differ between backends).
+//
+// The four taps at ±half a texel share their bilinear weights (they sit whole texels apart),
+// and bilinear filtering is linear in the texels: so the four gathers are summed first and
+// weighted once. view_visibility: the same for the view at `index`.
 float params_visibility(vec4 params, vec3 coords) {
-    // The layer's side: this view's resolution over the share of the layer it uses.
-    float size = 1.0 / (params.z * params.y);
-    float h = 0.5 / size;
-    vec2 uv = coords.xy;
-    float sum = bilinear_compare(uv + vec2(-h, -h), params.x, coords.z, size)
-              + bilinear_compare(uv + vec2(h, -h), params.x, coords.z, size)
-              + bilinear_compare(uv + vec2(-h, h), params.x, coords.z, size)
-              + bilinear_compare(uv + vec2(h, h), params.x, coords.z, size);
+    // 1 / the layer's side: this view's resolution over the share of the layer it uses.
+    float texel = params.z * params.y;
+    vec2 s = coords.xy * (1.0 / texel);
+    vec2 f = fract(s);
+    // The gathers' centres: the texel corners at floor(s) and one texel on.
+    vec2 lo = floor(s) * texel;
+    vec2 hi = lo + texel;
+    float layer = params.x;
+    // x (0, 1), y (1, 1), z (1, 0), w (0, 0): the four texels around each centre.
+    vec4 lit = textureGather(shadow_maps, vec3(lo, layer), coords.z) + textureGather(shadow_maps, vec3(hi.x, lo.y, layer), coords.z)
+             + textureGather(shadow_maps, vec3(lo.x, hi.y, layer), coords.z) + textureGather(shadow_maps, vec3(hi, layer), coords.z);
+    float sum = mix(mix(lit.w, lit.z, f.x), mix(lit.x, lit.y, f.x), f.y);
     // Layer −1: no caster in the view (backend::batch::ShadowView::empty).
-    return params.x < 0.0 ? 1.0 : sum * 0.25;
+    return layer < 0.0 ? 1.0 : sum * 0.25;
 }
 
 float view_visibility(int index, vec3 coords) {
