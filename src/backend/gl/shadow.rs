@@ -29,6 +29,8 @@ pub(crate) struct GlShadows {
     push: Stream,
     /// What the array holds: the signature of the views last drawn into it.
     drawn: Option<ShadowSignature>,
+    /// The framebuffer was found complete with the array attached.
+    checked: bool,
     /// The shadow-map insets' program and sampler (no comparison), made at first use.
     insets: Option<(glow::Program, glow::Sampler)>,
 }
@@ -41,7 +43,7 @@ impl GlShadows {
         unsafe {
             let framebuffer = gl.create_framebuffer().map_err(|e| Error::Gl(format!("glCreateFramebuffer shadow maps: {e}")))?;
             let push = Stream::new(gl, "shadow view", glow::UNIFORM_BUFFER)?;
-            Ok(GlShadows { texture: None, framebuffer, programs: [None; 2], push, drawn: None, insets: None })
+            Ok(GlShadows { texture: None, framebuffer, programs: [None; 2], push, drawn: None, checked: false, insets: None })
         }
     }
 
@@ -83,9 +85,14 @@ impl GlShadows {
             gl.enable(glow::SCISSOR_TEST);
             for (layer, view) in shadow::drawn_views(views) {
                 gl.framebuffer_texture_layer(glow::FRAMEBUFFER, glow::DEPTH_ATTACHMENT, Some(texture), 0, layer as i32);
-                let status = gl.check_framebuffer_status(glow::FRAMEBUFFER);
-                if status != glow::FRAMEBUFFER_COMPLETE {
-                    return Err(Error::Gl(format!("shadow map layer {layer}: framebuffer incomplete (0x{status:x})")));
+                // Checked once per array: every layer of it attaches alike, and the check is a
+                // query, which waits for Mesa's GL thread to drain.
+                if !self.checked {
+                    let status = gl.check_framebuffer_status(glow::FRAMEBUFFER);
+                    if status != glow::FRAMEBUFFER_COMPLETE {
+                        return Err(Error::Gl(format!("shadow map layer {layer}: framebuffer incomplete (0x{status:x})")));
+                    }
+                    self.checked = true;
                 }
                 let res = view.resolution as i32;
                 gl.viewport(0, 0, res, res);
@@ -205,6 +212,7 @@ impl GlShadows {
                 gl.delete_texture(old);
             }
             self.drawn = None;
+            self.checked = false;
             let texture = gl.create_texture().map_err(|e| Error::Gl(format!("glCreateTexture shadow maps: {e}")))?;
             gl.bind_texture(glow::TEXTURE_2D_ARRAY, Some(texture));
             gl.tex_storage_3d(glow::TEXTURE_2D_ARRAY, 1, glow::DEPTH_COMPONENT32F, size as i32, size as i32, layers as i32);
