@@ -97,14 +97,15 @@ pub fn faces_from_equirectangular(panorama: &RgbaImage, size: u32) -> [RgbaImage
         let (fx, fy) = (uv.x * w as f32 - 0.5, uv.y * h as f32 - 0.5);
         let (x0, y0) = (fx.floor() as i64, fy.floor() as i64);
         let (tx, ty) = (fx - fx.floor(), fy - fy.floor());
+        let corners = [texel(x0, y0), texel(x0 + 1, y0), texel(x0, y0 + 1), texel(x0 + 1, y0 + 1)];
         let mut out = [0u8; 4];
         for (c, slot) in out.iter_mut().enumerate() {
-            let at = |x, y| {
-                let v = texel(x, y)[c];
+            let at = |k: usize| {
+                let v = corners[k][c];
                 if c < 3 { to_linear[v as usize] } else { f32::from(v) / 255.0 }
             };
-            let top = at(x0, y0) * (1.0 - tx) + at(x0 + 1, y0) * tx;
-            let bottom = at(x0, y0 + 1) * (1.0 - tx) + at(x0 + 1, y0 + 1) * tx;
+            let top = at(0) * (1.0 - tx) + at(1) * tx;
+            let bottom = at(2) * (1.0 - tx) + at(3) * tx;
             let linear = top * (1.0 - ty) + bottom * ty;
             let encoded = if c < 3 { linear_to_srgb_channel(linear) } else { linear };
             *slot = (encoded * 255.0).round().clamp(0.0, 255.0) as u8;
@@ -143,10 +144,9 @@ impl Gfx {
     /// Loads six face images (PNG or JPEG; see [`Gfx::create_cube_map`]). A file that cannot
     /// be read or decoded fails naming it.
     pub fn load_cube_map(&self, paths: [&Path; 6]) -> Result<Arc<CubeMap>> {
-        let faces = paths.map(crate::asset::load_image);
         let mut images = Vec::with_capacity(6);
-        for face in faces {
-            images.push(face?);
+        for path in paths {
+            images.push(crate::asset::load_image(path)?);
         }
         let faces: [RgbaImage; 6] = images.try_into().map_err(|_| Error::InvalidArgument("cube map: six faces".into()))?;
         Ok(Arc::new(self.create_cube_map(&paths[0].display().to_string(), &faces)?))

@@ -19,7 +19,7 @@ use glam::{Mat4, Vec2, Vec3, Vec4};
 
 use super::light::{Attenuation, Light};
 use crate::backend::batch::shadow::box_in_view;
-use crate::backend::batch::shadow::view_slots;
+use crate::backend::batch::shadow::{drawn_views, shadow_map_size, view_slots};
 use crate::backend::batch::{CASCADE_SLOTS, MAX_SHADOWED_LIGHTS, SceneBatch, ShadowInset, ShadowView};
 use crate::error::{Error, Result};
 
@@ -41,11 +41,11 @@ pub enum DebugView {
 /// view along the bottom edge, at most a quarter of the height, eight at most.
 pub(crate) fn plan_insets(batch: &mut SceneBatch, size: (u32, u32)) {
     batch.shadow_insets.clear();
-    let drawn: Vec<(usize, &ShadowView)> = crate::backend::batch::shadow::drawn_views(&batch.shadow_views).take(8).collect();
+    let drawn: Vec<(usize, &ShadowView)> = drawn_views(&batch.shadow_views).take(8).collect();
     if drawn.is_empty() || size.0 == 0 || size.1 == 0 {
         return;
     }
-    let map_size = crate::backend::batch::shadow::shadow_map_size(&batch.shadow_views).max(1) as f32;
+    let map_size = shadow_map_size(&batch.shadow_views).max(1) as f32;
     let (w, h) = (size.0 as f32, size.1 as f32);
     let gap = 4.0;
     let side = (h / 4.0).min((w - gap) / drawn.len() as f32 - gap).max(8.0);

@@ -7,6 +7,8 @@
 //! Blender, glTF and learn-wgpu do. Our texture coordinates run v down, so MikkTSpace is given
 //! `1 − v`: its bitangent then points toward the top of the image.
 
+use std::collections::HashMap;
+
 use bevy_mikktspace::{Geometry, TangentSpace, generate_tangents};
 use glam::{Vec3, Vec4};
 
@@ -45,7 +47,9 @@ impl MeshData {
     fn weld_tangents(&mut self, triangles: &[[u32; 3]], corner_tangents: &[Vec4]) {
         let n = self.positions.len();
         let mut per_vertex: Vec<Option<Vec4>> = vec![None; n];
-        let mut splits: Vec<(u32, Vec4, u32)> = Vec::new(); // (old vertex, tangent, new vertex)
+        // (old vertex, tangent), in the order made: new vertex n + i is the i-th.
+        let mut splits: Vec<(u32, Vec4)> = Vec::new();
+        let mut split_index: HashMap<(u32, [u32; 4]), u32> = HashMap::new();
         let mut corner_index: Vec<u32> = Vec::with_capacity(corner_tangents.len());
         for (&v, &t) in triangles.iter().flatten().zip(corner_tangents) {
             let slot = &mut per_vertex[v as usize];
@@ -56,14 +60,10 @@ impl MeshData {
                 }
                 Some(first) if *first == t => corner_index.push(v),
                 Some(_) => {
-                    let new = match splits.iter().find(|(old, tangent, _)| *old == v && *tangent == t) {
-                        Some(&(_, _, new)) => new,
-                        None => {
-                            let new = (n + splits.len()) as u32;
-                            splits.push((v, t, new));
-                            new
-                        }
-                    };
+                    let new = *split_index.entry((v, t.to_array().map(f32::to_bits))).or_insert_with(|| {
+                        splits.push((v, t));
+                        (n + splits.len() - 1) as u32
+                    });
                     corner_index.push(new);
                 }
             }
@@ -73,7 +73,7 @@ impl MeshData {
         let mut tangents: Vec<Vec4> =
             per_vertex.iter().enumerate().map(|(i, t)| t.unwrap_or_else(|| any_perpendicular(normals.get(i).copied()))).collect();
         if !splits.is_empty() {
-            for &(old, tangent, _) in &splits {
+            for &(old, tangent) in &splits {
                 self.duplicate_vertex(old as usize);
                 tangents.push(tangent);
             }
