@@ -104,10 +104,16 @@ impl AnchorScene {
 
     /// A frame's draws: camera, ambient light, lights, every entity.
     fn record(&self, pass: &mut Pass<'_>) {
+        self.record_casting(pass, true);
+    }
+
+    /// [`AnchorScene::record`], the shadowed lights casting only when `cast` (the lights
+    /// themselves are the same either way).
+    fn record_casting(&self, pass: &mut Pass<'_>, cast: bool) {
         self.camera.apply(pass);
         pass.set_ambient(self.ambient);
         for &(light, settings) in &self.shadowed {
-            match settings {
+            match settings.filter(|_| cast) {
                 Some(settings) => pass.add_shadowed_light(light, settings),
                 None => pass.add_light(light),
             }
@@ -118,6 +124,69 @@ impl AnchorScene {
         for entity in &self.entities {
             entity.draw(pass);
         }
+    }
+}
+
+/// The `shadows` scene casting and not casting by turns of [`Alternating::TURN`] frames in
+/// one run, each frame's time counted for its side: the machine's drift (lavapipe shares two
+/// cores with all else on them) falls on both sides alike, where separate runs minutes apart
+/// differ by a third.
+pub struct Alternating {
+    scene: AnchorScene,
+    frame: u32,
+    last: Option<std::time::Instant>,
+    /// Seconds and frames counted, casting (0) and not (1).
+    seconds: [f64; 2],
+    frames: [u32; 2],
+}
+
+impl Alternating {
+    /// Frames per turn; the first two of each are not counted (the frame in flight at the
+    /// switch still belongs to the other side).
+    pub const TURN: u32 = 10;
+
+    /// The scene (`moving`: one cube turns, as in [`AnchorScene::with_shadows`]), its
+    /// pipelines built for both sides.
+    pub fn new(gfx: &mut Gfx, moving: bool) -> lucerna::Result<Self> {
+        let scene = AnchorScene::with_shadows(gfx, true, moving)?;
+        gfx.warm_up(|pass| scene.record_casting(pass, false))?;
+        Ok(Alternating { scene, frame: 0, last: None, seconds: [0.0; 2], frames: [0; 2] })
+    }
+
+    /// Frames per second casting and not.
+    pub fn fps(&self) -> [f64; 2] {
+        [0, 1].map(|i| f64::from(self.frames[i]) / self.seconds[i].max(1e-9))
+    }
+
+    /// The share of the casting frame the shadows take: `1 − fps casting / fps not`.
+    pub fn share(&self) -> f64 {
+        let [on, off] = self.fps();
+        1.0 - on / off
+    }
+}
+
+impl App for Alternating {
+    fn render(&mut self, frame: &mut Frame<'_>) -> lucerna::Result<()> {
+        let now = std::time::Instant::now();
+        // The time since the last frame was the last frame's: it counts for that frame's side,
+        // unless that frame began a turn or came in the first (which built what the warm-up
+        // could not).
+        if let Some(last) = self.last {
+            let previous = self.frame - 1;
+            if previous % Self::TURN >= 2 && previous >= Self::TURN {
+                let side = ((previous / Self::TURN) % 2) as usize;
+                self.seconds[side] += (now - last).as_secs_f64();
+                self.frames[side] += 1;
+            }
+        }
+        self.last = Some(now);
+        let cast = (self.frame / Self::TURN) % 2 == 0;
+        self.frame += 1;
+        if let (true, Some(first)) = (self.scene.spinning, self.scene.entities.first_mut()) {
+            first.transform.rotation *= Quat::from_rotation_y(0.01);
+        }
+        self.scene.record_casting(frame, cast);
+        Ok(())
     }
 }
 
@@ -144,20 +213,39 @@ pub fn settings() -> Settings {
 
 #[allow(dead_code)] // unused when the bench includes this file as a module
 fn main() -> std::process::ExitCode {
-    let usage = "--scene cubes-1k|cubes-10k|terrain-256|sphere-100k|shadows|shadows-off";
+    let usage = "--scene cubes-1k|cubes-10k|terrain-256|sphere-100k|shadows|shadows-off|shadows-ab";
     let cli = lucerna::app::Cli { usage, options: &["scene"], positional: 0 };
     lucerna::run_main_with(settings(), cli, |args| {
-        let choices = [&SCENES[..], &["shadows", "shadows-off"]].concat();
+        let choices = [&SCENES[..], &["shadows", "shadows-off", "shadows-ab"]].concat();
         let scene = args.choice("scene", &choices)?.to_string();
         let started = std::time::Instant::now();
         Ok(move |gfx: &mut Gfx| {
-            let app = match scene.as_str() {
-                "shadows" | "shadows-off" => AnchorScene::with_shadows(gfx, scene == "shadows", false)?,
-                name => AnchorScene::new(gfx, name)?,
+            let mut app: Box<dyn App> = if scene == "shadows-ab" {
+                Box::new(AbReport(Alternating::new(gfx, false)?))
+            } else {
+                let app = match scene.as_str() {
+                    "shadows" | "shadows-off" => AnchorScene::with_shadows(gfx, scene == "shadows", false)?,
+                    name => AnchorScene::new(gfx, name)?,
+                };
+                Box::new(Reporting { app, scene, started, last: None, frames: 0 })
             };
-            Ok(Reporting { app, scene, started, last: None, frames: 0 })
+            Ok(move |frame: &mut Frame<'_>| app.render(frame))
         })
     })
+}
+
+/// Prints the alternating run's figures every 200 frames.
+struct AbReport(Alternating);
+
+impl App for AbReport {
+    fn render(&mut self, frame: &mut Frame<'_>) -> lucerna::Result<()> {
+        self.0.render(frame)?;
+        if self.0.frame % 200 == 0 {
+            let [on, off] = self.0.fps();
+            println!("anchor: scene=shadows-ab fps_casting={on:.1} fps_not={off:.1} shadow_share_of_frame={:.3}", self.0.share());
+        }
+        Ok(())
+    }
 }
 
 /// Prints the frame rate of the run every second and at the end.

@@ -224,7 +224,7 @@ fn run() -> lucerna::Result<()> {
                 );
             }
         }
-        "shadows" => shadows_bench(args.frames.unwrap_or(ANCHOR_FRAMES))?,
+        "shadows" => shadows_bench(args.frames.unwrap_or(SHADOW_FRAMES))?,
         "noise" => noise_bench(),
         "procedural" => procedural_bench()?,
         other => return Err(lucerna::Error::InvalidArgument(format!("unknown scene {other:?}; scenes: {SCENES}"))),
@@ -259,39 +259,55 @@ fn list(values: &[f64]) -> String {
     values.iter().map(|v| format!("{v:.3}")).collect::<Vec<_>>().join(",")
 }
 
-/// `cubes-1k` with a cascaded sun shadow and a spot shadow, against the same scene and lights
-/// casting none, alternated `ANCHOR_ROUNDS` times (and on GL when compiled in); medians and the
-/// share of the shadowed frame the shadows take (`1 − fps_shadowed / fps_plain`). Twice: the
-/// scene still (its maps drawn once, then reused) and with one cube turning (drawn every frame).
+/// Runs of the `shadows` bench scene: each frame count of one [`anchor_scenes::Alternating`]
+/// run, a multiple of its turns.
+const SHADOW_FRAMES: u32 = 600;
+
+/// `cubes-1k` with a cascaded sun shadow and a spot shadow against the same lights casting
+/// none, measured in one run that switches between the two every few frames
+/// ([`anchor_scenes::Alternating`]): separate runs, even interleaved, differ by a third on this
+/// machine, the turns of one run by a few hundredths. `ANCHOR_ROUNDS / 3` runs per backend
+/// (Vulkan, and GL when compiled in); medians of the share of the shadowed frame the shadows
+/// take (`1 − fps_shadowed / fps_plain`). Twice: the scene still (its maps drawn once, then
+/// reused) and with one cube turning (drawn every frame).
 fn shadows_bench(frames: u32) -> lucerna::Result<()> {
     for moving in [false, true] {
         let settings = Settings { frames, headless: true, validation: ValidationMode::Off, ..anchor_scenes::settings() };
-        let (mut on, mut off, mut gl_on, mut gl_off) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
-        let scene = move |cast| move |gfx: &mut lucerna::render::Gfx| anchor_scenes::AnchorScene::with_shadows(gfx, cast, moving);
-        for round in 0..ANCHOR_ROUNDS {
-            if round % 2 == 0 {
-                on.push(engine(&settings, scene(true))?);
-                off.push(engine(&settings, scene(false))?);
-            } else {
-                off.push(engine(&settings, scene(false))?);
-                on.push(engine(&settings, scene(true))?);
-            }
-            let (mut side_on, mut side_off) = (GlSide::default(), GlSide::default());
-            side_on.round(&settings, scene(true))?;
-            side_off.round(&settings, scene(false))?;
-            gl_on.extend(side_on.0);
-            gl_off.extend(side_off.0);
-        }
         let name = if moving { "shadows-moving" } else { "shadows" };
-        for (backend, on, off) in [("vulkan", on, off), ("gl", gl_on, gl_off)] {
-            let shares: Vec<f64> = paired_ratios(&on, &off).iter().map(|r| 1.0 - r).collect();
-            let (Some(a), Some(b)) = (median(on), median(off)) else {
-                println!("scene={name} backend={backend} skipped (build with --features opengl)");
-                continue;
-            };
-            println!("{}", a.line_on(name, "engine", backend));
-            println!("{}", b.line_on(&format!("{name}-off"), "engine", backend));
-            println!("scene={name} backend={backend} shadow_share_of_frame={:.3} rounds={}", median_of(&shares), list(&shares));
+        #[allow(unused_mut)] // GL only with the opengl feature
+        let mut backends = vec![("vulkan", settings.clone())];
+        #[cfg(feature = "opengl")]
+        backends.push(("gl", Settings { backend: Some(lucerna::backend::select::BackendKind::Gl), ..settings.clone() }));
+        for (backend, settings) in backends {
+            let (mut on, mut off, mut shares) = (Vec::new(), Vec::new(), Vec::new());
+            for _ in 0..(ANCHOR_ROUNDS / 3).max(1) {
+                let result = std::sync::Arc::new(std::sync::Mutex::new(None));
+                let slot = result.clone();
+                lucerna::run_headless(&settings, move |gfx| {
+                    let mut app = anchor_scenes::Alternating::new(gfx, moving)?;
+                    Ok(move |frame: &mut lucerna::Frame<'_>| {
+                        lucerna::App::render(&mut app, frame)?;
+                        *slot.lock().unwrap_or_else(|e| e.into_inner()) = Some((app.fps(), app.share()));
+                        Ok(())
+                    })
+                })?;
+                let figures = *result.lock().unwrap_or_else(|e| e.into_inner());
+                if let Some(([fps_on, fps_off], share)) = figures {
+                    on.push(fps_on);
+                    off.push(fps_off);
+                    shares.push(share);
+                }
+            }
+            println!(
+                "scene={name} backend={backend} fps_shadowed={:.1} fps_plain={:.1} shadow_share_of_frame={:.3} runs={}",
+                median_of(&on),
+                median_of(&off),
+                median_of(&shares),
+                list(&shares)
+            );
+        }
+        if !cfg!(feature = "opengl") {
+            println!("scene={name} backend=gl skipped (build with --features opengl)");
         }
     }
     Ok(())

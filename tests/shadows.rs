@@ -15,7 +15,7 @@ use lucerna::image::RgbaImage;
 use lucerna::prelude::*;
 use lucerna::procedural::shapes::plane;
 use lucerna::render::shadow::{CameraFrustum, light_views};
-use lucerna::render::{AlphaMode, Attenuation, DebugView, ShadowSettings, TextureOptions, Wrap};
+use lucerna::render::{AlphaMode, Attenuation, DebugView, ShadowFilter, ShadowSettings, TextureOptions, Wrap};
 use lucerna::testing::{Tolerance, assert_scene, render_scene};
 
 const SIZE: (u32, u32) = (160, 120);
@@ -43,6 +43,9 @@ enum Lit {
     CascadeView,
     /// The light with its shadow, its maps shown small along the bottom.
     MapsView,
+    /// The light with its shadow filtered so (and, with `coarse`, maps of 64² texels, a few
+    /// pixels each, so that the filter's edge shows).
+    Filtered(ShadowFilter, bool),
 }
 
 struct Scene {
@@ -71,6 +74,10 @@ impl App for Scene {
             Lit::MapsView => {
                 frame.set_debug_view(DebugView::ShadowMaps);
                 frame.add_shadowed_light(self.light, ShadowSettings::default());
+            }
+            Lit::Filtered(filter, coarse) => {
+                let settings = ShadowSettings { filter, ..ShadowSettings::default() };
+                frame.add_shadowed_light(self.light, if coarse { settings.with_resolution(64) } else { settings });
             }
             Lit::ShadowedInLargerLayers => {
                 let black_sun = Light::directional(Vec3::NEG_Y).with_intensity(0.0);
@@ -213,8 +220,13 @@ fn each_light_type_darkens_exactly_its_shadow_on_the_ground() {
         for (lit, shadowed) in [
             (Lit::Shadowed, render(light, Lit::Shadowed, camera)),
             (Lit::ShadowedInLargerLayers, render(light, Lit::ShadowedInLargerLayers, camera)),
+            (Lit::Filtered(ShadowFilter::Tent, false), render(light, Lit::Filtered(ShadowFilter::Tent, false), camera)),
         ] {
-            let name = if lit == Lit::Shadowed { name.to_string() } else { format!("{name} (in larger layers)") };
+            let name = match lit {
+                Lit::Shadowed => name.to_string(),
+                Lit::ShadowedInLargerLayers => format!("{name} (in larger layers)"),
+                _ => format!("{name} (tent filter)"),
+            };
             for &p in &inside {
                 let (o, u, s) = (rgb(&off, p), rgb(&unshadowed, p), rgb(&shadowed, p));
                 for c in 0..3 {
@@ -228,6 +240,31 @@ fn each_light_type_darkens_exactly_its_shadow_on_the_ground() {
                 assert!((0..3).all(|c| (u[c] - s[c]).abs() <= TOLERANCE), "{name}: {p:?} out of shadow is {s:?}, unshadowed {u:?}");
             }
         }
+    }
+}
+
+/// Pixels of `shadowed` in a penumbra: darker than `unshadowed` but by less than the light's
+/// contribution (`unshadowed − off`), both by a margin.
+fn penumbra(off: &RgbaImage, unshadowed: &RgbaImage, shadowed: &RgbaImage) -> usize {
+    let pixels = off.enumerate_pixels().map(|(x, y, _)| (x, y));
+    pixels
+        .filter(|&p| {
+            let (o, u, s) = (rgb(off, p)[1], rgb(unshadowed, p)[1], rgb(shadowed, p)[1]);
+            u - o > 20 && s < u - TOLERANCE && s > o + TOLERANCE
+        })
+        .count()
+}
+
+#[test]
+fn the_tent_filter_softens_shadow_edges_over_more_pixels_than_the_bilinear_one() {
+    let camera = camera();
+    for (name, light) in lights() {
+        let (off, unshadowed) = (render(light, Lit::Off, camera), render(light, Lit::Unshadowed, camera));
+        let bilinear = penumbra(&off, &unshadowed, &render(light, Lit::Filtered(ShadowFilter::Bilinear, true), camera));
+        let tent = penumbra(&off, &unshadowed, &render(light, Lit::Filtered(ShadowFilter::Tent, true), camera));
+        // The tent's edge is two texels wide, the bilinear one's one texel.
+        assert!(bilinear > 0, "{name}: no penumbra at all with 64² maps");
+        assert!(tent as f32 > 1.3 * bilinear as f32, "{name}: penumbra pixels: tent {tent}, bilinear {bilinear}");
     }
 }
 

@@ -69,6 +69,36 @@ vec3 mapped_normal(vec2 uv) {
 }
 #endif
 
+// One light of each kind: light `i` of the frame, the `k`-th of its kind. Shadowed lights come
+// first in each kind and their count is fixed when the pipeline is built (llvmpipe would run a
+// branch on the light's data for every light).
+void directional_light(inout Lighting sum, uint i, vec3 n, vec3 v, float shininess) {
+    Light light = light_at(i);
+    if (i < SHADOWED_DIRECTIONAL) {
+        light.color.rgb *= directional_visibility(light, i, v_world.xyz, n);
+    }
+    add_directional_light(sum, light, n, v, shininess);
+}
+
+void point_light(inout Lighting sum, uint i, uint k, vec3 n, vec3 v, float shininess) {
+    Light light = light_at(i);
+    if (k < SHADOWED_POINT) {
+        light.color.rgb *= point_visibility(light, k, v_world.xyz, n);
+    }
+    add_point_light(sum, light, v_world.xyz, n, v, shininess);
+}
+
+void spot_light(inout Lighting sum, uint i, uint k, vec3 n, vec3 v, float shininess) {
+    Light light = light_at(i);
+    if (k < SHADOWED_SPOT) {
+        light.color.rgb *= spot_visibility(light, k, v_world.xyz, n);
+    }
+    add_spot_light(sum, light, v_world.xyz, n, v, shininess);
+}
+
+// M(0u) … M(15u): backend::batch::MAX_FIXED_LIGHTS of them.
+#define EACH_FIXED_LIGHT(M) M(0u) M(1u) M(2u) M(3u) M(4u) M(5u) M(6u) M(7u) M(8u) M(9u) M(10u) M(11u) M(12u) M(13u) M(14u) M(15u)
+
 void main() {
     vec4 base = v_color;
     vec2 uv = vec2(v_world.w, v_normal.w);
@@ -111,28 +141,32 @@ void main() {
         ambient *= texture(occlusion_map, uv).r;
     }
     Lighting sum = Lighting(ambient, vec3(0.0));
-    for (uint i = 0u; i < directional; i++) {
-        Light light = light_at(i);
-        // Shadowed lights come first in each kind; the count is fixed when the pipeline is
-        // built (llvmpipe would run a branch on the light's data for every light).
-        if (i < SHADOWED_DIRECTIONAL) {
-            light.color.rgb *= directional_visibility(light, i, v_world.xyz, n);
+    // Up to MAX_FIXED_LIGHTS of a kind, each light is shaded at an index fixed when the pipeline
+    // is built (the guards fold away): Mesa 22.3's lavapipe keeps the lights' loops rolled, so
+    // what depends on a loop's index is worked out per pixel — a light's data loaded lane by
+    // lane, its shadow filter (SHADOW_TENT) branched on, both sides run. At a constant index
+    // the data is loaded once per draw and the choice folds. A kind with more lights
+    // (LIGHTS_DYNAMIC) runs a loop.
+#define DIRECTIONAL_AT(k) if (DIRECTIONAL_LIGHTS != LIGHTS_DYNAMIC && k < DIRECTIONAL_LIGHTS) { directional_light(sum, k, n, v, shininess); }
+#define POINT_AT(k) if (POINT_LIGHTS != LIGHTS_DYNAMIC && k < POINT_LIGHTS) { point_light(sum, directional + k, k, n, v, shininess); }
+#define SPOT_AT(k) if (SPOT_LIGHTS != LIGHTS_DYNAMIC && k < SPOT_LIGHTS) { spot_light(sum, directional + points + k, k, n, v, shininess); }
+    EACH_FIXED_LIGHT(DIRECTIONAL_AT)
+    EACH_FIXED_LIGHT(POINT_AT)
+    EACH_FIXED_LIGHT(SPOT_AT)
+    if (DIRECTIONAL_LIGHTS == LIGHTS_DYNAMIC) {
+        for (uint i = 0u; i < directional; i++) {
+            directional_light(sum, i, n, v, shininess);
         }
-        add_directional_light(sum, light, n, v, shininess);
     }
-    for (uint i = directional; i < directional + points; i++) {
-        Light light = light_at(i);
-        if (i - directional < SHADOWED_POINT) {
-            light.color.rgb *= point_visibility(light, i - directional, v_world.xyz, n);
+    if (POINT_LIGHTS == LIGHTS_DYNAMIC) {
+        for (uint k = 0u; k < points; k++) {
+            point_light(sum, directional + k, k, n, v, shininess);
         }
-        add_point_light(sum, light, v_world.xyz, n, v, shininess);
     }
-    for (uint i = directional + points; i < directional + points + spots; i++) {
-        Light light = light_at(i);
-        if (i - directional - points < SHADOWED_SPOT) {
-            light.color.rgb *= spot_visibility(light, i - directional - points, v_world.xyz, n);
+    if (SPOT_LIGHTS == LIGHTS_DYNAMIC) {
+        for (uint k = 0u; k < spots; k++) {
+            spot_light(sum, directional + points + k, k, n, v, shininess);
         }
-        add_spot_light(sum, light, v_world.xyz, n, v, shininess);
     }
     vec3 color = base.rgb * sum.diffuse + ks * sum.specular + emissive;
     if (DEBUG_CASCADES && SHADOWED_DIRECTIONAL > 0u) {

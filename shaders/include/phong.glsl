@@ -3,9 +3,10 @@
 //
 // Lights come grouped by kind (directional, point, spot) and are read from a uniform block —
 // uniform access the compiler can see, which llvmpipe turns into scalar loads instead of
-// per-lane gathers — or, past MAX_UNIFORM_LIGHTS, from a storage buffer. How many of each kind
-// there are is a specialization constant (backend::batch::LightLayout), so the loops have fixed
-// trip counts; LIGHTS_DYNAMIC reads the count from the frame uniforms instead (many lights).
+// per-lane gathers when the index is a constant — or, past MAX_UNIFORM_LIGHTS, from a storage
+// buffer. How many of each kind there are is a specialization constant
+// (backend::batch::LightLayout), so each light is written out at a fixed index (lit_frag.glsl);
+// LIGHTS_DYNAMIC reads the count from the frame uniforms instead (many lights), and loops.
 #ifndef LUCERNA_PHONG_GLSL
 #define LUCERNA_PHONG_GLSL
 

@@ -14,7 +14,7 @@
 
 // Layout mirrors backend::batch::GpuShadowView.
 struct ShadowView {
-    mat4 view_projection; // world → the light's clip space
+    mat4 lookup;          // world → layer coordinates and depth, before the divide by w
     vec4 params;          // x layer, y coordinate scale (resolution / map size), z 1/resolution, w normal offset
     vec4 cascade;         // cascades: xyz the camera's axis, w where the cascade ends along it
 };
@@ -31,29 +31,40 @@ layout(constant_id = 13) const uint SHADOWED_POINT = 0u;
 layout(constant_id = 14) const uint SHADOWED_SPOT = 0u;
 // Debug view: tint each pixel by the cascade of the first shadowed directional light it uses.
 layout(constant_id = 15) const bool DEBUG_CASCADES = false;
+// Which shadowed lights filter with the 3×3 tent (ShadowFilter::Tent) rather than 2×2: bit d
+// for the d-th directional light, 4 + p for the p-th point light, 8 + s for the s-th spot light
+// (backend::batch::LightLayout::tent).
+layout(constant_id = 17) const uint SHADOW_TENT = 0u;
+
+bool filters_tent(uint bit) {
+    return ((SHADOW_TENT >> bit) & 1u) != 0u;
+}
+
+// Layer coordinates `xy` of the view with `params` kept two of its texels inside it (the map
+// has no border: texels past the view hold other views or nothing).
+vec2 inside_view(vec4 params, vec2 xy) {
+    float margin = 2.0 * params.z * params.y;
+    return clamp(xy, vec2(margin), vec2(params.y - margin));
+}
 
 // Where `world` falls in view `index` (the receiver moved `offset` along its normal n first):
-// `coords` is its layer position and depth; false when it lies outside the view or too near
-// its edges to filter.
-bool view_coords(int index, vec3 world, vec3 n, float offset, out vec3 coords) {
+// its layer coordinates, kept two texels inside the view so the filter stays in it, and depth.
+vec3 view_coords(int index, vec3 world, vec3 n, float offset) {
     vec4 params = shadow_views[index].params;
-    vec4 clip = shadow_views[index].view_projection * vec4(world + n * (params.w * offset), 1.0);
-    vec3 ndc = clip.xyz * (1.0 / clip.w);
-    // The maps are drawn +Y up like the frame: row 0 is the view's top (ndc y = +1).
-    vec2 uv = vec2(0.5 + 0.5 * ndc.x, 0.5 - 0.5 * ndc.y);
-    float texel = params.z;
-    coords = vec3(clamp(uv, vec2(2.0 * texel), vec2(1.0 - 2.0 * texel)) * params.y, ndc.z);
-    return all(greaterThan(uv, vec2(2.0 * texel))) && all(lessThan(uv, vec2(1.0 - 2.0 * texel))) && ndc.z <= 1.0 && clip.w > 0.0;
+    vec4 at = shadow_views[index].lookup * vec4(world + n * (params.w * offset), 1.0);
+    vec3 coords = at.xyz * (1.0 / at.w);
+    return vec3(inside_view(params, coords.xy), coords.z);
 }
 
 // How much light of the view with `params` reaches `coords` (1 lit … 0 shadowed; an empty
-// view lights everything): four bilinear comparisons half a texel around it, a 3×3-texel tent,
-// filtered here rather than by the sampler so every device filters alike (lavapipe cannot
-// filter depth formats linearly, so hardware filtering would differ between backends).
+// view lights everything) with ShadowFilter::Tent: four bilinear comparisons half a texel
+// around it, a 3×3-texel tent, filtered here rather than by the sampler so every device filters
+// alike (lavapipe cannot filter depth formats linearly, so hardware filtering would differ
+// between backends).
 //
 // The four taps at ±half a texel share their bilinear weights (they sit whole texels apart),
 // and bilinear filtering is linear in the texels: so the four gathers are summed first and
-// weighted once. view_visibility: the same for the view at `index`.
+// weighted once.
 float params_visibility(vec4 params, vec3 coords) {
     // 1 / the layer's side: this view's resolution over the share of the layer it uses.
     float texel = params.z * params.y;
@@ -71,8 +82,26 @@ float params_visibility(vec4 params, vec3 coords) {
     return layer < 0.0 ? 1.0 : sum * 0.25;
 }
 
-float view_visibility(int index, vec3 coords) {
-    return params_visibility(shadow_views[index].params, coords);
+// params_visibility with one gather: a 2×2-texel bilinear filter around `coords` (the default,
+// ShadowFilter::Bilinear): a quarter of the tent's gathers, which are most of a lookup's cost
+// on llvmpipe (measured: the shadows bench scene's shadows take 0.35 of the frame, 0.45 with
+// the tent).
+float params_visibility_bilinear(vec4 params, vec3 coords) {
+    float texel = params.z * params.y;
+    // Texel centres sit at (i + 0.5)·texel: s's integer part is the texel below and left.
+    vec2 s = coords.xy * (1.0 / texel) - 0.5;
+    vec2 f = fract(s);
+    vec2 corner = (floor(s) + 1.0) * texel;
+    float layer = params.x;
+    vec4 lit = textureGather(shadow_maps, vec3(corner, layer), coords.z);
+    float sum = mix(mix(lit.w, lit.z, f.x), mix(lit.x, lit.y, f.x), f.y);
+    return layer < 0.0 ? 1.0 : sum;
+}
+
+// The view at `index`, filtered with the tent or bilinearly.
+float view_visibility(int index, vec3 coords, bool tent) {
+    vec4 params = shadow_views[index].params;
+    return tent ? params_visibility(params, coords) : params_visibility_bilinear(params, coords);
 }
 
 // A directional light's cascade for `world`: the first whose end along the camera's axis lies
@@ -97,13 +126,11 @@ float directional_visibility(Light light, uint d, vec3 world, vec3 n) {
     // One load at the chosen slot: llvmpipe fetches it per pixel, which is cheaper than
     // selecting among the four slots' twenty numbers (measured: 0.50 → 0.42 of the bench frame).
     int at = first + max(chosen, 0);
-    mat4 view_projection = shadow_views[at].view_projection;
     vec4 params = shadow_views[at].params;
-    vec3 ndc = (view_projection * vec4(world + n * params.w, 1.0)).xyz;
-    vec2 uv = vec2(0.5 + 0.5 * ndc.x, 0.5 - 0.5 * ndc.y);
-    float margin = 2.0 * params.z;
-    vec3 coords = vec3(clamp(uv, vec2(margin), vec2(1.0 - margin)) * params.y, ndc.z);
-    return chosen < 0 ? 1.0 : params_visibility(params, coords);
+    vec3 coords = (shadow_views[at].lookup * vec4(world + n * params.w, 1.0)).xyz;
+    coords.xy = inside_view(params, coords.xy);
+    float lit = filters_tent(d) ? params_visibility(params, coords) : params_visibility_bilinear(params, coords);
+    return chosen < 0 ? 1.0 : lit;
 }
 
 // The debug view's tint of cascade `i`: red, green, blue, yellow; white beyond them.
@@ -115,9 +142,8 @@ vec3 cascade_tint(int i) {
 // The `s`-th shadowed spot light's one view (outside it the cone gives no light anyway).
 float spot_visibility(Light light, uint s, vec3 world, vec3 n) {
     int index = CASCADE_SLOTS * int(SHADOWED_DIRECTIONAL) + int(s);
-    vec3 coords;
-    view_coords(index, world, n, distance(light.position.xyz, world), coords);
-    return view_visibility(index, coords);
+    vec3 coords = view_coords(index, world, n, distance(light.position.xyz, world));
+    return view_visibility(index, coords, filters_tent(8u + s));
 }
 
 // The `p`-th shadowed point light's cube face along the major axis from the light
@@ -134,9 +160,8 @@ float point_visibility(Light light, uint p, vec3 world, vec3 n) {
         face = d.z > 0.0 ? 4 : 5;
     }
     int index = CASCADE_SLOTS * int(SHADOWED_DIRECTIONAL) + int(SHADOWED_SPOT) + 6 * int(p) + face;
-    vec3 coords;
-    view_coords(index, world, n, length(d), coords);
-    return view_visibility(index, coords);
+    vec3 coords = view_coords(index, world, n, length(d));
+    return view_visibility(index, coords, filters_tent(4u + p));
 }
 
 #endif

@@ -36,7 +36,7 @@ pub use mesh_data::{Bounds, MeshData, RESTART_INDEX, Topology};
 pub use pass::Pass;
 pub use raw_vulkan::RawFrame;
 pub use resources::{Buffer, Pipeline};
-pub use shadow::{DebugView, ShadowSettings};
+pub use shadow::{DebugView, ShadowFilter, ShadowSettings};
 pub use sky::Sky;
 pub use text::{Font, GridLayout, TextStyle};
 pub use texture::{Texture, TextureOptions, Wrap};

@@ -90,11 +90,38 @@ pub struct ShadowSettings {
     /// Spot and point lights: the near plane of their views (default 0.05 units); casters
     /// closer to the light than this cast nothing.
     pub near: f32,
+    /// How the map's depth comparisons are filtered into a soft edge (default
+    /// [`ShadowFilter::Bilinear`]).
+    pub filter: ShadowFilter,
+}
+
+/// How a shadow lookup filters the map's depth comparisons, in the shader (the same on every
+/// device: lavapipe cannot filter depth formats, so no hardware filtering is used).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum ShadowFilter {
+    /// The 2×2 texels around the point, weighted bilinearly: edges one texel wide. One
+    /// gather per pixel.
+    #[default]
+    Bilinear,
+    /// A 3×3-texel tent: edges two texels wide and smoother where the map is magnified (close
+    /// to a spot or point light, or a low resolution). Four gathers per pixel: on lavapipe the
+    /// `shadows` bench scene's shadows take 0.45 of its frame with it, 0.35 with
+    /// [`ShadowFilter::Bilinear`].
+    Tent,
 }
 
 impl Default for ShadowSettings {
     fn default() -> Self {
-        ShadowSettings { resolution: None, depth_bias: 2.0, slope_bias: 2.0, normal_offset: 1.5, cascades: 4, distance: 60.0, near: 0.05 }
+        ShadowSettings {
+            resolution: None,
+            depth_bias: 2.0,
+            slope_bias: 2.0,
+            normal_offset: 1.5,
+            cascades: 4,
+            distance: 60.0,
+            near: 0.05,
+            filter: ShadowFilter::Bilinear,
+        }
     }
 }
 
@@ -183,7 +210,8 @@ pub(crate) fn plan(batch: &mut SceneBatch, lights: &[ShadowedLight], bounds_know
             *slot = view;
         }
         if let Some(gpu) = batch.lights.get_mut(shadowed.index) {
-            gpu.shadow = Vec4::new(first as f32, count as f32, 0.0, 0.0);
+            let tent = shadowed.settings.filter == ShadowFilter::Tent;
+            gpu.shadow = Vec4::new(first as f32, count as f32, f32::from(u8::from(tent)), 0.0);
         }
     }
     // Casters drawn before the first shadowed light were not tracked: draw the maps anew.

@@ -129,7 +129,8 @@ impl GpuLight {
 pub const MAX_UNIFORM_LIGHTS: usize = 128;
 
 /// A kind with more lights than this has its count read at run time instead of fixed in the
-/// shader (a fixed count unrolls the loop: fast to run, slower to build for large counts).
+/// shader (with a fixed count each light is written out at its own index, `EACH_FIXED_LIGHT` in
+/// `shaders/include/lit_frag.glsl`: fast to run, slower to build for large counts).
 pub const MAX_FIXED_LIGHTS: u32 = 16;
 
 /// The specialization value meaning "read the count from the frame uniforms".
@@ -158,12 +159,16 @@ pub struct LightLayout {
     pub shadowed: [u32; 3],
     /// The shadow-cascade debug view is on.
     pub debug_cascades: bool,
+    /// Which shadowed lights filter with the tent (`render::shadow::ShadowFilter::Tent`): bit
+    /// `d` for the `d`-th shadowed directional light, `4 + p` for the `p`-th point light,
+    /// `8 + s` for the `s`-th spot light (`SHADOW_TENT` in `shaders/include/shadow.glsl`).
+    pub tent: u32,
 }
 
 impl LightLayout {
     /// The lit shaders' light, fog, shadow and debug-view specialization constants (ids 4–9,
-    /// 11–15).
-    pub fn specialization(&self) -> [(u32, u32); 11] {
+    /// 11–15, 17).
+    pub fn specialization(&self) -> [(u32, u32); 12] {
         let count = |n: u32| if n > MAX_FIXED_LIGHTS { LIGHTS_DYNAMIC } else { n };
         [
             (4, count(self.counts[0])),
@@ -177,17 +182,18 @@ impl LightLayout {
             (13, self.shadowed[1]),
             (14, self.shadowed[2]),
             (15, self.debug_cascades as u32),
+            (17, self.tent),
         ]
     }
 }
 
 /// A scene pipeline's specialization constants: `(constant_id, value)`.
-pub type SceneSpecialization = [(u32, u32); 17];
+pub type SceneSpecialization = [(u32, u32); 18];
 
 /// All specialization constants of a scene pipeline: the draw's and the frame's lights'.
 pub fn scene_specialization(key: &PipelineKey, lights: &LightLayout) -> SceneSpecialization {
     let (k, l) = (key.specialization(), lights.specialization());
-    [k[0], k[1], k[2], k[3], k[4], k[5], l[0], l[1], l[2], l[3], l[4], l[5], l[6], l[7], l[8], l[9], l[10]]
+    [k[0], k[1], k[2], k[3], k[4], k[5], l[0], l[1], l[2], l[3], l[4], l[5], l[6], l[7], l[8], l[9], l[10], l[11]]
 }
 
 /// A light's kind as `shaders/include/phong.glsl` numbers it: 0 directional, 1 point, 2 spot.
@@ -616,6 +622,20 @@ impl SceneBatch {
         [count(0), count(1), count(2)]
     }
 
+    /// [`LightLayout::tent`]: the shadowed lights of each kind come first, in order.
+    fn tent_filters(&self) -> u32 {
+        let mut rank = [0u32; 3];
+        let mut bits = 0;
+        for l in self.lights.iter().filter(|l| casts(l)) {
+            let kind = light_kind(l).min(2) as usize;
+            if l.shadow.z > 0.5 {
+                bits |= 1 << ([0, 4, 8][kind] + rank[kind]);
+            }
+            rank[kind] += 1;
+        }
+        bits
+    }
+
     fn light_counts(&self) -> [u32; 3] {
         let count = |k: u32| self.lights.iter().filter(|l| light_kind(l) == k).count() as u32;
         [count(0), count(1), count(2)]
@@ -653,6 +673,7 @@ impl SceneBatch {
             fog: self.fog.mode,
             shadowed,
             debug_cascades: self.debug_cascades,
+            tent: self.tent_filters(),
         }
     }
 }
@@ -683,6 +704,31 @@ mod tests {
     }
 
     #[test]
+    fn the_shader_writes_out_as_many_fixed_lights_as_the_host_fixes() {
+        let lit = include_str!("../../../shaders/include/lit_frag.glsl");
+        let last = MAX_FIXED_LIGHTS - 1;
+        assert!(lit.contains(&format!("M({last}u)\n")) && !lit.contains(&format!("M({MAX_FIXED_LIGHTS}u)")));
+    }
+
+    #[test]
+    fn tent_filtered_lights_set_their_bit_by_kind_and_rank() {
+        let light = |kind: f32, tent: bool| GpuLight {
+            position: Vec4::W,
+            direction: Vec4::NEG_Y,
+            color: Vec4::ONE,
+            attenuation: Vec4::new(1.0, 0.0, 0.0, kind),
+            cone: Vec4::ZERO,
+            shadow: Vec4::new(0.0, 1.0, f32::from(u8::from(tent)), 0.0),
+        };
+        let mut batch = SceneBatch::default();
+        // Directional (bilinear), directional (tent), point (tent), spot (tent), unshadowed point.
+        batch.lights.extend([light(0.0, false), light(0.0, true), light(1.0, true), light(2.0, true)]);
+        batch.lights.push(GpuLight { shadow: GpuLight::NO_SHADOW, ..light(1.0, false) });
+        batch.prepare(&mut Vec::new());
+        assert_eq!(batch.light_layout().tent, 1 << 1 | 1 << 4 | 1 << 8);
+    }
+
+    #[test]
     fn lights_are_grouped_by_kind_and_their_layout_fixes_small_counts() {
         let light = |kind: f32, x: f32| GpuLight {
             position: Vec4::new(x, 0.0, 0.0, 1.0),
@@ -708,10 +754,14 @@ mod tests {
                 inverse: false,
                 fog: 0,
                 shadowed: [0; 3],
-                debug_cascades: false
+                debug_cascades: false,
+                tent: 0,
             }
         );
-        assert_eq!(layout.specialization(), [(4, 1), (5, 2), (6, 1), (7, 0), (8, 0), (9, 0), (11, 0), (12, 0), (13, 0), (14, 0), (15, 0)]);
+        assert_eq!(
+            layout.specialization(),
+            [(4, 1), (5, 2), (6, 1), (7, 0), (8, 0), (9, 0), (11, 0), (12, 0), (13, 0), (14, 0), (15, 0), (17, 0)]
+        );
         batch.lights = (0..200).map(|i| light(1.0, i as f32)).collect();
         let many = batch.light_layout();
         let expected = LightLayout {
@@ -722,6 +772,7 @@ mod tests {
             fog: 0,
             shadowed: [0; 3],
             debug_cascades: false,
+            tent: 0,
         };
         assert_eq!(many, expected);
         assert_eq!(many.specialization()[1], (5, u32::MAX), "many point lights: the count is read at run time");

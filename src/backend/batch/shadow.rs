@@ -79,7 +79,10 @@ impl ShadowView {
 #[repr(C)]
 #[derive(Debug, Clone, Copy, Pod, Zeroable, PartialEq)]
 pub struct GpuShadowView {
-    view_projection: Mat4,
+    /// World → the view's layer coordinates and depth, before the divide by w: the view's
+    /// view-projection followed by clip → layer coordinates (x 0.5 + 0.5·x, y 0.5 − 0.5·y,
+    /// both × the share of the layer the view uses), folded here once instead of per pixel.
+    lookup: Mat4,
     /// x layer, y texture coordinate scale (`resolution / map size`), z 1 / resolution, w normal
     /// offset.
     params: Vec4,
@@ -107,6 +110,13 @@ pub fn layer_count(views: &[ShadowView]) -> u32 {
     views.iter().filter(|v| !v.empty).count() as u32
 }
 
+/// Clip coordinates → layer coordinates of a view using `share` of its layer's side (w kept, so
+/// the divide by w comes after).
+fn to_layer(share: f32) -> Mat4 {
+    let h = 0.5 * share;
+    Mat4::from_cols(Vec4::new(h, 0.0, 0.0, 0.0), Vec4::new(0.0, -h, 0.0, 0.0), Vec4::Z, Vec4::new(h, h, 0.0, 1.0))
+}
+
 /// The views' block for the shaders, every entry past the views zeroed.
 pub fn gpu_shadow_views(views: &[ShadowView]) -> [GpuShadowView; MAX_SHADOW_VIEWS] {
     let size = shadow_map_size(views).max(1) as f32;
@@ -118,7 +128,7 @@ pub fn gpu_shadow_views(views: &[ShadowView]) -> [GpuShadowView; MAX_SHADOW_VIEW
         let layer = if v.empty { -1.0 } else { next_layer };
         next_layer += if v.empty { 0.0 } else { 1.0 };
         let params = Vec4::new(layer, res / size, 1.0 / res, v.normal_offset);
-        *slot = GpuShadowView { view_projection: v.view_projection, params, cascade: v.cascade };
+        *slot = GpuShadowView { lookup: to_layer(res / size) * v.view_projection, params, cascade: v.cascade };
     }
     out
 }
