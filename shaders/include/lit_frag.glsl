@@ -69,35 +69,34 @@ vec3 mapped_normal(vec2 uv) {
 }
 #endif
 
-// One light of each kind: light `i` of the frame, the `k`-th of its kind. Shadowed lights come
-// first in each kind and their count is fixed when the pipeline is built (llvmpipe would run a
-// branch on the light's data for every light).
-void directional_light(inout Lighting sum, uint i, vec3 n, vec3 v, float shininess) {
+// One light of each kind: light `i` of the frame, the `k`-th of its kind; `casts`: it is one of
+// the shadowed lights (which come first in each kind), a constant at every call.
+void directional_light(inout Lighting sum, uint i, vec3 n, vec3 v, float shininess, bool casts) {
     Light light = light_at(i);
-    if (i < SHADOWED_DIRECTIONAL) {
+    if (casts) {
         light.color.rgb *= directional_visibility(light, i, v_world.xyz, n);
     }
     add_directional_light(sum, light, n, v, shininess);
 }
 
-void point_light(inout Lighting sum, uint i, uint k, vec3 n, vec3 v, float shininess) {
+void point_light(inout Lighting sum, uint i, uint k, vec3 n, vec3 v, float shininess, bool casts) {
     Light light = light_at(i);
-    if (k < SHADOWED_POINT) {
+    if (casts) {
         light.color.rgb *= point_visibility(light, k, v_world.xyz, n);
     }
     add_point_light(sum, light, v_world.xyz, n, v, shininess);
 }
 
-void spot_light(inout Lighting sum, uint i, uint k, vec3 n, vec3 v, float shininess) {
+void spot_light(inout Lighting sum, uint i, uint k, vec3 n, vec3 v, float shininess, bool casts) {
     Light light = light_at(i);
-    if (k < SHADOWED_SPOT) {
+    if (casts) {
         light.color.rgb *= spot_visibility(light, k, v_world.xyz, n);
     }
     add_spot_light(sum, light, v_world.xyz, n, v, shininess);
 }
 
-// M(0u) … M(15u): backend::batch::MAX_FIXED_LIGHTS of them.
-#define EACH_FIXED_LIGHT(M) M(0u) M(1u) M(2u) M(3u) M(4u) M(5u) M(6u) M(7u) M(8u) M(9u) M(10u) M(11u) M(12u) M(13u) M(14u) M(15u)
+// M(0u) … M(3u): as many as may cast shadows (backend::batch::MAX_SHADOWED_LIGHTS).
+#define EACH_SHADOWED_LIGHT(M) M(0u) M(1u) M(2u) M(3u)
 
 void main() {
     vec4 base = v_color;
@@ -141,32 +140,27 @@ void main() {
         ambient *= texture(occlusion_map, uv).r;
     }
     Lighting sum = Lighting(ambient, vec3(0.0));
-    // Up to MAX_FIXED_LIGHTS of a kind, each light is shaded at an index fixed when the pipeline
-    // is built (the guards fold away): Mesa 22.3's lavapipe keeps the lights' loops rolled, so
-    // what depends on a loop's index is worked out per pixel — a light's data loaded lane by
-    // lane, its shadow filter (SHADOW_TENT) branched on, both sides run. At a constant index
-    // the data is loaded once per draw and the choice folds. A kind with more lights
-    // (LIGHTS_DYNAMIC) runs a loop.
-#define DIRECTIONAL_AT(k) if (DIRECTIONAL_LIGHTS != LIGHTS_DYNAMIC && k < DIRECTIONAL_LIGHTS) { directional_light(sum, k, n, v, shininess); }
-#define POINT_AT(k) if (POINT_LIGHTS != LIGHTS_DYNAMIC && k < POINT_LIGHTS) { point_light(sum, directional + k, k, n, v, shininess); }
-#define SPOT_AT(k) if (SPOT_LIGHTS != LIGHTS_DYNAMIC && k < SPOT_LIGHTS) { spot_light(sum, directional + points + k, k, n, v, shininess); }
-    EACH_FIXED_LIGHT(DIRECTIONAL_AT)
-    EACH_FIXED_LIGHT(POINT_AT)
-    EACH_FIXED_LIGHT(SPOT_AT)
-    if (DIRECTIONAL_LIGHTS == LIGHTS_DYNAMIC) {
-        for (uint i = 0u; i < directional; i++) {
-            directional_light(sum, i, n, v, shininess);
-        }
+    // The shadowed lights (the first SHADOWED_* of each kind) are shaded at indices fixed when
+    // the pipeline is built, the others in loops: Mesa 22.3's lavapipe keeps loops rolled, so
+    // what depends on a loop's index is worked out per pixel — the views a light's lookup reads
+    // loaded lane by lane, its filter (SHADOW_TENT) branched on with both sides run. At a
+    // constant index the views are loaded once per draw and the choice folds. (Writing out
+    // every light instead runs no faster and builds each lit pipeline slower: 85 ms more to
+    // cubes-1k's first frame for 16 per kind.)
+#define DIRECTIONAL_AT(k) if (k < SHADOWED_DIRECTIONAL) { directional_light(sum, k, n, v, shininess, true); }
+#define POINT_AT(k) if (k < SHADOWED_POINT) { point_light(sum, directional + k, k, n, v, shininess, true); }
+#define SPOT_AT(k) if (k < SHADOWED_SPOT) { spot_light(sum, directional + points + k, k, n, v, shininess, true); }
+    EACH_SHADOWED_LIGHT(DIRECTIONAL_AT)
+    EACH_SHADOWED_LIGHT(POINT_AT)
+    EACH_SHADOWED_LIGHT(SPOT_AT)
+    for (uint i = SHADOWED_DIRECTIONAL; i < directional; i++) {
+        directional_light(sum, i, n, v, shininess, false);
     }
-    if (POINT_LIGHTS == LIGHTS_DYNAMIC) {
-        for (uint k = 0u; k < points; k++) {
-            point_light(sum, directional + k, k, n, v, shininess);
-        }
+    for (uint k = SHADOWED_POINT; k < points; k++) {
+        point_light(sum, directional + k, k, n, v, shininess, false);
     }
-    if (SPOT_LIGHTS == LIGHTS_DYNAMIC) {
-        for (uint k = 0u; k < spots; k++) {
-            spot_light(sum, directional + points + k, k, n, v, shininess);
-        }
+    for (uint k = SHADOWED_SPOT; k < spots; k++) {
+        spot_light(sum, directional + points + k, k, n, v, shininess, false);
     }
     vec3 color = base.rgb * sum.diffuse + ks * sum.specular + emissive;
     if (DEBUG_CASCADES && SHADOWED_DIRECTIONAL > 0u) {

@@ -129,8 +129,8 @@ impl GpuLight {
 pub const MAX_UNIFORM_LIGHTS: usize = 128;
 
 /// A kind with more lights than this has its count read at run time instead of fixed in the
-/// shader (with a fixed count each light is written out at its own index, `EACH_FIXED_LIGHT` in
-/// `shaders/include/lit_frag.glsl`: fast to run, slower to build for large counts).
+/// shader (a fixed count folds the shader's loops: fast to run, slower to build for large
+/// counts).
 pub const MAX_FIXED_LIGHTS: u32 = 16;
 
 /// The specialization value meaning "read the count from the frame uniforms".
@@ -704,10 +704,11 @@ mod tests {
     }
 
     #[test]
-    fn the_shader_writes_out_as_many_fixed_lights_as_the_host_fixes() {
+    fn the_shader_writes_out_every_light_that_may_cast_shadows() {
         let lit = include_str!("../../../shaders/include/lit_frag.glsl");
-        let last = MAX_FIXED_LIGHTS - 1;
-        assert!(lit.contains(&format!("M({last}u)\n")) && !lit.contains(&format!("M({MAX_FIXED_LIGHTS}u)")));
+        let count = crate::backend::batch::MAX_SHADOWED_LIGHTS;
+        let last = count - 1;
+        assert!(lit.contains(&format!("M({last}u)\n")) && !lit.contains(&format!("M({count}u)")));
     }
 
     #[test]
