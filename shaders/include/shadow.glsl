@@ -84,7 +84,7 @@ float params_visibility(vec4 params, vec3 coords) {
 
 // params_visibility with one gather: a 2×2-texel bilinear filter around `coords` (the default,
 // ShadowFilter::Bilinear): a quarter of the tent's gathers, which are most of a lookup's cost
-// on llvmpipe (measured: the shadows bench scene's shadows take 0.35 of the frame, 0.45 with
+// on llvmpipe (measured: the shadows bench scene's shadows take 0.33 of the frame, 0.44 with
 // the tent).
 float params_visibility_bilinear(vec4 params, vec3 coords) {
     float texel = params.z * params.y;

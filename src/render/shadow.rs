@@ -105,7 +105,7 @@ pub enum ShadowFilter {
     Bilinear,
     /// A 3×3-texel tent: edges two texels wide and smoother where the map is magnified (close
     /// to a spot or point light, or a low resolution). Four gathers per pixel: on lavapipe the
-    /// `shadows` bench scene's shadows take 0.45 of its frame with it, 0.35 with
+    /// `shadows` bench scene's shadows take 0.44 of its frame with it, 0.33 with
     /// [`ShadowFilter::Bilinear`].
     Tent,
 }
