@@ -9,8 +9,8 @@
 //! - a **point** light gets six, one per cube face (90° and a little more, so filtering at a
 //!   face's edge stays inside it).
 //!
-//! The shaders filter every lookup with four bilinear depth comparisons (a 3×3-texel
-//! footprint). At most [`MAX_SHADOWED_LIGHTS`] lights cast shadows in a frame: the first ones
+//! The shaders filter every lookup themselves ([`ShadowFilter`]): the 2×2 texels around it
+//! weighted bilinearly by default, a 3×3-texel tent when asked. At most [`MAX_SHADOWED_LIGHTS`] lights cast shadows in a frame: the first ones
 //! added with shadows, in order; the rest are lit without, and the log says so once.
 
 use std::sync::atomic::{AtomicBool, Ordering};
