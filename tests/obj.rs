@@ -4,7 +4,7 @@
 use std::path::{Path, PathBuf};
 
 use lucerna::asset::{ModelData, ObjOptions, load_obj};
-use lucerna::glam::Vec3;
+use lucerna::glam::{Vec3, Vec4};
 use lucerna::render::Topology;
 
 fn data(rel: &str) -> PathBuf {
@@ -203,6 +203,55 @@ fn vertex_colours_lines_points_and_negative_indices() {
     let neg = load("tobj/lines.obj");
     assert_eq!(neg.meshes[0].data.indices.len(), 6);
     assert_eq!(triangle_count(&load("tobj/triangle.obj")), 1);
+}
+
+/// A file written for lucerna's tests (`tests/data/lucerna/obj/`, see its README).
+fn own(name: &str) -> ModelData {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/lucerna/obj").join(name);
+    load_obj(&path, &ObjOptions::default()).unwrap_or_else(|e| panic!("{name}: {e}"))
+}
+
+#[test]
+fn a_file_of_bare_vertices_loads_as_a_point_cloud() {
+    let cloud = own("point_cloud.obj");
+    assert_eq!(cloud.meshes.len(), 1);
+    let data = &cloud.meshes[0].data;
+    assert_eq!((data.topology, data.positions.len()), (Topology::Points, 5));
+    let mut indices = data.indices.clone();
+    indices.sort_unstable();
+    assert_eq!(indices, [0, 1, 2, 3, 4], "every vertex once");
+    assert_eq!(data.positions[4], Vec3::ONE);
+}
+
+#[test]
+fn vertices_without_a_colour_default_to_white_when_others_have_one() {
+    let model = own("some_vertex_colours.obj");
+    let data = &model.meshes[0].data;
+    let colors = data.colors.as_ref().expect("the file's colours are kept");
+    let of = |p: Vec3| colors[data.positions.iter().position(|&q| q == p).expect("the vertex")];
+    assert_eq!(of(Vec3::ZERO), Vec4::new(1.0, 0.0, 0.0, 1.0));
+    assert_eq!(of(Vec3::X), Vec4::ONE);
+    assert_eq!(of(Vec3::Y), Vec4::ONE);
+}
+
+#[test]
+fn latin1_names_and_utf16_files_load() {
+    let latin1 = own("latin1_names.obj");
+    assert_eq!(triangle_count(&latin1), 1);
+    assert!(latin1.meshes[0].name.starts_with("cr") || latin1.meshes[0].name.starts_with("caf"), "{}", latin1.meshes[0].name);
+    assert!(latin1.meshes[0].name.contains('\u{fffd}'), "the Latin-1 byte is replaced: {}", latin1.meshes[0].name);
+    let utf16 = own("utf16_bom.obj");
+    assert_eq!(triangle_count(&utf16), 2, "one quad");
+    assert_eq!(utf16.meshes[0].data.positions.len(), 4);
+}
+
+#[test]
+fn a_byte_that_is_not_utf8_in_a_number_still_fails_naming_its_line() {
+    let path = std::env::temp_dir().join(format!("lucerna-bad-number-{}.obj", std::process::id()));
+    std::fs::write(&path, b"v 0 0 0\nv 1 0 0\nv 0 1\xe9 0\nf 1 2 3\n").expect("temp file");
+    let e = load_obj(&path, &ObjOptions::default()).err().map(|e| e.to_string()).unwrap_or_default();
+    let _ = std::fs::remove_file(&path);
+    assert!(e.contains(&format!("{}:3:", path.display())) && e.contains("position"), "{e}");
 }
 
 #[test]

@@ -3,6 +3,7 @@
 pub mod image;
 mod mtl;
 pub mod obj;
+mod obj_text;
 pub mod triangulate;
 
 pub use image::{decode_image, load_image};

@@ -97,8 +97,9 @@ impl ModelData {
 pub fn load_obj(path: impl AsRef<Path>, options: &ObjOptions) -> Result<ModelData> {
     let path = path.as_ref();
     let bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
-    let text = String::from_utf8(bytes)
-        .map_err(|e| model_error(path, line_of_offset_bytes(e.as_bytes(), e.utf8_error().valid_up_to()), "not UTF-8 text"))?;
+    let text = super::obj_text::decode(&bytes);
+    let text = super::obj_text::points_for_bare_vertices(&text);
+    let text = super::obj_text::complete_vertex_colours(&text);
     let text = expand_polylines_and_points(&text);
     let folder = path.parent().map(Path::to_path_buf).unwrap_or_default();
     let load_options = tobj::LoadOptions { single_index: true, triangulate: false, ignore_points: false, ignore_lines: false };
@@ -108,7 +109,7 @@ pub fn load_obj(path: impl AsRef<Path>, options: &ObjOptions) -> Result<ModelDat
         let full = folder.join(normalize_path(&mtl_path.to_string_lossy()));
         mtl_paths.borrow_mut().push(full.clone());
         match std::fs::read(&full) {
-            Ok(bytes) => tobj::load_mtl_buf(&mut std::io::BufReader::new(bytes.as_slice())),
+            Ok(bytes) => tobj::load_mtl_buf(&mut std::io::BufReader::new(super::obj_text::decode(&bytes).as_bytes())),
             Err(e) => {
                 log::warn!("{}: material library {}: {e}; using default materials", path.display(), full.display());
                 Err(tobj::LoadError::OpenFileFailed)
@@ -143,10 +144,6 @@ pub fn load_obj(path: impl AsRef<Path>, options: &ObjOptions) -> Result<ModelDat
 
 fn model_error(path: &Path, line: Option<usize>, reason: &str) -> Error {
     Error::Model { path: path.to_path_buf(), line, reason: reason.to_string() }
-}
-
-fn line_of_offset_bytes(bytes: &[u8], offset: usize) -> Option<usize> {
-    Some(bytes[..offset.min(bytes.len())].iter().filter(|&&b| b == b'\n').count() + 1)
 }
 
 /// Backslashes become slashes; surrounding whitespace goes.
