@@ -56,6 +56,12 @@ vec3 view_coords(int index, vec3 world, vec3 n, float offset) {
     return vec3(inside_view(params, coords.xy), coords.z);
 }
 
+// A gather's four comparisons weighted bilinearly by `f`, the position between their texel
+// centres. Its components: x (0, 1), y (1, 1), z (1, 0), w (0, 0).
+float weigh_gather(vec4 lit, vec2 f) {
+    return mix(mix(lit.w, lit.z, f.x), mix(lit.x, lit.y, f.x), f.y);
+}
+
 // How much light of the view with `params` reaches `coords` (1 lit … 0 shadowed; an empty
 // view lights everything) with ShadowFilter::Tent: four bilinear comparisons half a texel
 // around it, a 3×3-texel tent, filtered here rather than by the sampler so every device filters
@@ -74,12 +80,10 @@ float params_visibility(vec4 params, vec3 coords) {
     vec2 lo = floor(s) * texel;
     vec2 hi = lo + texel;
     float layer = params.x;
-    // x (0, 1), y (1, 1), z (1, 0), w (0, 0): the four texels around each centre.
     vec4 lit = textureGather(shadow_maps, vec3(lo, layer), coords.z) + textureGather(shadow_maps, vec3(hi.x, lo.y, layer), coords.z)
              + textureGather(shadow_maps, vec3(lo.x, hi.y, layer), coords.z) + textureGather(shadow_maps, vec3(hi, layer), coords.z);
-    float sum = mix(mix(lit.w, lit.z, f.x), mix(lit.x, lit.y, f.x), f.y);
     // Layer −1: no caster in the view (backend::batch::ShadowView::empty).
-    return layer < 0.0 ? 1.0 : sum * 0.25;
+    return layer < 0.0 ? 1.0 : weigh_gather(lit, f) * 0.25;
 }
 
 // params_visibility with one gather: a 2×2-texel bilinear filter around `coords` (the default,
@@ -94,8 +98,7 @@ float params_visibility_bilinear(vec4 params, vec3 coords) {
     vec2 corner = (floor(s) + 1.0) * texel;
     float layer = params.x;
     vec4 lit = textureGather(shadow_maps, vec3(corner, layer), coords.z);
-    float sum = mix(mix(lit.w, lit.z, f.x), mix(lit.x, lit.y, f.x), f.y);
-    return layer < 0.0 ? 1.0 : sum;
+    return layer < 0.0 ? 1.0 : weigh_gather(lit, f);
 }
 
 // The view at `index`, filtered with the tent or bilinearly.

@@ -29,11 +29,15 @@ fn vertex_numbers(line: &str) -> Option<usize> {
 /// Where some vertices carry a colour (`v x y z r g b`) and others do not, the others get
 /// white, as if written `v x y z 1 1 1`: tobj keeps colours only when every vertex has one.
 pub fn complete_vertex_colours(text: &str) -> Cow<'_, str> {
-    let counts: Vec<usize> = text.lines().filter_map(vertex_numbers).collect();
-    if !(counts.contains(&6) && counts.contains(&3)) {
+    let (mut coloured, mut plain) = (false, false);
+    for n in text.lines().filter_map(vertex_numbers) {
+        coloured |= n == 6;
+        plain |= n == 3;
+    }
+    if !(coloured && plain) {
         return Cow::Borrowed(text);
     }
-    let mut out = String::with_capacity(text.len() + 8 * counts.len());
+    let mut out = String::with_capacity(text.len() + text.len() / 4);
     for line in text.lines() {
         out.push_str(line);
         if vertex_numbers(line) == Some(3) {

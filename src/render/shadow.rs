@@ -10,8 +10,9 @@
 //!   face's edge stays inside it).
 //!
 //! The shaders filter every lookup themselves ([`ShadowFilter`]): the 2×2 texels around it
-//! weighted bilinearly by default, a 3×3-texel tent when asked. At most [`MAX_SHADOWED_LIGHTS`] lights cast shadows in a frame: the first ones
-//! added with shadows, in order; the rest are lit without, and the log says so once.
+//! weighted bilinearly by default, a 3×3-texel tent when asked. At most
+//! [`MAX_SHADOWED_LIGHTS`] lights cast shadows in a frame: the first ones added with shadows,
+//! in order; the rest are lit without, and the log says so once.
 
 use std::sync::atomic::{AtomicBool, Ordering};
 

@@ -7,10 +7,11 @@
 //! a smaller view uses the top-left `resolution × resolution` texels of its layer (the shader
 //! scales its coordinates), so each light keeps its own resolution in one texture binding.
 //!
-//! Views sit at fixed slots ([`view_slots`]): the shaders compute a light's views from where
-//! the light is in its loop, so a spot light's view and a directional light's cascade ends are
-//! at indices known when the pipeline is built (llvmpipe loads such data once). Only the
-//! cascade a pixel falls in, and a point light's cube face, are looked up per pixel.
+//! Views sit at fixed slots ([`view_slots`]): the shaders compute a light's views from its rank
+//! among the shadowed lights of its kind, a constant in the shader, so a spot light's view and
+//! a directional light's cascade ends are at indices known when the pipeline is built
+//! (llvmpipe loads such data once). Only the cascade a pixel falls in, and a point light's cube
+//! face, are looked up per pixel.
 
 use bytemuck::{Pod, Zeroable};
 use glam::{Mat4, Vec3, Vec4};
