@@ -70,6 +70,17 @@ pub enum Error {
         /// What is wrong.
         reason: String,
     },
+    /// A glTF file is malformed or uses what lucerna cannot load: the file, where in it (a JSON
+    /// path such as `meshes[3].primitives[0].attributes.POSITION`, or a GLB chunk), and why.
+    #[error("{}: {at}: {reason}", path.display())]
+    Gltf {
+        /// The file.
+        path: PathBuf,
+        /// Where in the file.
+        at: String,
+        /// What is wrong.
+        reason: String,
+    },
     /// A shader module is malformed or does not match what the host expects.
     #[error("shader {name}: {reason}")]
     Shader {
