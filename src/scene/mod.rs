@@ -1,9 +1,14 @@
-//! The scene: transforms, cameras, models (meshes + materials loaded from files) and entities.
+//! The scene: transforms, cameras, models (meshes + materials loaded from files), entities,
+//! and the scene graph (nodes with parents, children and attachments; frustum culling).
 
 pub mod camera;
+pub mod frustum;
+pub mod graph;
 pub mod model;
 pub mod transform;
 
 pub use camera::{Camera, FpsCamera, OrbitCamera};
+pub use frustum::Frustum;
+pub use graph::{DrawStats, Lens, LocalTransform, Node, NodeId, SceneGraph, UpdateStats};
 pub use model::{Entity, Model, ModelOptions};
 pub use transform::Transform;
