@@ -97,3 +97,54 @@ fn the_viewer_renders_every_test_model() {
         }
     }
 }
+
+fn gltf(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/gltf").join(name)
+}
+
+#[test]
+fn viewer_on_a_textured_gltf_box_matches_its_reference() {
+    let init = |gfx: &mut lucerna::Gfx| viewer::Viewer::new(gfx, &gltf("BoxTextured.gltf"), &ModelOptions::default());
+    assert_scene("viewer_gltf_box_textured", &small(), init, Tolerance::default());
+}
+
+#[test]
+fn viewer_on_a_gltf_node_hierarchy_matches_its_reference() {
+    let init = |gfx: &mut lucerna::Gfx| viewer::Viewer::new(gfx, &gltf("TextureCoordinateTest.gltf"), &ModelOptions::default());
+    assert_scene("viewer_gltf_texture_coordinates", &small(), init, Tolerance::default());
+}
+
+#[test]
+fn viewer_plays_a_gltf_animation_on_the_virtual_clock() {
+    // Frame 90 is t = 1.5 s: the inner box a fifth of the way through its half turn and the
+    // outer one lifted to 2.52 (BoxAnimated's channels, sampled on the virtual clock).
+    let settings = Settings { frames: 90, ..small() };
+    let init = |gfx: &mut lucerna::Gfx| viewer::Viewer::new(gfx, &gltf("BoxAnimated.gltf"), &ModelOptions::default());
+    let at_90 = assert_scene("viewer_gltf_box_animated", &settings, init, Tolerance::default());
+    let at_1 = render_scene(&small(), init).unwrap().image;
+    assert_ne!(at_90, at_1, "the animation moved the boxes");
+}
+
+#[test]
+fn viewer_renders_every_gltf_sample_validation_clean() {
+    let mut files: Vec<PathBuf> =
+        std::fs::read_dir(gltf("")).unwrap().map(|e| e.unwrap().path()).filter(|p| p.extension().is_some_and(|e| e == "gltf")).collect();
+    files.push(Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/lucerna/gltf/triangle.glb"));
+    let tiny = Settings { width: 64, height: 48, ..viewer::settings() };
+    for file in &files {
+        let report = render_scene(&tiny, |gfx| viewer::Viewer::new(gfx, file, &ModelOptions::default()))
+            .unwrap_or_else(|e| panic!("{}: {e}", file.display()));
+        assert_eq!(report.validation.errors + report.validation.warnings, 0, "{}", file.display());
+        // Something other than the clear colour is on screen: the scene was framed.
+        let clear = report.image.get_pixel(0, 0);
+        assert!(report.image.pixels().filter(|p| *p != clear).count() > 64 * 48 / 50, "{} shows nothing", file.display());
+    }
+    assert_eq!(files.len(), 13);
+}
+
+#[test]
+fn viewer_reports_a_malformed_gltf_naming_the_path() {
+    let file = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/lucerna/gltf/index_out_of_range.gltf");
+    let e = render_scene(&small(), |gfx| viewer::Viewer::new(gfx, &file, &ModelOptions::default())).err().expect("fails").to_string();
+    assert!(e.contains("index_out_of_range.gltf") && e.contains("meshes[0].primitives[0].indices"), "{e}");
+}

@@ -3,12 +3,14 @@
 
 pub mod camera;
 pub mod frustum;
+pub mod gltf;
 pub mod graph;
 pub mod model;
 pub mod transform;
 
 pub use camera::{Camera, FpsCamera, OrbitCamera};
 pub use frustum::Frustum;
+pub use gltf::{GltfInstance, GltfScene};
 pub use graph::{DrawStats, Lens, LocalTransform, Node, NodeId, SceneGraph, UpdateStats};
 pub use model::{Entity, Model, ModelOptions};
 pub use transform::Transform;

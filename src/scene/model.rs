@@ -145,7 +145,7 @@ impl Entity {
 
 /// `data`, with MikkTSpace tangents added when a normal map needs them and it has none
 /// (borrowed as it is otherwise). A mesh that cannot have them fails naming it.
-fn with_tangents<'a>(name: &str, data: &'a MeshData, normal_mapped: bool) -> Result<Cow<'a, MeshData>> {
+pub(crate) fn with_tangents<'a>(name: &str, data: &'a MeshData, normal_mapped: bool) -> Result<Cow<'a, MeshData>> {
     if !normal_mapped || data.tangents.is_some() || !data.topology.is_triangles() {
         return Ok(Cow::Borrowed(data));
     }

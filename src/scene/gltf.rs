@@ -1,0 +1,215 @@
+//! glTF files on the GPU: [`GltfScene`] uploads a loaded file's meshes, textures and materials
+//! once (shared like other assets), and [`GltfScene::instantiate`] adds its node tree to a
+//! [`SceneGraph`] as a subtree, with models, lights and cameras attached. [`GltfInstance::animate`]
+//! poses the instance at a time of one of the file's animations.
+//!
+//! Materials: until lucerna shades metallic-roughness directly, a glTF material is drawn by the
+//! Phong path with parameters derived from it ([`phong_from_pbr`]): the base colour and its map
+//! as the diffuse colour (dimmed for smooth metals, whose colour is all reflection), a specular
+//! colour from the Fresnel reflectance at normal incidence (4 % for dielectrics, the base colour
+//! for metals) fading with roughness, and the Blinn-Phong exponent matching the GGX lobe width
+//! (`2/α² − 2`, α = roughness²). Normal, occlusion and emissive maps, alpha modes and
+//! double-sidedness carry over as they are.
+
+use std::collections::HashMap;
+use std::path::Path;
+use std::sync::Arc;
+
+use glam::{Quat, Vec3, Vec4};
+
+use super::graph::{Lens, LocalTransform, NodeId, SceneGraph};
+use super::model::{Model, with_tangents};
+use super::transform::Transform;
+use crate::asset::gltf::{AnimationData, LightKind, NodeTransform, PbrMaterialData, Projection, Property, TextureRef};
+use crate::asset::{GltfData, load_gltf};
+use crate::color::linear_to_srgb;
+use crate::error::{Error, Result};
+use crate::render::gfx::canonical;
+use crate::render::{Attenuation, Gfx, Light, MaterialDesc, Texture, TextureOptions};
+
+/// A glTF file on the GPU: one [`Model`] per glTF mesh, and the file's data for instancing
+/// and animation.
+pub struct GltfScene {
+    /// The file as loaded (nodes, cameras, lights, animations).
+    pub data: GltfData,
+    /// One model per glTF mesh (`None` for a mesh with nothing drawable).
+    pub models: Vec<Option<Arc<Model>>>,
+}
+
+/// A glTF scene added to a graph.
+#[derive(Debug, Clone)]
+pub struct GltfInstance {
+    /// The node holding the instance (its transform places the whole file).
+    pub root: NodeId,
+    /// The graph node of each file node (`None` for nodes outside the instanced scene).
+    pub nodes: Vec<Option<NodeId>>,
+}
+
+impl GltfScene {
+    /// Loads a `.gltf` or `.glb` file and uploads it, or returns the already loaded one.
+    pub fn load(gfx: &Gfx, path: impl AsRef<Path>) -> Result<Arc<GltfScene>> {
+        let path = path.as_ref();
+        let key = format!("gltf:{}", canonical(path).display());
+        gfx.cached(&key, || GltfScene::from_data(gfx, &path.display().to_string(), load_gltf(path)?))
+    }
+
+    /// Uploads glTF data loaded earlier; `name` prefixes the GPU objects' names.
+    pub fn from_data(gfx: &Gfx, name: &str, data: GltfData) -> Result<GltfScene> {
+        let mut textures = Textures { gfx, data: &data, name, made: HashMap::new() };
+        let mut materials = Vec::new();
+        for (i, m) in data.materials.iter().enumerate() {
+            let desc = phong_from_pbr(m, &mut textures)?;
+            materials
+                .push((Arc::new(gfx.create_material(&format!("{name}.materials[{i}] ({})", m.name), &desc)?), desc.normal_map.is_some()));
+        }
+        let default = PbrMaterialData::default();
+        let default_desc = phong_from_pbr(&default, &mut textures)?;
+        let default_material = Arc::new(gfx.create_material(&format!("{name}.default material"), &default_desc)?);
+        let mut models = Vec::new();
+        for (m, mesh) in data.meshes.iter().enumerate() {
+            let mut model = Model { meshes: Vec::new(), materials: Vec::new(), bounds: None };
+            for (p, primitive) in mesh.primitives.iter().enumerate() {
+                if primitive.data.indices.is_empty() {
+                    continue;
+                }
+                let (material, normal_mapped) =
+                    primitive.material.and_then(|i| materials.get(i)).cloned().unwrap_or((default_material.clone(), false));
+                let mesh_name = format!("{name}.meshes[{m}].primitives[{p}] ({})", mesh.name);
+                let gpu = gfx.create_mesh(&mesh_name, &*with_tangents(&mesh_name, &primitive.data, normal_mapped)?)?;
+                model.bounds = match (model.bounds, gpu.bounds) {
+                    (Some(a), Some(b)) => Some(a.union(&b)),
+                    (a, b) => a.or(b),
+                };
+                model.materials.push(material);
+                model.meshes.push((gpu, model.materials.len() - 1));
+            }
+            models.push((!model.meshes.is_empty()).then(|| Arc::new(model)));
+        }
+        Ok(GltfScene { data, models })
+    }
+
+    /// Adds scene `scene` of the file (its default scene: [`GltfData::default_scene`]) under
+    /// `parent`, in a node named `name` that holds it.
+    pub fn instantiate(&self, graph: &mut SceneGraph, parent: Option<NodeId>, name: &str, scene: usize) -> Result<GltfInstance> {
+        let root = graph.add(parent, name, LocalTransform::Trs(Transform::default()))?;
+        let mut nodes = vec![None; self.data.nodes.len()];
+        let mut stack: Vec<(usize, NodeId)> = self.data.roots(scene).into_iter().rev().map(|r| (r, root)).collect();
+        while let Some((index, parent)) = stack.pop() {
+            let node = self.data.nodes.get(index).ok_or_else(|| Error::InvalidArgument(format!("{name}: node {index} does not exist")))?;
+            let local = match node.transform {
+                NodeTransform::Matrix(m) => LocalTransform::Matrix(m),
+                NodeTransform::Trs { translation, rotation, scale } => LocalTransform::Trs(Transform { translation, rotation, scale }),
+            };
+            let label = if node.name.is_empty() { format!("node {index}") } else { node.name.clone() };
+            let id = graph.add(Some(parent), label, local)?;
+            let attached = graph.get_mut(id)?;
+            attached.model = node.mesh.and_then(|m| self.models.get(m).cloned().flatten()).map(|m| (m, Vec4::ONE));
+            attached.light = node.light.and_then(|l| self.data.lights.get(l)).map(light);
+            attached.lens = node.camera.and_then(|c| self.data.cameras.get(c)).map(|c| lens(&c.projection));
+            nodes[index] = Some(id);
+            stack.extend(node.children.iter().rev().map(|&c| (c, id)));
+        }
+        Ok(GltfInstance { root, nodes })
+    }
+}
+
+impl GltfInstance {
+    /// Poses the instance at `time` seconds of `animation` (held at its ends): each channel
+    /// sets its node's translation, rotation or scale. Morph-target weights are not applied.
+    pub fn animate(&self, graph: &mut SceneGraph, animation: &AnimationData, time: f32) -> Result<()> {
+        for channel in &animation.channels {
+            let Some(Some(id)) = self.nodes.get(channel.node) else { continue };
+            let mut t = match graph.get(*id)?.local() {
+                LocalTransform::Trs(t) => t,
+                LocalTransform::Matrix(m) => {
+                    let (scale, rotation, translation) = m.to_scale_rotation_translation();
+                    Transform { translation, rotation, scale }
+                }
+            };
+            let v = channel.sample(time);
+            match channel.property {
+                Property::Translation => t.translation = v.truncate(),
+                Property::Rotation => t.rotation = Quat::from_vec4(v).normalize(),
+                Property::Scale => t.scale = v.truncate(),
+                Property::Weights => continue,
+            }
+            graph.set_transform(*id, t)?;
+        }
+        Ok(())
+    }
+}
+
+/// Textures made on first use, per (glTF texture, sRGB or data).
+struct Textures<'a> {
+    gfx: &'a Gfx,
+    data: &'a GltfData,
+    name: &'a str,
+    made: HashMap<(usize, bool), Arc<Texture>>,
+}
+
+impl Textures<'_> {
+    fn get(&mut self, reference: Option<TextureRef>, srgb: bool) -> Result<Option<Arc<Texture>>> {
+        let Some(r) = reference else { return Ok(None) };
+        if let Some(t) = self.made.get(&(r.texture, srgb)) {
+            return Ok(Some(t.clone()));
+        }
+        let bad = |what: &str| Error::InvalidArgument(format!("{}: textures[{}]: {what}", self.name, r.texture));
+        let texture = self.data.textures.get(r.texture).ok_or_else(|| bad("does not exist"))?;
+        let image = self.data.images.get(texture.image).ok_or_else(|| bad("its image does not exist"))?;
+        let s = texture.sampler;
+        // lucerna samplers have one wrap mode and one filter: u's, and linear if either is.
+        let options = TextureOptions { srgb, mipmaps: s.mipmaps, linear: s.mag_linear || s.min_linear, wrap: s.wrap_s };
+        let made = Arc::new(self.gfx.create_texture(&format!("{}.textures[{}]", self.name, r.texture), image, options)?);
+        self.made.insert((r.texture, srgb), made.clone());
+        Ok(Some(made))
+    }
+}
+
+/// The Phong parameters lucerna draws a metallic-roughness material with (module docs).
+pub fn phong_from_pbr_parameters(m: &PbrMaterialData) -> (Vec4, Vec3, f32) {
+    let base = m.base_color.truncate();
+    let (metallic, roughness) = (m.metallic.clamp(0.0, 1.0), m.roughness.clamp(0.0, 1.0));
+    let diffuse = base * (1.0 - metallic * (1.0 - roughness));
+    let f0 = Vec3::splat(0.04).lerp(base, metallic);
+    let specular = f0 * (1.0 - roughness * roughness);
+    let alpha = (roughness * roughness).max(0.03);
+    let shininess = (2.0 / (alpha * alpha) - 2.0).clamp(1.0, 1024.0);
+    (linear_to_srgb(diffuse).extend(m.base_color.w), linear_to_srgb(specular), shininess)
+}
+
+fn phong_from_pbr(m: &PbrMaterialData, textures: &mut Textures<'_>) -> Result<MaterialDesc> {
+    let (diffuse, specular, shininess) = phong_from_pbr_parameters(m);
+    let emissive_map = textures.get(m.emissive_texture, true)?;
+    Ok(MaterialDesc {
+        diffuse,
+        specular,
+        shininess,
+        diffuse_map: textures.get(m.base_color_texture, true)?,
+        specular_map: None,
+        normal_map: textures.get(m.normal_texture, false)?,
+        normal_scale: m.normal_scale,
+        emissive: linear_to_srgb(m.emissive),
+        emissive_map,
+        occlusion_map: textures.get(m.occlusion_texture, false)?,
+        alpha: m.alpha,
+        lit: true,
+        double_sided: m.double_sided,
+    })
+}
+
+fn light(l: &crate::asset::gltf::LightData) -> Light {
+    let falloff = l.range.map_or(Attenuation::Inverse { constant: 1.0, linear: 0.0, quadratic: 1.0 }, Attenuation::Range);
+    let light = match l.kind {
+        LightKind::Directional => Light::directional(Vec3::NEG_Z),
+        LightKind::Point => Light::point(Vec3::ZERO).with_attenuation(falloff),
+        LightKind::Spot { inner, outer } => Light::spot(Vec3::ZERO, Vec3::NEG_Z).with_cone(inner, outer).with_attenuation(falloff),
+    };
+    light.with_color(linear_to_srgb(l.color)).with_intensity(l.intensity)
+}
+
+fn lens(p: &Projection) -> Lens {
+    match *p {
+        Projection::Perspective { yfov, znear, zfar, .. } => Lens::Perspective { fov_y: yfov, near: znear, far: zfar.unwrap_or(1000.0) },
+        Projection::Orthographic { xmag, ymag, znear, zfar } => Lens::Orthographic { xmag, ymag, near: znear, far: zfar },
+    }
+}
