@@ -47,6 +47,9 @@ mod anchor_scenes;
 #[path = "support/raw_anchor.rs"]
 mod raw_anchor;
 
+#[path = "support/scene_benches.rs"]
+mod scene_benches;
+
 /// The anchor scene definitions, where `raw_anchor` looks for them (`super::anchor`).
 use anchor_scenes::anchor;
 
@@ -57,8 +60,7 @@ use lucerna::app::Args;
 use lucerna::scene::{Model, ModelOptions};
 use lucerna::{Settings, ValidationMode};
 
-const SCENES: &str =
-    "triangle, text-10k, showcase, cubes-1k, cubes-10k, terrain-256, sphere-100k, shadows, model, obj-load, noise, procedural";
+const SCENES: &str = "triangle, text-10k, showcase, cubes-1k, cubes-10k, terrain-256, sphere-100k, shadows, model, obj-load, gltf-load, nodes-10k, noise, procedural";
 
 /// Interleaved runs per path; the fastest of each is reported.
 const ROUNDS: usize = 3;
@@ -205,6 +207,15 @@ fn run() -> lucerna::Result<()> {
             obj_load(&generated)?;
             let _ = std::fs::remove_file(&generated);
         }
+        "gltf-load" => {
+            let largest = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/gltf/TextureCoordinateTest.gltf");
+            scene_benches::gltf_load(&largest, None)?;
+            let generated = std::env::temp_dir().join("lucerna-bench-grid.glb");
+            let png = scene_benches::write_grid_glb(&generated, 700, 1024)?;
+            scene_benches::gltf_load(&generated, Some(&png))?;
+            let _ = std::fs::remove_file(&generated);
+        }
+        "nodes-10k" => scene_benches::nodes_bench(&Settings { frames: args.frames.unwrap_or(300), ..base.clone() })?,
         "text-10k" => {
             let settings = Settings { clear_color: triangle::CLEAR, ..base };
             let (mut plain, mut text) = (None, None);

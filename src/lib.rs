@@ -62,6 +62,6 @@ pub mod prelude {
         AlphaMode, Buffer, Fog, Gfx, Light, Material, MaterialDesc, Mesh, MeshData, Pass, Pipeline, ShadowFilter, ShadowSettings, Sky,
         Texture, TextureOptions,
     };
-    pub use crate::scene::{Camera, Entity, FpsCamera, Model, OrbitCamera, Transform};
+    pub use crate::scene::{Camera, Entity, FpsCamera, GltfScene, LocalTransform, Model, NodeId, OrbitCamera, SceneGraph, Transform};
     pub use glam::{Mat4, Quat, Vec2, Vec3, Vec4};
 }

@@ -368,11 +368,13 @@ impl SceneGraph {
             }
             stack.extend(node.children.iter().rev());
             let Some((model, tint)) = &node.model else { continue };
-            if self.bounds(id).is_some_and(|b| !frustum.intersects(&b)) {
+            if model.bounds.is_some_and(|b| !frustum.intersects(&transform_bounds(&b, node.world))) {
                 stats.culled += 1;
                 continue;
             }
-            model.draw_tinted(pass, node.world, *tint);
+            // White is white in linear too: skip the per-draw colour conversion (three powf).
+            let linear = if *tint == Vec4::ONE { Vec4::ONE } else { crate::color::linear_rgba(*tint) };
+            model.draw_linear(pass, node.world, linear);
             stats.drawn += 1;
         }
         stats

@@ -92,7 +92,7 @@ impl Model {
     }
 
     /// [`Model::draw_tinted`] with the tint already linear.
-    fn draw_linear(&self, pass: &mut Pass<'_>, transform: Mat4, linear_tint: Vec4) {
+    pub(crate) fn draw_linear(&self, pass: &mut Pass<'_>, transform: Mat4, linear_tint: Vec4) {
         for (mesh, material) in &self.meshes {
             if let Some(material) = self.materials.get(*material) {
                 pass.draw_mesh_linear(mesh, material, transform, linear_tint);

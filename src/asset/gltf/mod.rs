@@ -207,9 +207,9 @@ fn parse(bytes: &[u8], folder: &Path) -> Result<GltfData, Located> {
     let unchecked = gltf::Gltf::from_slice_without_validation(bytes).map_err(parse_error)?;
     check::crate_preconditions(unchecked.document.as_json())?;
     let document = &gltf::Document::from_json(unchecked.document.into_json()).map_err(parse_error)?;
-    let blob = unchecked.blob;
+    let mut blob = unchecked.blob;
     warn_unsupported_optional(document);
-    let buffers = buffers(document, blob.as_deref(), folder)?;
+    let buffers = buffers(document, &mut blob, folder)?;
     check::views(document, &buffers)?;
     check::accessors(document)?;
     check::node_forest(document)?;
@@ -286,14 +286,15 @@ fn warn_unsupported_optional(document: &gltf::Document) {
     }
 }
 
-fn buffers(document: &gltf::Document, blob: Option<&[u8]>, folder: &Path) -> Result<Vec<Vec<u8>>, Located> {
+/// Each buffer's bytes; the GLB chunk is moved, not copied (only the first buffer may use it).
+fn buffers(document: &gltf::Document, blob: &mut Option<Vec<u8>>, folder: &Path) -> Result<Vec<Vec<u8>>, Located> {
     let mut out = Vec::new();
     for buffer in document.buffers() {
         let at = format!("buffers[{}]", buffer.index());
         let bytes = match buffer.source() {
-            gltf::buffer::Source::Bin => {
-                blob.map(<[u8]>::to_vec).ok_or_else(|| Located::new(&at, "refers to the GLB binary chunk, but the file has none"))?
-            }
+            gltf::buffer::Source::Bin => blob
+                .take()
+                .ok_or_else(|| Located::new(&at, "refers to the GLB binary chunk, but the file has none (or another buffer took it)"))?,
             gltf::buffer::Source::Uri(uri) => source::uri_bytes(folder, uri, &format!("{at}.uri"))?,
         };
         if bytes.len() < buffer.length() {
