@@ -83,6 +83,7 @@ fn one_frame_through_the_boundary_draws_user_scene_and_text_draws_in_order() {
         emissive_map: false,
         occlusion_map: false,
         lit: false,
+        pbr: false,
     };
     let header = DrawHeader {
         key,

@@ -1,5 +1,5 @@
 // The body of lit.frag, lit_mask.frag, their _colored variants and the _normal_mapped ones
-// (NORMAL_MAP): Phong (or unlit) shading of a material, colour × map × vertex colour. Only the ALPHA_MASK variants may discard: a shader
+// (NORMAL_MAP): Phong, metallic-roughness (PBR) or unlit shading of a material, colour × map × vertex colour. Only the ALPHA_MASK variants may discard: a shader
 // that can discard keeps lavapipe (and many GPUs) from rejecting hidden fragments before
 // shading them. The VERTEX_COLOR (_colored) variants interpolate the colour; the others take it
 // flat, per instance.
@@ -32,12 +32,12 @@ layout(location = 3) in vec4 v_tangent; // xyz world tangent, w the bitangent's 
 
 // Layout mirrors render::material::MaterialUniforms.
 layout(set = 1, binding = 0) uniform MaterialUniforms {
-    vec4 specular; // linear rgb, w shininess
+    vec4 specular; // linear rgb, w shininess (metallic-roughness: x metalness, y roughness, z occlusion strength)
     vec4 params;   // x alpha cut-off (0: none), y 1 = lit, 0 = unlit, z normal-map scale
     vec4 emissive; // linear rgb, added after lighting
 } material;
 layout(set = 1, binding = 1) uniform sampler2D diffuse_map;
-layout(set = 1, binding = 2) uniform sampler2D specular_map;
+layout(set = 1, binding = 2) uniform sampler2D specular_map;  // metallic-roughness: roughness green, metalness blue
 layout(set = 1, binding = 3) uniform sampler2D normal_map;    // data, OpenGL convention (green up)
 layout(set = 1, binding = 4) uniform sampler2D emissive_map;  // sRGB
 layout(set = 1, binding = 5) uniform sampler2D occlusion_map; // data, red
@@ -71,28 +71,28 @@ vec3 mapped_normal(vec2 uv) {
 
 // One light of each kind: light `i` of the frame, the `k`-th of its kind; `casts`: it is one of
 // the shadowed lights (which come first in each kind), a constant at every call.
-void directional_light(inout Lighting sum, uint i, vec3 n, vec3 v, float shininess, bool casts) {
+void directional_light(inout Lighting sum, uint i, vec3 n, vec3 v, Surface s, bool casts) {
     Light light = light_at(i);
     if (casts) {
         light.color.rgb *= directional_visibility(light, i, v_world.xyz, n);
     }
-    add_directional_light(sum, light, n, v, shininess);
+    add_directional_light(sum, light, n, v, s);
 }
 
-void point_light(inout Lighting sum, uint i, uint k, vec3 n, vec3 v, float shininess, bool casts) {
+void point_light(inout Lighting sum, uint i, uint k, vec3 n, vec3 v, Surface s, bool casts) {
     Light light = light_at(i);
     if (casts) {
         light.color.rgb *= point_visibility(light, k, v_world.xyz, n);
     }
-    add_point_light(sum, light, v_world.xyz, n, v, shininess);
+    add_point_light(sum, light, v_world.xyz, n, v, s);
 }
 
-void spot_light(inout Lighting sum, uint i, uint k, vec3 n, vec3 v, float shininess, bool casts) {
+void spot_light(inout Lighting sum, uint i, uint k, vec3 n, vec3 v, Surface s, bool casts) {
     Light light = light_at(i);
     if (casts) {
         light.color.rgb *= spot_visibility(light, k, v_world.xyz, n);
     }
-    add_spot_light(sum, light, v_world.xyz, n, v, shininess);
+    add_spot_light(sum, light, v_world.xyz, n, v, s);
 }
 
 // M(0u) … M(3u): as many as may cast shadows (backend::batch::MAX_SHADOWED_LIGHTS).
@@ -127,19 +127,42 @@ void main() {
         n = -n; // two-sided surfaces are lit on the side seen
     }
     vec3 ks = material.specular.rgb;
-    if (HAS_SPECULAR_MAP) {
+    vec3 diffuse_color = base.rgb;
+    Surface s = Surface(material.specular.w, vec3(0.0), 1.0);
+    float roughness = 1.0;
+    if (PBR) {
+        // specular: x metalness, y roughness, z occlusion strength; the map: roughness in
+        // green, metalness in blue (glTF's packing).
+        float metallic = material.specular.x;
+        roughness = material.specular.y;
+        if (HAS_SPECULAR_MAP) {
+            vec4 mr = texture(specular_map, uv);
+            roughness *= mr.g;
+            metallic *= mr.b;
+        }
+        // Below 0.045 the GGX peak of a point light is narrower than a pixel (and f32's range).
+        roughness = clamp(roughness, 0.045, 1.0);
+        s = Surface(0.0, mix(vec3(0.04), base.rgb, metallic), roughness * roughness);
+        diffuse_color = base.rgb * (1.0 - metallic);
+        ks = vec3(1.0); // the Fresnel colour is in the sums
+    } else if (HAS_SPECULAR_MAP) {
         ks *= texture(specular_map, uv).rgb;
     }
     // One loop per kind of light (see phong.glsl), fixed trip counts unless dynamic.
     uint directional = DIRECTIONAL_LIGHTS == LIGHTS_DYNAMIC ? frame.counts.x : DIRECTIONAL_LIGHTS;
     uint points = POINT_LIGHTS == LIGHTS_DYNAMIC ? frame.counts.y : POINT_LIGHTS;
     uint spots = SPOT_LIGHTS == LIGHTS_DYNAMIC ? frame.counts.z : SPOT_LIGHTS;
-    float shininess = material.specular.w;
     vec3 ambient = frame.ambient.rgb;
     if (HAS_OCCLUSION_MAP) {
-        ambient *= texture(occlusion_map, uv).r;
+        float occlusion = texture(occlusion_map, uv).r;
+        ambient *= PBR ? 1.0 + material.specular.z * (occlusion - 1.0) : occlusion;
     }
     Lighting sum = Lighting(ambient, vec3(0.0));
+    if (PBR) {
+        // The ambient light's reflection: its colour through the split-sum BRDF's analytic
+        // fit (Karis, "Physically Based Shading on Mobile", 2014).
+        sum.specular = ambient * env_brdf_approx(s.f0, roughness, max(dot(n, v), 1e-4));
+    }
     // The shadowed lights (the first SHADOWED_* of each kind) are shaded at indices fixed when
     // the pipeline is built, the others in loops: Mesa 22.3's lavapipe keeps loops rolled, so
     // what depends on a loop's index is worked out per pixel — the views a light's lookup reads
@@ -147,22 +170,22 @@ void main() {
     // constant index the views are loaded once per draw and the choice folds. (Writing out
     // every light instead runs no faster and builds each lit pipeline slower: 85 ms more to
     // cubes-1k's first frame for 16 per kind.)
-#define DIRECTIONAL_AT(k) if (k < SHADOWED_DIRECTIONAL) { directional_light(sum, k, n, v, shininess, true); }
-#define POINT_AT(k) if (k < SHADOWED_POINT) { point_light(sum, directional + k, k, n, v, shininess, true); }
-#define SPOT_AT(k) if (k < SHADOWED_SPOT) { spot_light(sum, directional + points + k, k, n, v, shininess, true); }
+#define DIRECTIONAL_AT(k) if (k < SHADOWED_DIRECTIONAL) { directional_light(sum, k, n, v, s, true); }
+#define POINT_AT(k) if (k < SHADOWED_POINT) { point_light(sum, directional + k, k, n, v, s, true); }
+#define SPOT_AT(k) if (k < SHADOWED_SPOT) { spot_light(sum, directional + points + k, k, n, v, s, true); }
     EACH_SHADOWED_LIGHT(DIRECTIONAL_AT)
     EACH_SHADOWED_LIGHT(POINT_AT)
     EACH_SHADOWED_LIGHT(SPOT_AT)
     for (uint i = SHADOWED_DIRECTIONAL; i < directional; i++) {
-        directional_light(sum, i, n, v, shininess, false);
+        directional_light(sum, i, n, v, s, false);
     }
     for (uint k = SHADOWED_POINT; k < points; k++) {
-        point_light(sum, directional + k, k, n, v, shininess, false);
+        point_light(sum, directional + k, k, n, v, s, false);
     }
     for (uint k = SHADOWED_SPOT; k < spots; k++) {
-        spot_light(sum, directional + points + k, k, n, v, shininess, false);
+        spot_light(sum, directional + points + k, k, n, v, s, false);
     }
-    vec3 color = base.rgb * sum.diffuse + ks * sum.specular + emissive;
+    vec3 color = diffuse_color * sum.diffuse + ks * sum.specular + emissive;
     if (DEBUG_CASCADES && SHADOWED_DIRECTIONAL > 0u) {
         color = mix(color, cascade_tint(directional_cascade(light_at(0u), 0u, v_world.xyz)), 0.4);
     }

@@ -193,6 +193,7 @@ impl Gfx {
             maps: desc.maps().map(|m| m.is_some()),
             name: name.into(),
             lit: desc.lit,
+            pbr: desc.pbr.is_some(),
             id: next_id(),
         })
     }

@@ -1,5 +1,6 @@
-//! Materials: Phong (diffuse colour or map, specular colour or map, shininess), normal,
-//! emissive and ambient-occlusion maps, unlit vertex colour, alpha cut-out and blending.
+//! Materials: Phong (diffuse colour or map, specular colour or map, shininess) or
+//! metallic-roughness ([`MetallicRoughness`]: Cook-Torrance, as glTF's), normal, emissive and
+//! ambient-occlusion maps, unlit vertex colour, alpha cut-out and blending.
 //! Bound once per group of draws, never per draw.
 
 use std::sync::Arc;
@@ -23,6 +24,28 @@ pub enum AlphaMode {
     Mask(f32),
     /// Blended over what is behind; drawn after opaque draws, back to front.
     Blend,
+}
+
+/// Metallic-roughness shading (glTF's): Cook-Torrance with the GGX distribution,
+/// height-correlated Smith visibility and Schlick's Fresnel, in place of Phong. The material's
+/// diffuse colour and map are the base colour; its specular map, when set, is the
+/// metallic-roughness map (roughness in green, metalness in blue, multiplying the factors);
+/// `specular` and `shininess` are unused.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MetallicRoughness {
+    /// Metalness, 0 (dielectric: 4 % reflectance) to 1 (metal: the base colour reflects).
+    pub metallic: f32,
+    /// Perceptual roughness, 0 (mirror; clamped to 0.045) to 1.
+    pub roughness: f32,
+    /// How much the occlusion map darkens the ambient light (glTF's `strength`).
+    pub occlusion_strength: f32,
+}
+
+impl MetallicRoughness {
+    /// `metallic` and `roughness`, full occlusion strength.
+    pub fn new(metallic: f32, roughness: f32) -> Self {
+        MetallicRoughness { metallic, roughness, occlusion_strength: 1.0 }
+    }
 }
 
 /// What a material is made of. Colours are sRGB (as in MTL files and colour pickers).
@@ -60,6 +83,8 @@ pub struct MaterialDesc {
     /// Light the surface gives off itself (sRGB; black: none), added after lighting: no light
     /// or shadow dims it, fog still does. MTL `Ke`.
     pub emissive: Vec3,
+    /// Metallic-roughness shading instead of Phong (`None`: Phong).
+    pub pbr: Option<MetallicRoughness>,
 }
 
 impl Default for MaterialDesc {
@@ -78,6 +103,7 @@ impl Default for MaterialDesc {
             lit: true,
             double_sided: false,
             emissive: Vec3::ZERO,
+            pbr: None,
         }
     }
 }
@@ -92,6 +118,11 @@ impl MaterialDesc {
     pub(crate) fn check(&self, name: &str) -> crate::Result<()> {
         if !self.normal_scale.is_finite() {
             return Err(crate::Error::InvalidArgument(format!("material {name}: normal_scale {} is not finite", self.normal_scale)));
+        }
+        if let Some(p) = self.pbr
+            && ![p.metallic, p.roughness, p.occlusion_strength].iter().all(|v| v.is_finite())
+        {
+            return Err(crate::Error::InvalidArgument(format!("material {name}: metallic-roughness parameters {p:?} are not finite")));
         }
         Ok(())
     }
@@ -126,8 +157,12 @@ impl MaterialUniforms {
             AlphaMode::Mask(t) => t.max(1e-4),
             _ => 0.0,
         };
+        let specular = match desc.pbr {
+            Some(p) => Vec4::new(p.metallic.clamp(0.0, 1.0), p.roughness.clamp(0.0, 1.0), p.occlusion_strength.clamp(0.0, 1.0), 0.0),
+            None => linear_rgb(desc.specular).extend(desc.shininess.max(1.0)),
+        };
         MaterialUniforms {
-            specular: linear_rgb(desc.specular).extend(desc.shininess.max(1.0)),
+            specular,
             params: Vec4::new(cutoff, if desc.lit { 1.0 } else { 0.0 }, desc.normal_scale, 0.0),
             emissive: linear_rgb(desc.emissive.max(Vec3::ZERO)).extend(0.0),
         }
@@ -149,6 +184,8 @@ pub struct Material {
     /// Which maps it samples, in [`MaterialBinding::maps`] order (what its shader variant shades).
     pub(crate) maps: [bool; MATERIAL_MAPS],
     pub(crate) lit: bool,
+    /// Shaded by metallic-roughness.
+    pub(crate) pbr: bool,
     /// Its debug name (named in errors about its draws).
     pub(crate) name: String,
     pub(crate) id: u64,

@@ -30,7 +30,7 @@ pub use cube_map::CubeMap;
 pub use fog::{Fog, FogFalloff};
 pub use gfx::{Gfx, save_png};
 pub use light::{Attenuation, Light};
-pub use material::{AlphaMode, Material, MaterialDesc};
+pub use material::{AlphaMode, Material, MaterialDesc, MetallicRoughness};
 pub use mesh::Mesh;
 pub use mesh_data::{Bounds, MeshData, RESTART_INDEX, Topology};
 pub use pass::Pass;

@@ -191,6 +191,7 @@ impl<'a> Pass<'a> {
                 emissive_map,
                 occlusion_map,
                 lit: material.lit,
+                pbr: material.pbr,
             },
             vertex_buffer: mesh.vertices.raw_handle(),
             offsets: mesh.offsets,

@@ -3,13 +3,10 @@
 //! [`SceneGraph`] as a subtree, with models, lights and cameras attached. [`GltfInstance::animate`]
 //! poses the instance at a time of one of the file's animations.
 //!
-//! Materials: until lucerna shades metallic-roughness directly, a glTF material is drawn by the
-//! Phong path with parameters derived from it ([`phong_from_pbr`]): the base colour and its map
-//! as the diffuse colour (dimmed for smooth metals, whose colour is all reflection), a specular
-//! colour from the Fresnel reflectance at normal incidence (4 % for dielectrics, the base colour
-//! for metals) fading with roughness, and the Blinn-Phong exponent matching the GGX lobe width
-//! (`2/α² − 2`, α = roughness²). Normal, occlusion and emissive maps, alpha modes and
-//! double-sidedness carry over as they are.
+//! Materials are metallic-roughness ([`MetallicRoughness`]): base colour and map, metalness and
+//! roughness with their map, normal, occlusion (with its strength) and emissive maps
+//! (`KHR_materials_emissive_strength` folded in), alpha modes and double-sidedness, as the file
+//! gives them.
 
 use std::collections::HashMap;
 use std::path::Path;
@@ -25,7 +22,7 @@ use crate::asset::{GltfData, load_gltf};
 use crate::color::linear_to_srgb;
 use crate::error::{Error, Result};
 use crate::render::gfx::canonical;
-use crate::render::{Attenuation, Gfx, Light, MaterialDesc, Texture, TextureOptions};
+use crate::render::{Attenuation, Gfx, Light, MaterialDesc, MetallicRoughness, Texture, TextureOptions};
 
 /// A glTF file on the GPU: one [`Model`] per glTF mesh, and the file's data for instancing
 /// and animation.
@@ -58,12 +55,12 @@ impl GltfScene {
         let mut textures = Textures { gfx, data: &data, name, made: HashMap::new() };
         let mut materials = Vec::new();
         for (i, m) in data.materials.iter().enumerate() {
-            let desc = phong_from_pbr(m, &mut textures)?;
+            let desc = material_desc(m, &mut textures)?;
             materials
                 .push((Arc::new(gfx.create_material(&format!("{name}.materials[{i}] ({})", m.name), &desc)?), desc.normal_map.is_some()));
         }
         let default = PbrMaterialData::default();
-        let default_desc = phong_from_pbr(&default, &mut textures)?;
+        let default_desc = material_desc(&default, &mut textures)?;
         let default_material = Arc::new(gfx.create_material(&format!("{name}.default material"), &default_desc)?);
         let mut models = Vec::new();
         for (m, mesh) in data.meshes.iter().enumerate() {
@@ -165,35 +162,24 @@ impl Textures<'_> {
     }
 }
 
-/// The Phong parameters lucerna draws a metallic-roughness material with (module docs).
-pub fn phong_from_pbr_parameters(m: &PbrMaterialData) -> (Vec4, Vec3, f32) {
-    let base = m.base_color.truncate();
-    let (metallic, roughness) = (m.metallic.clamp(0.0, 1.0), m.roughness.clamp(0.0, 1.0));
-    let diffuse = base * (1.0 - metallic * (1.0 - roughness));
-    let f0 = Vec3::splat(0.04).lerp(base, metallic);
-    let specular = f0 * (1.0 - roughness * roughness);
-    let alpha = (roughness * roughness).max(0.03);
-    let shininess = (2.0 / (alpha * alpha) - 2.0).clamp(1.0, 1024.0);
-    (linear_to_srgb(diffuse).extend(m.base_color.w), linear_to_srgb(specular), shininess)
-}
-
-fn phong_from_pbr(m: &PbrMaterialData, textures: &mut Textures<'_>) -> Result<MaterialDesc> {
-    let (diffuse, specular, shininess) = phong_from_pbr_parameters(m);
-    let emissive_map = textures.get(m.emissive_texture, true)?;
+/// The material a glTF material is drawn with (colours converted from glTF's linear to the
+/// sRGB `MaterialDesc` takes).
+fn material_desc(m: &PbrMaterialData, textures: &mut Textures<'_>) -> Result<MaterialDesc> {
     Ok(MaterialDesc {
-        diffuse,
-        specular,
-        shininess,
+        diffuse: linear_to_srgb(m.base_color.truncate()).extend(m.base_color.w),
+        specular: Vec3::ZERO,
+        shininess: 1.0,
         diffuse_map: textures.get(m.base_color_texture, true)?,
-        specular_map: None,
+        specular_map: textures.get(m.metallic_roughness_texture, false)?,
         normal_map: textures.get(m.normal_texture, false)?,
         normal_scale: m.normal_scale,
         emissive: linear_to_srgb(m.emissive),
-        emissive_map,
+        emissive_map: textures.get(m.emissive_texture, true)?,
         occlusion_map: textures.get(m.occlusion_texture, false)?,
         alpha: m.alpha,
         lit: true,
         double_sided: m.double_sided,
+        pbr: Some(MetallicRoughness { metallic: m.metallic, roughness: m.roughness, occlusion_strength: m.occlusion_strength }),
     })
 }
 

@@ -197,6 +197,7 @@ fn upload_material(gfx: &Gfx, name: &str, m: &MaterialData, options: &ModelOptio
             alpha,
             lit: true,
             double_sided: alpha != AlphaMode::Opaque,
+            pbr: None,
         },
     )
 }

@@ -188,12 +188,12 @@ impl LightLayout {
 }
 
 /// A scene pipeline's specialization constants: `(constant_id, value)`.
-pub type SceneSpecialization = [(u32, u32); 18];
+pub type SceneSpecialization = [(u32, u32); 19];
 
 /// All specialization constants of a scene pipeline: the draw's and the frame's lights'.
 pub fn scene_specialization(key: &PipelineKey, lights: &LightLayout) -> SceneSpecialization {
     let (k, l) = (key.specialization(), lights.specialization());
-    [k[0], k[1], k[2], k[3], k[4], k[5], l[0], l[1], l[2], l[3], l[4], l[5], l[6], l[7], l[8], l[9], l[10], l[11]]
+    [k[0], k[1], k[2], k[3], k[4], k[5], k[6], l[0], l[1], l[2], l[3], l[4], l[5], l[6], l[7], l[8], l[9], l[10], l[11]]
 }
 
 /// A light's kind as `shaders/include/phong.glsl` numbers it: 0 directional, 1 point, 2 spot.
@@ -259,8 +259,10 @@ pub struct PipelineKey {
     pub emissive_map: bool,
     /// The material samples an ambient-occlusion map.
     pub occlusion_map: bool,
-    /// Phong-lit (else the unlit colour).
+    /// Lit (else the unlit colour).
     pub lit: bool,
+    /// Lit by metallic-roughness (Cook-Torrance) instead of Phong.
+    pub pbr: bool,
 }
 
 /// The lit fragment shader's specialization constants (`shaders/include/lit_frag.glsl`).
@@ -270,13 +272,14 @@ const SPEC_EMISSIVE_MAP: u32 = 2;
 const SPEC_LIT: u32 = 3;
 const SPEC_BACK_FACES: u32 = 10;
 const SPEC_OCCLUSION_MAP: u32 = 16;
+const SPEC_PBR: u32 = 18;
 
 impl PipelineKey {
     /// The lit shaders' specialization constants for this key: only what the draw uses is
     /// shaded (no sampling of absent maps, no lights for unlit materials, no facing test where
     /// back faces are culled). Vertex colours select the shader files instead
     /// ([`Self::vertex_shader`]): they change the stages' interface.
-    pub fn specialization(&self) -> [(u32, u32); 6] {
+    pub fn specialization(&self) -> [(u32, u32); 7] {
         [
             (SPEC_DIFFUSE_MAP, self.diffuse_map as u32),
             (SPEC_SPECULAR_MAP, self.specular_map as u32),
@@ -284,6 +287,7 @@ impl PipelineKey {
             (SPEC_LIT, self.lit as u32),
             (SPEC_BACK_FACES, (self.state().cull == Cull::None) as u32),
             (SPEC_OCCLUSION_MAP, self.occlusion_map as u32),
+            (SPEC_PBR, self.pbr as u32),
         ]
     }
 
@@ -340,7 +344,7 @@ impl PipelineKey {
     /// A debug name for the pipeline.
     pub fn name(&self) -> String {
         format!(
-            "scene.lit mask{:05b} {:?} blend{} ds{} wire{} maps{}{}{}{}{} lit{}",
+            "scene.lit mask{:05b} {:?} blend{} ds{} wire{} maps{}{}{}{}{} lit{} pbr{}",
             self.mask,
             self.topology,
             self.blend as u8,
@@ -351,7 +355,8 @@ impl PipelineKey {
             self.normal_map as u8,
             self.emissive_map as u8,
             self.occlusion_map as u8,
-            self.lit as u8
+            self.lit as u8,
+            self.pbr as u8
         )
     }
 }
@@ -695,6 +700,7 @@ mod tests {
         emissive_map: false,
         occlusion_map: false,
         lit: true,
+        pbr: false,
     };
 
     #[test]
@@ -782,7 +788,7 @@ mod tests {
     #[test]
     fn specialization_says_what_the_draw_uses() {
         let plain = KEY.specialization();
-        assert_eq!(plain, [(0, 0), (1, 0), (2, 0), (3, 1), (10, 0), (16, 0)], "no maps, lit, back faces culled");
+        assert_eq!(plain, [(0, 0), (1, 0), (2, 0), (3, 1), (10, 0), (16, 0), (18, 0)], "no maps, lit by Phong, back faces culled");
         let full = PipelineKey {
             mask: 0b1111,
             diffuse_map: true,
@@ -790,11 +796,12 @@ mod tests {
             emissive_map: true,
             occlusion_map: true,
             lit: false,
+            pbr: true,
             double_sided: true,
             ..KEY
         }
         .specialization();
-        assert_eq!(full, [(0, 1), (1, 1), (2, 1), (3, 0), (10, 1), (16, 1)]);
+        assert_eq!(full, [(0, 1), (1, 1), (2, 1), (3, 0), (10, 1), (16, 1), (18, 1)]);
         let lines = PipelineKey { topology: Topology::Lines, ..KEY }.specialization();
         assert_eq!(lines[4], (10, 1), "lines are never culled");
         let mapped = PipelineKey { mask: 0b11011, normal_map: true, ..KEY };
