@@ -261,3 +261,31 @@ fn mutated_files_fail_cleanly() {
     // Both outcomes occur, so the mutations reach past the JSON parser.
     assert!(ok > 50 && failed > 200, "{ok} loaded, {failed} failed");
 }
+
+fn own(name: &str) -> GltfData {
+    load_gltf(Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/lucerna/gltf").join(name)).unwrap_or_else(|e| panic!("{name}: {e}"))
+}
+
+#[test]
+fn alpha_modes_and_metallic_roughness_factors_are_read() {
+    let a = own("alpha_modes.gltf");
+    let modes: Vec<_> = a.materials.iter().map(|m| (m.alpha, m.double_sided)).collect();
+    assert_eq!(modes, vec![(AlphaMode::Opaque, false), (AlphaMode::Mask(0.5), true), (AlphaMode::Blend, false)]);
+    assert_eq!(a.images[0].get_pixel(31, 0).0[3], 255, "the ramp's opaque end");
+    let s = own("metal_rough_spheres.gltf");
+    assert_eq!((s.nodes.len(), s.materials.len(), s.meshes.len()), (25, 25, 25));
+    let m = &s.materials[s.meshes[s.nodes[s.node_named("metallic 3 roughness 1").unwrap()].mesh.unwrap()].primitives[0].material.unwrap()];
+    assert_eq!((m.metallic, m.roughness), (0.75, 0.25));
+}
+
+#[test]
+fn generated_tangents_match_the_ones_a_file_gives() {
+    let d = own("normal_mapped_planes.gltf");
+    let (mut generated, given) = (d.meshes[0].primitives[0].data.clone(), &d.meshes[1].primitives[0].data);
+    assert!(generated.tangents.is_none() && given.tangents.is_some());
+    generated.compute_tangents().unwrap();
+    for (a, b) in generated.tangents.unwrap().iter().zip(given.tangents.as_ref().unwrap()) {
+        assert!((*a - *b).abs().max_element() < 1e-4, "{a} vs {b}");
+    }
+    assert!(d.materials[0].normal_texture.is_some());
+}

@@ -91,7 +91,6 @@ fn shade(light: &Light, pbr: MetallicRoughness, p: Vec3) -> Vec3 {
     color
 }
 
-
 fn encode(linear: f32) -> f32 {
     let c = linear.clamp(0.0, 1.0);
     255.0 * if c <= 0.003_130_8 { c * 12.92 } else { 1.055 * c.powf(1.0 / 2.4) - 0.055 }

@@ -148,3 +148,30 @@ fn viewer_reports_a_malformed_gltf_naming_the_path() {
     let e = render_scene(&small(), |gfx| viewer::Viewer::new(gfx, &file, &ModelOptions::default())).err().expect("fails").to_string();
     assert!(e.contains("index_out_of_range.gltf") && e.contains("meshes[0].primitives[0].indices"), "{e}");
 }
+
+fn own_gltf(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/lucerna/gltf").join(name)
+}
+
+#[test]
+fn viewer_on_metallic_roughness_spheres_matches_its_reference() {
+    let init = |gfx: &mut lucerna::Gfx| viewer::Viewer::new(gfx, &own_gltf("metal_rough_spheres.gltf"), &ModelOptions::default());
+    assert_scene(
+        "viewer_gltf_metal_rough_spheres",
+        &Settings { width: 200, height: 150, ..viewer::settings() },
+        init,
+        Tolerance::default(),
+    );
+}
+
+#[test]
+fn viewer_on_gltf_alpha_modes_matches_its_reference() {
+    let init = |gfx: &mut lucerna::Gfx| viewer::Viewer::new(gfx, &own_gltf("alpha_modes.gltf"), &ModelOptions::default());
+    assert_scene("viewer_gltf_alpha_modes", &small(), init, Tolerance::default());
+}
+
+#[test]
+fn viewer_on_normal_mapped_gltf_planes_matches_its_reference() {
+    let init = |gfx: &mut lucerna::Gfx| viewer::Viewer::new(gfx, &own_gltf("normal_mapped_planes.gltf"), &ModelOptions::default());
+    assert_scene("viewer_gltf_normal_mapped_planes", &small(), init, Tolerance::default());
+}
