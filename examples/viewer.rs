@@ -93,6 +93,10 @@ impl App for Viewer {
         let camera = self.camera.camera();
         camera.apply(frame);
         frame.set_ambient(Vec3::splat(0.25));
+        if self.gltf.is_some() {
+            // Khronos PBR Neutral: what Khronos recommends for showing glTF base colours as authored.
+            frame.set_tonemap(Tonemap::Neutral, 1.0);
+        }
         let lights = self.graph.lights();
         if lights.is_empty() {
             // Key light from the upper left behind the viewer, a dimmer fill from the right.

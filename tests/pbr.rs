@@ -21,10 +21,11 @@ struct Quad {
     mesh: Mesh,
     material: Material,
     light: Light,
+    tonemap: (Tonemap, f32),
 }
 
 impl Quad {
-    fn new(gfx: &mut Gfx, light: Light, pbr: MetallicRoughness) -> lucerna::Result<Self> {
+    fn new(gfx: &mut Gfx, light: Light, pbr: MetallicRoughness, tonemap: (Tonemap, f32)) -> lucerna::Result<Self> {
         let data = MeshData {
             positions: vec![Vec3::new(-1.0, -1.0, 0.0), Vec3::new(1.0, -1.0, 0.0), Vec3::new(1.0, 1.0, 0.0), Vec3::new(-1.0, 1.0, 0.0)],
             normals: Some(vec![Vec3::Z; 4]),
@@ -35,7 +36,7 @@ impl Quad {
         let mesh = gfx.create_mesh("quad", &data)?;
         let material =
             gfx.create_material("quad.pbr", &MaterialDesc { diffuse: BASE.extend(1.0), pbr: Some(pbr), ..Default::default() })?;
-        Ok(Quad { mesh, material, light })
+        Ok(Quad { mesh, material, light, tonemap })
     }
 }
 
@@ -45,6 +46,7 @@ impl App for Quad {
         frame.set_camera(projection * Mat4::look_at_rh(EYE, Vec3::ZERO, Vec3::Y), EYE);
         frame.set_ambient(AMBIENT);
         frame.add_light(self.light);
+        frame.set_tonemap(self.tonemap.0, self.tonemap.1);
         frame.draw_mesh(&self.mesh, &self.material, Mat4::IDENTITY);
         Ok(())
     }
@@ -97,14 +99,28 @@ fn encode(linear: f32) -> f32 {
 }
 
 fn check(name: &str, light: Light, pbr: MetallicRoughness) {
+    check_mapped(name, light, pbr, (Tonemap::Off, 1.0));
+}
+
+/// The CPU's tonemap of linear `c` (lucerna::render::tonemap's, which the shader mirrors).
+fn map(c: Vec3, (tonemap, exposure): (Tonemap, f32)) -> Vec3 {
+    match tonemap {
+        Tonemap::Off => c,
+        Tonemap::Linear => c * exposure,
+        Tonemap::Aces => (c * exposure).map(lucerna::render::tonemap::aces),
+        Tonemap::Neutral => lucerna::render::tonemap::neutral(c * exposure),
+    }
+}
+
+fn check_mapped(name: &str, light: Light, pbr: MetallicRoughness, tonemap: (Tonemap, f32)) {
     let settings = Settings { width: SIZE, height: SIZE, clear_color: [0.0, 0.0, 0.0, 1.0], ..Default::default() };
-    let report = render_scene(&settings, |gfx| Quad::new(gfx, light, pbr)).unwrap_or_else(|e| panic!("{name}: {e}"));
+    let report = render_scene(&settings, |gfx| Quad::new(gfx, light, pbr, tonemap)).unwrap_or_else(|e| panic!("{name}: {e}"));
     assert_eq!(report.validation.errors + report.validation.warnings, 0, "{name}: validation");
     let (mut worst, mut brightest) = (0.0f32, 0.0f32);
     for py in (1..SIZE).step_by(3) {
         for px in (1..SIZE).step_by(3) {
             let p = Vec3::new(-1.0 + (px as f32 + 0.5) * 2.0 / SIZE as f32, 1.0 - (py as f32 + 0.5) * 2.0 / SIZE as f32, 0.0);
-            let expected = shade(&light, pbr, p);
+            let expected = map(shade(&light, pbr, p), tonemap);
             let got = report.image.get_pixel(px, py).0;
             for c in 0..3 {
                 let diff = (encode(expected[c]) - f32::from(got[c])).abs();
@@ -148,4 +164,32 @@ fn a_half_metal_under_a_spot_light_matches_the_cpu_brdf() {
 #[test]
 fn a_grazing_directional_light_matches_the_cpu_brdf() {
     check("dielectric r0.2 sun", Light::directional(Vec3::new(0.6, -0.3, -0.7)).with_intensity(1.2), MetallicRoughness::new(0.0, 0.2));
+}
+
+fn bright_point() -> Light {
+    point().with_intensity(6.0)
+}
+
+#[test]
+fn khronos_neutral_tonemapping_matches_the_cpu_curve() {
+    check_mapped("neutral", bright_point(), MetallicRoughness::new(0.0, 0.4), (Tonemap::Neutral, 0.8));
+}
+
+#[test]
+fn aces_tonemapping_matches_the_cpu_curve() {
+    check_mapped("aces", bright_point(), MetallicRoughness::new(1.0, 0.35), (Tonemap::Aces, 1.5));
+}
+
+#[test]
+fn exposure_alone_scales_before_clipping() {
+    check_mapped("linear", point(), MetallicRoughness::new(0.0, 0.6), (Tonemap::Linear, 0.5));
+}
+
+#[test]
+fn a_bad_exposure_fails_the_frame() {
+    let settings = Settings { width: 16, height: 16, ..Default::default() };
+    let e = render_scene(&settings, |gfx| Quad::new(gfx, point(), MetallicRoughness::new(0.0, 0.5), (Tonemap::Aces, f32::NAN)))
+        .err()
+        .expect("fails");
+    assert!(e.to_string().contains("exposure NaN"), "{e}");
 }

@@ -16,6 +16,7 @@
 #include "phong.glsl"
 #include "fog.glsl"
 #include "shadow.glsl"
+#include "tonemap.glsl"
 
 // The vertex stage's three outputs (lit_vert.glsl says why the uv is packed in them).
 layout(location = 0) in vec4 v_world;  // xyz world position, w u
@@ -189,5 +190,5 @@ void main() {
     if (DEBUG_CASCADES && SHADOWED_DIRECTIONAL > 0u) {
         color = mix(color, cascade_tint(directional_cascade(light_at(0u), 0u, v_world.xyz)), 0.4);
     }
-    out_color = vec4(apply_fog(color, v_world.xyz), base.a);
+    out_color = vec4(apply_fog(tonemap(color), v_world.xyz), base.a);
 }

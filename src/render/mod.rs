@@ -22,6 +22,7 @@ pub mod sky;
 pub mod tangent;
 pub mod text;
 pub mod texture;
+pub mod tonemap;
 
 pub use crate::backend::{Blend, Cull, GfxDesc, Msaa, PipelineDesc, VertexAttribute, VertexFormat, VertexLayout};
 pub use crate::color::srgb_to_linear;
@@ -40,3 +41,4 @@ pub use shadow::{DebugView, ShadowFilter, ShadowSettings};
 pub use sky::Sky;
 pub use text::{Font, GridLayout, TextStyle};
 pub use texture::{Texture, TextureOptions, Wrap};
+pub use tonemap::Tonemap;

@@ -16,6 +16,7 @@ use super::resources::{Buffer, Pipeline};
 use super::shadow::{self, DebugView, ShadowSettings, ShadowedLight};
 use super::sky::Sky;
 use super::text::{Font, TextStyle};
+use super::tonemap::Tonemap;
 use crate::backend::batch::{DrawHeader, Instance, PipelineKey, SceneBatch, TextBatch};
 use crate::backend::{CustomDraw, MAX_VERTEX_BUFFERS};
 
@@ -106,6 +107,17 @@ impl<'a> Pass<'a> {
                 self.error.get_or_insert(e);
             }
         }
+    }
+
+    /// Maps this frame's lit colour through `tonemap` after scaling it by `exposure` (> 0; 1
+    /// leaves it as lit). See [`crate::render::tonemap`]. A bad exposure maps nothing and fails
+    /// the frame with the reason.
+    pub fn set_tonemap(&mut self, tonemap: Tonemap, exposure: f32) {
+        if !(exposure.is_finite() && exposure > 0.0) {
+            self.error.get_or_insert(crate::Error::InvalidArgument(format!("tonemap exposure {exposure} must be finite and above 0")));
+            return;
+        }
+        self.scene.tonemap = (tonemap.mode(), exposure);
     }
 
     /// Draws `sky` where this frame's scene leaves the background (after the opaque draws, at
