@@ -9,13 +9,13 @@ use std::process::ExitCode;
 use std::sync::Arc;
 
 use lucerna::prelude::*;
-use lucerna::render::TextStyle;
+use lucerna::render::{Environment, TextStyle};
 use lucerna::scene::{GltfInstance, GltfScene, LocalTransform, ModelOptions, NodeId, SceneGraph};
 
 /// The viewer: a scene graph holding the model, an orbit camera, a key and a fill light.
 pub struct Viewer {
     graph: SceneGraph,
-    gltf: Option<(Arc<GltfScene>, GltfInstance)>,
+    gltf: Option<(Arc<GltfScene>, GltfInstance, Arc<Environment>)>,
     camera: OrbitCamera,
     framed: bool,
     show_tree: bool,
@@ -30,7 +30,8 @@ impl Viewer {
         let gltf = if is_gltf {
             let scene = GltfScene::load(gfx, path)?;
             let instance = scene.instantiate(&mut graph, None, &path.display().to_string(), scene.data.default_scene)?;
-            Some((scene, instance))
+            // Image-based light from a neutral studio: metals need something to reflect.
+            Some((scene, instance, gfx.studio_environment()?))
         } else {
             let model = Model::load_with(gfx, path, options)?;
             let node = graph.add(None, path.display().to_string(), LocalTransform::Matrix(Mat4::IDENTITY))?;
@@ -72,7 +73,7 @@ impl Viewer {
 
 impl App for Viewer {
     fn render(&mut self, frame: &mut Frame<'_>) -> lucerna::Result<()> {
-        if let Some((scene, instance)) = &self.gltf
+        if let Some((scene, instance, _)) = &self.gltf
             && let Some(animation) = scene.data.animations.first()
         {
             let duration = animation.duration().max(1e-3) as f64;
@@ -93,8 +94,11 @@ impl App for Viewer {
         let camera = self.camera.camera();
         camera.apply(frame);
         frame.set_ambient(Vec3::splat(0.25));
-        if self.gltf.is_some() {
-            // Khronos PBR Neutral: what Khronos recommends for showing glTF base colours as authored.
+        if let Some((_, _, environment)) = &self.gltf {
+            // The studio's light replaces the flat ambient; Khronos PBR Neutral is what Khronos
+            // recommends for showing glTF base colours as authored.
+            frame.set_ambient(Vec3::ZERO);
+            frame.set_environment(environment, 1.0);
             frame.set_tonemap(Tonemap::Neutral, 1.0);
         }
         let lights = self.graph.lights();

@@ -193,3 +193,75 @@ fn a_bad_exposure_fails_the_frame() {
         .expect("fails");
     assert!(e.to_string().contains("exposure NaN"), "{e}");
 }
+
+/// A quad lit only by a uniform environment: irradiance and every prefiltered level are the
+/// environment's colour, so each pixel is `diffuse · C + C · (f0 · A + B)`, with A and B read
+/// from the split-sum table the GPU samples (bilinear, as its sampler).
+struct Lit {
+    quad: Quad,
+    environment: std::sync::Arc<lucerna::render::Environment>,
+}
+
+impl App for Lit {
+    fn render(&mut self, frame: &mut Frame<'_>) -> lucerna::Result<()> {
+        let projection = Mat4::orthographic_rh(-1.0, 1.0, -1.0, 1.0, 0.1, 10.0);
+        frame.set_camera(projection * Mat4::look_at_rh(EYE, Vec3::ZERO, Vec3::Y), EYE);
+        frame.set_ambient(Vec3::ZERO);
+        frame.set_environment(&self.environment, 0.8);
+        frame.draw_mesh(&self.quad.mesh, &self.quad.material, Mat4::IDENTITY);
+        Ok(())
+    }
+}
+
+const SKY: [u8; 3] = [180, 200, 230];
+
+fn table_at(table: &lucerna::image::RgbaImage, n_v: f32, roughness: f32) -> (f32, f32) {
+    let n = table.width() as f32;
+    let (fx, fy) = (n_v * n - 0.5, roughness * n - 0.5);
+    let (x0, y0) = (fx.floor(), fy.floor());
+    let (tx, ty) = (fx - x0, fy - y0);
+    let at = |x: f32, y: f32, c: usize| {
+        let (x, y) = ((x.clamp(0.0, n - 1.0)) as u32, (y.clamp(0.0, n - 1.0)) as u32);
+        f32::from(table.get_pixel(x, y)[c]) / 255.0
+    };
+    let sample = |c| {
+        let top = at(x0, y0, c) * (1.0 - tx) + at(x0 + 1.0, y0, c) * tx;
+        let bottom = at(x0, y0 + 1.0, c) * (1.0 - tx) + at(x0 + 1.0, y0 + 1.0, c) * tx;
+        top * (1.0 - ty) + bottom * ty
+    };
+    (sample(0), sample(1))
+}
+
+#[test]
+fn a_uniform_environment_lights_metals_and_dielectrics_as_the_split_sum_says() {
+    let table = lucerna::render::ibl::brdf_table();
+    let sky = Vec3::new(
+        lucerna::render::srgb_to_linear(f32::from(SKY[0]) / 255.0),
+        lucerna::render::srgb_to_linear(f32::from(SKY[1]) / 255.0),
+        lucerna::render::srgb_to_linear(f32::from(SKY[2]) / 255.0),
+    ) * 0.8;
+    for pbr in [MetallicRoughness::new(0.0, 0.5), MetallicRoughness::new(1.0, 0.3), MetallicRoughness::new(0.6, 0.9)] {
+        let settings = Settings { width: SIZE, height: SIZE, clear_color: [0.0, 0.0, 0.0, 1.0], ..Default::default() };
+        let report = render_scene(&settings, |gfx| {
+            let faces: [lucerna::image::RgbaImage; 6] =
+                std::array::from_fn(|_| lucerna::image::RgbaImage::from_pixel(8, 8, lucerna::image::Rgba([SKY[0], SKY[1], SKY[2], 255])));
+            let environment = std::sync::Arc::new(gfx.create_environment("uniform", &faces, 8)?);
+            Ok(Lit { quad: Quad::new(gfx, Light::directional(Vec3::NEG_Z), pbr, (Tonemap::Off, 1.0))?, environment })
+        })
+        .unwrap();
+        assert_eq!(report.validation.errors + report.validation.warnings, 0);
+        let base = linear_rgb(BASE);
+        let f0 = Vec3::splat(0.04).lerp(base, pbr.metallic);
+        for (px, py) in [(5, 5), (32, 32), (58, 20), (10, 50)] {
+            let p = Vec3::new(-1.0 + (px as f32 + 0.5) * 2.0 / SIZE as f32, 1.0 - (py as f32 + 0.5) * 2.0 / SIZE as f32, 0.0);
+            let n_v = (EYE - p).normalize().z;
+            let (a, b) = table_at(&table, n_v, pbr.roughness);
+            let expected = base * (1.0 - pbr.metallic) * sky + sky * (f0 * a + Vec3::splat(b));
+            let got = report.image.get_pixel(px, py).0;
+            for c in 0..3 {
+                let diff = (encode(expected[c]) - f32::from(got[c])).abs();
+                assert!(diff <= 3.0, "{pbr:?} pixel ({px},{py}) channel {c}: GPU {} vs CPU {:.1}", got[c], encode(expected[c]));
+            }
+        }
+    }
+}

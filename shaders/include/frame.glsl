@@ -9,7 +9,7 @@ layout(set = 0, binding = 0) uniform FrameUniforms {
     uvec4 counts;         // lights: x directional, y point, z spot, w all (grouped in that order)
     vec4 fog_color;       // rgb linear (fog.glsl)
     vec4 fog;             // x end, y 1/(end - start) (linear); z density (exponential forms)
-    vec4 exposure;        // x exposure multiplier (tonemap.glsl)
+    vec4 exposure;        // x exposure multiplier (tonemap.glsl), y environment intensity (ibl.glsl)
 } frame;
 
 #endif

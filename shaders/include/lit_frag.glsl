@@ -17,6 +17,7 @@
 #include "fog.glsl"
 #include "shadow.glsl"
 #include "tonemap.glsl"
+#include "ibl.glsl"
 
 // The vertex stage's three outputs (lit_vert.glsl says why the uv is packed in them).
 layout(location = 0) in vec4 v_world;  // xyz world position, w u
@@ -153,16 +154,31 @@ void main() {
     uint directional = DIRECTIONAL_LIGHTS == LIGHTS_DYNAMIC ? frame.counts.x : DIRECTIONAL_LIGHTS;
     uint points = POINT_LIGHTS == LIGHTS_DYNAMIC ? frame.counts.y : POINT_LIGHTS;
     uint spots = SPOT_LIGHTS == LIGHTS_DYNAMIC ? frame.counts.z : SPOT_LIGHTS;
-    vec3 ambient = frame.ambient.rgb;
+    float occlusion = 1.0;
     if (HAS_OCCLUSION_MAP) {
-        float occlusion = texture(occlusion_map, uv).r;
-        ambient *= PBR ? 1.0 + material.specular.z * (occlusion - 1.0) : occlusion;
+        occlusion = texture(occlusion_map, uv).r;
+        occlusion = PBR ? 1.0 + material.specular.z * (occlusion - 1.0) : occlusion;
     }
+    vec3 ambient = frame.ambient.rgb * occlusion;
     Lighting sum = Lighting(ambient, vec3(0.0));
     if (PBR) {
-        // The ambient light's reflection: its colour through the split-sum BRDF's analytic
-        // fit (Karis, "Physically Based Shading on Mobile", 2014).
-        sum.specular = ambient * env_brdf_approx(s.f0, roughness, max(dot(n, v), 1e-4));
+        // Light from everywhere, reflected by the specular lobe: the ambient colour, plus the
+        // environment prefiltered for this roughness (IBL), through the split-sum BRDF — its
+        // table with an environment, Karis' analytic fit of it without ("Physically Based
+        // Shading on Mobile", 2014: no texture read where there is nothing to light).
+        float n_v = max(dot(n, v), 1e-4);
+        vec3 around = ambient;
+        vec3 scale_bias;
+        if (IBL) {
+            float strength = frame.exposure.y * occlusion;
+            sum.diffuse += environment_irradiance(n) * strength;
+            around += environment_radiance(reflect(-v, n), roughness) * strength;
+            vec2 ab = environment_brdf(n_v, roughness);
+            scale_bias = s.f0 * ab.x + ab.y;
+        } else {
+            scale_bias = env_brdf_approx(s.f0, roughness, n_v);
+        }
+        sum.specular = around * scale_bias;
     }
     // The shadowed lights (the first SHADOWED_* of each kind) are shaded at indices fixed when
     // the pipeline is built, the others in loops: Mesa 22.3's lavapipe keeps loops rolled, so

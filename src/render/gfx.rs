@@ -173,6 +173,11 @@ impl Gfx {
         })
     }
 
+    /// The white 1×1 texture's handle (what absent maps and environments bind).
+    pub(crate) fn white_handle(&self) -> crate::backend::batch::TextureHandle {
+        self.white.handle()
+    }
+
     /// A material (its uniform block, its maps and the backend's binding of them).
     pub fn create_material(&self, name: &str, desc: &MaterialDesc) -> Result<Material> {
         desc.check(name)?;

@@ -6,8 +6,10 @@
 //! that name a backend ([`raw_vulkan`], and `raw_gl` with the `opengl` feature).
 
 pub mod cube_map;
+pub mod environment;
 pub mod fog;
 pub mod gfx;
+pub mod ibl;
 pub mod light;
 pub mod material;
 pub mod mesh;
@@ -28,6 +30,7 @@ pub use crate::backend::{Blend, Cull, GfxDesc, Msaa, PipelineDesc, VertexAttribu
 pub use crate::color::srgb_to_linear;
 pub use crate::shaders;
 pub use cube_map::CubeMap;
+pub use environment::Environment;
 pub use fog::{Fog, FogFalloff};
 pub use gfx::{Gfx, save_png};
 pub use light::{Attenuation, Light};

@@ -7,6 +7,7 @@ use std::ops::Range;
 use bytemuck::Pod;
 use glam::{Mat4, Vec3, Vec4};
 
+use super::environment::Environment;
 use super::fog::Fog;
 use super::gfx::Gfx;
 use super::light::Light;
@@ -19,6 +20,7 @@ use super::text::{Font, TextStyle};
 use super::tonemap::Tonemap;
 use crate::backend::batch::{DrawHeader, Instance, PipelineKey, SceneBatch, TextBatch};
 use crate::backend::{CustomDraw, MAX_VERTEX_BUFFERS};
+use std::sync::Arc;
 
 /// Records draws into the current frame. Obtained through the app layer's `Frame`.
 pub struct Pass<'a> {
@@ -40,12 +42,17 @@ pub struct Pass<'a> {
     pub(crate) overlay_on: bool,
     /// The first error of a draw that could not be recorded, returned when the pass finishes.
     error: Option<crate::Error>,
+    /// The frame's environment, held until the frame is submitted (the batch has its handles).
+    environment: Option<Arc<Environment>>,
 }
 
 impl<'a> Pass<'a> {
     /// A pass of the frame being recorded (`drawn`), or one that only warms pipelines.
     pub(crate) fn new(gfx: &'a Gfx, size: (u32, u32), drawn: bool) -> Self {
-        let (scene, text) = gfx.take_batches(drawn);
+        let (mut scene, text) = gfx.take_batches(drawn);
+        // No environment until one is set: the bindings hold the white texture (never read).
+        let white = gfx.white_handle();
+        scene.environment = ([white, white], 0.0);
         Pass {
             gfx,
             size,
@@ -58,6 +65,7 @@ impl<'a> Pass<'a> {
             show_shadow_maps: false,
             overlay_on: false,
             error: None,
+            environment: None,
         }
     }
 
@@ -107,6 +115,20 @@ impl<'a> Pass<'a> {
                 self.error.get_or_insert(e);
             }
         }
+    }
+
+    /// Lights this frame's metallic-roughness materials by `environment` as well (diffuse and
+    /// specular image-based light, scaled by `intensity`, > 0), on top of the ambient colour
+    /// and the lights. Phong materials are not changed. A bad intensity lights nothing by it and
+    /// fails the frame with the reason.
+    pub fn set_environment(&mut self, environment: &Arc<Environment>, intensity: f32) {
+        if !(intensity.is_finite() && intensity > 0.0) {
+            self.error
+                .get_or_insert(crate::Error::InvalidArgument(format!("environment intensity {intensity} must be finite and above 0")));
+            return;
+        }
+        self.scene.environment = (environment.handles(), intensity);
+        self.environment = Some(environment.clone());
     }
 
     /// Maps this frame's lit colour through `tonemap` after scaling it by `exposure` (> 0; 1

@@ -162,6 +162,8 @@ pub struct LightLayout {
     pub debug_cascades: bool,
     /// The frame's tonemap (`render::tonemap::Tonemap::mode`; 0 off).
     pub tonemap: u32,
+    /// The frame has an environment (image-based light for metallic-roughness materials).
+    pub ibl: bool,
     /// Which shadowed lights filter with the tent (`render::shadow::ShadowFilter::Tent`): bit
     /// `d` for the `d`-th shadowed directional light, `4 + p` for the `p`-th point light,
     /// `8 + s` for the `s`-th spot light (`SHADOW_TENT` in `shaders/include/shadow.glsl`).
@@ -170,8 +172,8 @@ pub struct LightLayout {
 
 impl LightLayout {
     /// The lit shaders' light, fog, shadow, debug-view and tonemap specialization constants
-    /// (ids 4–9, 11–15, 17, 19).
-    pub fn specialization(&self) -> [(u32, u32); 13] {
+    /// and image-based light (ids 4–9, 11–15, 17, 19, 20).
+    pub fn specialization(&self) -> [(u32, u32); 14] {
         let count = |n: u32| if n > MAX_FIXED_LIGHTS { LIGHTS_DYNAMIC } else { n };
         [
             (4, count(self.counts[0])),
@@ -187,17 +189,18 @@ impl LightLayout {
             (15, self.debug_cascades as u32),
             (17, self.tent),
             (19, self.tonemap),
+            (20, self.ibl as u32),
         ]
     }
 }
 
 /// A scene pipeline's specialization constants: `(constant_id, value)`.
-pub type SceneSpecialization = [(u32, u32); 20];
+pub type SceneSpecialization = [(u32, u32); 21];
 
 /// All specialization constants of a scene pipeline: the draw's and the frame's lights'.
 pub fn scene_specialization(key: &PipelineKey, lights: &LightLayout) -> SceneSpecialization {
     let (k, l) = (key.specialization(), lights.specialization());
-    [k[0], k[1], k[2], k[3], k[4], k[5], k[6], l[0], l[1], l[2], l[3], l[4], l[5], l[6], l[7], l[8], l[9], l[10], l[11], l[12]]
+    [k[0], k[1], k[2], k[3], k[4], k[5], k[6], l[0], l[1], l[2], l[3], l[4], l[5], l[6], l[7], l[8], l[9], l[10], l[11], l[12], l[13]]
 }
 
 /// A light's kind as `shaders/include/phong.glsl` numbers it: 0 directional, 1 point, 2 spot.
@@ -451,6 +454,10 @@ pub struct SceneBatch {
     pub debug_cascades: bool,
     /// This frame's tonemap mode (0 off) and exposure.
     pub tonemap: (u32, f32),
+    /// The environment's prefiltered atlas and split-sum table (`shaders/include/ibl.glsl`,
+    /// set 0 bindings 5 and 6): white 1×1 textures when the frame has none (the render layer
+    /// sets them every frame), and its intensity (0: none).
+    pub environment: ([super::TextureHandle; 2], f32),
 }
 
 impl Default for SceneBatch {
@@ -478,6 +485,7 @@ impl Default for SceneBatch {
             sky_map: None,
             debug_cascades: false,
             tonemap: (0, 1.0),
+            environment: Default::default(),
         }
     }
 }
@@ -574,6 +582,7 @@ impl SceneBatch {
         self.sky_map = None;
         self.debug_cascades = false;
         self.tonemap = (0, 1.0);
+        self.environment.1 = 0.0;
         let defaults = SceneBatch::default();
         (self.view_projection, self.camera_position, self.ambient, self.wireframe, self.fog) =
             (defaults.view_projection, defaults.camera_position, defaults.ambient, defaults.wireframe, defaults.fog);
@@ -665,7 +674,7 @@ impl SceneBatch {
             counts: UVec4::new(d, p, s, self.lights.len() as u32),
             fog_color: self.fog.color,
             fog: self.fog.params,
-            exposure: Vec4::new(self.tonemap.1, 0.0, 0.0, 0.0),
+            exposure: Vec4::new(self.tonemap.1, self.environment.1, 0.0, 0.0),
         }
     }
 
@@ -688,6 +697,7 @@ impl SceneBatch {
             shadowed,
             debug_cascades: self.debug_cascades,
             tonemap: self.tonemap.0,
+            ibl: self.environment.1 > 0.0,
             tent: self.tent_filters(),
         }
     }
@@ -773,12 +783,13 @@ mod tests {
                 shadowed: [0; 3],
                 debug_cascades: false,
                 tonemap: 0,
+                ibl: false,
                 tent: 0,
             }
         );
         assert_eq!(
             layout.specialization(),
-            [(4, 1), (5, 2), (6, 1), (7, 0), (8, 0), (9, 0), (11, 0), (12, 0), (13, 0), (14, 0), (15, 0), (17, 0), (19, 0)]
+            [(4, 1), (5, 2), (6, 1), (7, 0), (8, 0), (9, 0), (11, 0), (12, 0), (13, 0), (14, 0), (15, 0), (17, 0), (19, 0), (20, 0)]
         );
         batch.lights = (0..200).map(|i| light(1.0, i as f32)).collect();
         let many = batch.light_layout();
@@ -791,6 +802,7 @@ mod tests {
             shadowed: [0; 3],
             debug_cascades: false,
             tonemap: 0,
+            ibl: false,
             tent: 0,
         };
         assert_eq!(many, expected);

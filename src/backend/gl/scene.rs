@@ -31,6 +31,8 @@ const SHADOW_VIEWS: u32 = 3;
 const MATERIAL_UNIFORMS: u32 = 8;
 /// The material's maps (diffuse, specular, normal, emissive, occlusion) at units 9–13.
 const FIRST_MAP_UNIT: u32 = 9;
+/// The texture units of `shaders/include/ibl.glsl`'s environment atlas and split-sum table.
+const ENVIRONMENT_UNITS: [u32; 2] = [5, 6];
 /// Bytes of the lit shaders' uniform light block.
 const UNIFORM_LIGHTS_SIZE: usize = MAX_UNIFORM_LIGHTS * LIGHT_SIZE as usize;
 /// The vertex-buffer binding of the instance stream (locations 4–8).
@@ -133,6 +135,9 @@ impl GlScene {
             gl.bind_buffer_base(glow::UNIFORM_BUFFER, UNIFORM_LIGHTS, Some(self.uniform_lights.buffer));
             gl.bind_buffer_base(glow::SHADER_STORAGE_BUFFER, STORAGE_LIGHTS, Some(self.storage_lights.buffer));
             gl.bind_vertex_array(Some(self.vao));
+            // The environment atlas and split-sum table (set 0, bindings 5 and 6: units 5, 6).
+            bind_texture(gl, ENVIRONMENT_UNITS[0], frame.environment.0[0]);
+            bind_texture(gl, ENVIRONMENT_UNITS[1], frame.environment.0[1]);
             if !frame.shadow_views.is_empty() {
                 self.casters.clear();
                 self.casters.extend(shadow::shadow_casters(&self.draws).copied());

@@ -14,7 +14,7 @@ use super::shadow::ShadowRenderer;
 use crate::backend::batch::{
     ABSENT_COLOR, ABSENT_NORMAL, ABSENT_UV, ATTRIBUTE_SIZES, FRAME_UNIFORMS_SIZE, GpuSky, INSET_STATE, INSTANCE_SIZE, InstanceArena,
     LIGHT_SIZE, LightLayout, MAX_UNIFORM_LIGHTS, MaterialBinding, PipelineKey, PreparedDraw, SHADOW_VIEWS_SIZE, SKY_STATE, SceneBatch,
-    ShadowInset, TANGENT_LOCATION, TextureBinding, scene_specialization, shadow,
+    ShadowInset, TANGENT_LOCATION, TextureBinding, TextureHandle, scene_specialization, shadow,
 };
 use crate::backend::desc::{Topology, VertexAttribute, VertexFormat, VertexLayout};
 use crate::backend::vulkan::descriptor::PooledSet;
@@ -33,6 +33,9 @@ struct Slot {
     shadow_views: Owned<RawBuffer>,
     /// The shadow array view the set binds (re-pointed when the array grows).
     shadow_image: vk::ImageView,
+    /// The environment atlas and split-sum table the set binds (bindings 5 and 6; written
+    /// before the slot's first draw, re-pointed when the frame's environment changes).
+    environment: [TextureHandle; 2],
     set: Owned<PooledSet>,
     /// The shadow-map insets' set (`DebugView::ShadowMaps`, made at first use) and the array
     /// view it binds.
@@ -87,6 +90,8 @@ impl SceneRenderer {
                 (2, vk::DescriptorType::STORAGE_BUFFER, f),
                 (3, vk::DescriptorType::UNIFORM_BUFFER, f),
                 (4, vk::DescriptorType::COMBINED_IMAGE_SAMPLER, f),
+                (5, vk::DescriptorType::COMBINED_IMAGE_SAMPLER, f),
+                (6, vk::DescriptorType::COMBINED_IMAGE_SAMPLER, f),
             ],
         )?;
         let material_layout = device.create_set_layout(
@@ -149,6 +154,7 @@ impl SceneRenderer {
             instance_capacity: instances,
             shadow_views,
             shadow_image: vk::ImageView::null(),
+            environment: [TextureHandle::default(); 2],
             set,
             inset_set: None,
         };
@@ -295,6 +301,9 @@ impl SceneRenderer {
         let total = batch.prepare(&mut draws);
         let lights = batch.light_layout();
         self.upload_frame_data(slot_index, batch, &draws, total)?;
+        if self.slots[slot_index].environment != batch.environment.0 {
+            write_environment_binding(&self.device, batch.environment.0, &mut self.slots[slot_index]);
+        }
         if !batch.shadow_views.is_empty() {
             self.record_shadows(slot_index, batch, &draws)?;
         }
@@ -548,6 +557,28 @@ fn write_shadow_binding(device: &Device, binding: vk::DescriptorImageInfo, slot:
     // SAFETY: see above.
     unsafe { device.raw.update_descriptor_sets(&[write], &[]) };
     slot.shadow_image = binding.image_view;
+}
+
+/// Points a slot's set at the frame's environment textures (bindings 5 and 6); the set is not
+/// in use (its frame's fence was waited, or it is new) and not yet bound this frame.
+fn write_environment_binding(device: &Device, textures: [TextureHandle; 2], slot: &mut Slot) {
+    let images = textures.map(|t| {
+        [vk::DescriptorImageInfo {
+            sampler: vk::Sampler::from_raw(t.sampler),
+            image_view: vk::ImageView::from_raw(t.image),
+            image_layout: vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL,
+        }]
+    });
+    let writes = [5, 6].map(|binding| {
+        vk::WriteDescriptorSet::default()
+            .dst_set(slot.set.set)
+            .dst_binding(binding)
+            .descriptor_type(vk::DescriptorType::COMBINED_IMAGE_SAMPLER)
+            .image_info(&images[binding as usize - 5])
+    });
+    // SAFETY: see above.
+    unsafe { device.raw.update_descriptor_sets(&writes, &[]) };
+    slot.environment = textures;
 }
 
 /// The vertex buffers and offsets of a draw's four attribute streams (absent ones read the
