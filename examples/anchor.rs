@@ -38,10 +38,17 @@ pub struct AnchorScene {
 impl AnchorScene {
     /// Builds scene `name` (one of [`SCENES`]).
     pub fn new(gfx: &mut Gfx, name: &str) -> lucerna::Result<Self> {
+        AnchorScene::shaded(gfx, name, None)
+    }
+
+    /// Scene `name` with its materials shaded by metallic-roughness `pbr` instead of Phong
+    /// (`None`: Phong, the anchor's definition): the bench's `pbr` figures.
+    pub fn shaded(gfx: &mut Gfx, name: &str, pbr: Option<MetallicRoughness>) -> lucerna::Result<Self> {
         let material = |diffuse: Vec3| MaterialDesc {
             diffuse: srgb(diffuse).extend(1.0),
             specular: srgb(Vec3::splat(anchor::SPECULAR)),
             shininess: anchor::SHININESS,
+            pbr,
             ..Default::default()
         };
         let (entities, scene) = match name {

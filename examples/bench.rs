@@ -60,7 +60,7 @@ use lucerna::app::Args;
 use lucerna::scene::{Model, ModelOptions};
 use lucerna::{Settings, ValidationMode};
 
-const SCENES: &str = "triangle, text-10k, showcase, cubes-1k, cubes-10k, terrain-256, sphere-100k, shadows, model, obj-load, gltf-load, nodes-10k, noise, procedural";
+const SCENES: &str = "triangle, text-10k, showcase, cubes-1k, cubes-10k, terrain-256, sphere-100k, shadows, model, obj-load, gltf-load, nodes-10k, pbr, noise, procedural";
 
 /// Interleaved runs per path; the fastest of each is reported.
 const ROUNDS: usize = 3;
@@ -236,6 +236,7 @@ fn run() -> lucerna::Result<()> {
             }
         }
         "shadows" => shadows_bench(args.frames.unwrap_or(SHADOW_FRAMES))?,
+        "pbr" => pbr_bench(args.frames.unwrap_or(ANCHOR_FRAMES))?,
         "noise" => noise_bench(),
         "procedural" => procedural_bench()?,
         other => return Err(lucerna::Error::InvalidArgument(format!("unknown scene {other:?}; scenes: {SCENES}"))),
@@ -326,6 +327,33 @@ fn shadows_bench(frames: u32) -> lucerna::Result<()> {
 
 /// An anchor scene: the public-API app of `examples/anchor.rs` against the limit renderer of
 /// `support/raw_anchor.rs` (and GL when compiled in), alternated `ANCHOR_ROUNDS` times; medians.
+/// `cubes-1k` and `sphere-100k` with metallic-roughness materials (dielectric, roughness 0.5)
+/// against the same scenes in Phong: five rounds each, which shading runs first alternating;
+/// `pbr_vs_phong` is the median of the rounds' fps ratios.
+fn pbr_bench(frames: u32) -> lucerna::Result<()> {
+    let settings = Settings { frames, headless: true, validation: ValidationMode::Off, ..anchor_scenes::settings() };
+    for scene in ["cubes-1k", "sphere-100k"] {
+        let (mut phong, mut pbr) = (Vec::new(), Vec::new());
+        let run = |shading| engine(&settings, |gfx| anchor_scenes::AnchorScene::shaded(gfx, scene, shading));
+        for round in 0..5 {
+            let metal = Some(lucerna::render::MetallicRoughness::new(0.0, 0.5));
+            if round % 2 == 0 {
+                phong.push(run(None)?);
+                pbr.push(run(metal)?);
+            } else {
+                pbr.push(run(metal)?);
+                phong.push(run(None)?);
+            }
+        }
+        let ratios = paired_ratios(&pbr, &phong);
+        let (Some(phong), Some(pbr)) = (median(phong), median(pbr)) else { continue };
+        println!("{}", pbr.line(scene, "engine-pbr"));
+        println!("{}", phong.line(scene, "engine"));
+        println!("scene={scene} pbr_vs_phong={:.3} rounds={}", median_of(&ratios), list(&ratios));
+    }
+    Ok(())
+}
+
 fn anchor_bench(scene: &str, frames: u32) -> lucerna::Result<()> {
     let settings = Settings { frames, headless: true, validation: ValidationMode::Off, ..anchor_scenes::settings() };
     let (mut raw, mut eng, mut gl) = (Vec::new(), Vec::new(), Vec::new());

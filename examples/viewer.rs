@@ -80,6 +80,9 @@ impl App for Viewer {
             instance.animate(&mut self.graph, animation, (frame.time() % duration) as f32)?;
         }
         self.graph.update();
+        if let Some((scene, instance, _)) = &self.gltf {
+            instance.skin(frame.gfx(), scene, &mut self.graph)?;
+        }
         if !self.framed {
             if let Some(bounds) = self.graph.scene_bounds() {
                 self.camera.frame(&bounds, frame.aspect());

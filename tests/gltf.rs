@@ -75,7 +75,7 @@ fn hierarchies_list_children_and_names() {
     assert_eq!(d.meshes[d.nodes[top_left].mesh.unwrap()].name, "TopLeftMesh");
     assert!(d.materials[0].double_sided, "BackPlaneMaterial is double-sided");
     let r = sample("RiggedSimple.gltf");
-    assert_eq!((r.nodes.len(), r.skins), (5, 1));
+    assert_eq!((r.nodes.len(), r.skins.len(), r.skins[0].joints.len()), (5, 1, 2));
     // Depth 4: node 0 → 4 → 2 → 3.
     assert_eq!((r.nodes[0].children.clone(), r.nodes[4].children.clone(), r.nodes[2].children.clone()), (vec![4, 1], vec![2], vec![3]));
     assert!(matches!(r.nodes[0].transform, NodeTransform::Matrix(_)) && matches!(r.nodes[2].transform, NodeTransform::Trs { .. }));
@@ -288,4 +288,45 @@ fn generated_tangents_match_the_ones_a_file_gives() {
         assert!((*a - *b).abs().max_element() < 1e-4, "{a} vs {b}");
     }
     assert!(d.materials[0].normal_texture.is_some());
+}
+
+/// Joint matrices of `skin` for world matrices `world` (the mesh node's inverse world × the
+/// joint's world × its inverse bind matrix).
+fn joint_matrices(d: &GltfData, world: &[Option<lucerna::glam::Mat4>], mesh_node: usize) -> Vec<lucerna::glam::Mat4> {
+    let skin = &d.skins[d.nodes[mesh_node].skin.unwrap()];
+    let to_mesh = world[mesh_node].unwrap().inverse();
+    skin.joints.iter().zip(&skin.inverse_bind).map(|(&j, ib)| to_mesh * world[j].unwrap() * *ib).collect()
+}
+
+#[test]
+fn a_skin_in_its_bind_pose_leaves_the_mesh_and_a_turned_joint_bends_it() {
+    use lucerna::asset::gltf::skin_mesh;
+    let mut d = sample("SimpleSkin.gltf");
+    let mesh = &d.meshes[0];
+    let (data, weights) = (mesh.primitives[0].data.clone(), mesh.skinning[0].clone().expect("JOINTS_0 and WEIGHTS_0"));
+    assert_eq!((weights.joints.len(), data.positions.len()), (24, 24), "the flat-shaded mesh's vertices keep their weights");
+    let bind = skin_mesh(&data, &weights, &joint_matrices(&d, &d.world_matrices(0), 0)).unwrap();
+    for (a, b) in bind.positions.iter().zip(&data.positions) {
+        assert!((*a - *b).length() < 1e-5, "bind pose moved {b} to {a}");
+    }
+    // Turn joint node 2 (at y = 1) a quarter about Z: a vertex weighted to it alone, at the top
+    // (y = 2), swings to y = 1 and x = ∓1; one weighted to the root joint stays.
+    d.nodes[2].transform =
+        NodeTransform::Trs { translation: Vec3::ZERO, rotation: Quat::from_rotation_z(std::f32::consts::FRAC_PI_2), scale: Vec3::ONE };
+    let bent = skin_mesh(&data, &weights, &joint_matrices(&d, &d.world_matrices(0), 0)).unwrap();
+    let (mut swung, mut stayed) = (0, 0);
+    for (i, p) in data.positions.iter().enumerate() {
+        let w = weights.weights[i] / (weights.weights[i].x + weights.weights[i].y + weights.weights[i].z + weights.weights[i].w);
+        let on_joint_1 = (0..4).map(|k| if weights.joints[i][k] == 1 { w[k] } else { 0.0 }).sum::<f32>();
+        if on_joint_1 > 0.999 && p.y > 1.9 {
+            let expected = Vec3::new(-(p.y - 1.0), 1.0 + p.x, p.z);
+            assert!((bent.positions[i] - expected).length() < 1e-4, "vertex {i}: {} vs {expected}", bent.positions[i]);
+            swung += 1;
+        }
+        if on_joint_1 < 0.001 {
+            assert!((bent.positions[i] - *p).length() < 1e-5, "vertex {i} on the root joint moved");
+            stayed += 1;
+        }
+    }
+    assert!(swung >= 2 && stayed >= 2, "{swung} vertices swung, {stayed} stayed");
 }

@@ -175,3 +175,13 @@ fn viewer_on_normal_mapped_gltf_planes_matches_its_reference() {
     let init = |gfx: &mut lucerna::Gfx| viewer::Viewer::new(gfx, &own_gltf("normal_mapped_planes.gltf"), &ModelOptions::default());
     assert_scene("viewer_gltf_normal_mapped_planes", &small(), init, Tolerance::default());
 }
+
+#[test]
+fn viewer_skins_a_rigged_gltf_model_on_the_virtual_clock() {
+    // Frame 60 (t = 1 s): RiggedSimple's upper joint has turned, bending the cylinder.
+    let init = |gfx: &mut lucerna::Gfx| viewer::Viewer::new(gfx, &gltf("RiggedSimple.gltf"), &ModelOptions::default());
+    let bent = assert_scene("viewer_gltf_rigged_simple", &Settings { frames: 60, ..small() }, init, Tolerance::default());
+    let start = render_scene(&small(), init).unwrap().image;
+    let changed = bent.pixels().zip(start.pixels()).filter(|(a, b)| a != b).count();
+    assert!(changed > 200, "the skin moved the mesh: {changed} pixels changed");
+}

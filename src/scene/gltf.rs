@@ -31,6 +31,8 @@ pub struct GltfScene {
     pub data: GltfData,
     /// One model per glTF mesh (`None` for a mesh with nothing drawable).
     pub models: Vec<Option<Arc<Model>>>,
+    /// For each model, the primitive each of its meshes was made from.
+    primitives: Vec<Vec<usize>>,
 }
 
 /// A glTF scene added to a graph.
@@ -62,13 +64,15 @@ impl GltfScene {
         let default = PbrMaterialData::default();
         let default_desc = material_desc(&default, &mut textures)?;
         let default_material = Arc::new(gfx.create_material(&format!("{name}.default material"), &default_desc)?);
-        let mut models = Vec::new();
+        let (mut models, mut primitives) = (Vec::new(), Vec::new());
         for (m, mesh) in data.meshes.iter().enumerate() {
             let mut model = Model { meshes: Vec::new(), materials: Vec::new(), bounds: None };
+            let mut made = Vec::new();
             for (p, primitive) in mesh.primitives.iter().enumerate() {
                 if primitive.data.indices.is_empty() {
                     continue;
                 }
+                made.push(p);
                 let (material, normal_mapped) =
                     primitive.material.and_then(|i| materials.get(i)).cloned().unwrap_or((default_material.clone(), false));
                 let mesh_name = format!("{name}.meshes[{m}].primitives[{p}] ({})", mesh.name);
@@ -81,8 +85,9 @@ impl GltfScene {
                 model.meshes.push((gpu, model.materials.len() - 1));
             }
             models.push((!model.meshes.is_empty()).then(|| Arc::new(model)));
+            primitives.push(made);
         }
-        Ok(GltfScene { data, models })
+        Ok(GltfScene { data, models, primitives })
     }
 
     /// Adds scene `scene` of the file (its default scene: [`GltfData::default_scene`]) under
@@ -111,6 +116,51 @@ impl GltfScene {
 }
 
 impl GltfInstance {
+    /// Deforms every skinned mesh of the instance by its skin's joints as they are now (call
+    /// after [`SceneGraph::update`], then update again is not needed: only models change). The
+    /// meshes are skinned on the CPU and uploaded anew ([`crate::asset::gltf::skin_mesh`]);
+    /// returns how many were. A skin naming a node outside the instance leaves its mesh as it is.
+    pub fn skin(&self, gfx: &Gfx, scene: &GltfScene, graph: &mut SceneGraph) -> Result<usize> {
+        let mut skinned = 0;
+        for (index, node) in scene.data.nodes.iter().enumerate() {
+            let (Some(mesh), Some(skin), Some(Some(id))) = (node.mesh, node.skin, self.nodes.get(index)) else { continue };
+            let (Some(skin), Some(Some(model)), Some(made)) =
+                (scene.data.skins.get(skin), scene.models.get(mesh), scene.primitives.get(mesh))
+            else {
+                continue;
+            };
+            let to_mesh_space = graph.get(*id)?.world().inverse();
+            let mut joints = Vec::with_capacity(skin.joints.len());
+            for (j, &joint) in skin.joints.iter().enumerate() {
+                let Some(Some(joint_id)) = self.nodes.get(joint) else { return Ok(skinned) };
+                joints.push(
+                    to_mesh_space * graph.get(*joint_id)?.world() * skin.inverse_bind.get(j).copied().unwrap_or(glam::Mat4::IDENTITY),
+                );
+            }
+            let source = &scene.data.meshes[mesh];
+            let mut posed = Model { meshes: Vec::new(), materials: model.materials.clone(), bounds: None };
+            for (slot, &p) in made.iter().enumerate() {
+                let primitive = &source.primitives[p];
+                let data = match source.skinning.get(p).and_then(Option::as_ref) {
+                    Some(weights) => crate::asset::gltf::skin_mesh(&primitive.data, weights, &joints)?,
+                    None => primitive.data.clone(),
+                };
+                let normal_mapped = model.materials.get(model.meshes[slot].1).is_some_and(|m| m.maps[2]);
+                let gpu =
+                    gfx.create_mesh(&format!("{} (skinned)", primitive.name), &*with_tangents(&primitive.name, &data, normal_mapped)?)?;
+                posed.bounds = match (posed.bounds, gpu.bounds) {
+                    (Some(a), Some(b)) => Some(a.union(&b)),
+                    (a, b) => a.or(b),
+                };
+                posed.meshes.push((gpu, model.meshes[slot].1));
+            }
+            let tint = graph.get(*id)?.model.as_ref().map_or(Vec4::ONE, |m| m.1);
+            graph.get_mut(*id)?.model = Some((Arc::new(posed), tint));
+            skinned += 1;
+        }
+        Ok(skinned)
+    }
+
     /// Poses the instance at `time` seconds of `animation` (held at its ends): each channel
     /// sets its node's translation, rotation or scale. Morph-target weights are not applied.
     pub fn animate(&self, graph: &mut SceneGraph, animation: &AnimationData, time: f32) -> Result<()> {

@@ -9,6 +9,7 @@ use gltf::mesh::Mode;
 use glam::{Vec2, Vec3, Vec4};
 
 use super::material::PbrMaterialData;
+use super::skin::Skinning;
 use super::{Located, check};
 use crate::asset::ModelMesh;
 use crate::color::linear_to_srgb;
@@ -21,19 +22,20 @@ pub struct GltfMesh {
     pub name: String,
     /// Its primitives.
     pub primitives: Vec<ModelMesh>,
+    /// Each primitive's `JOINTS_0` / `WEIGHTS_0`, when it has them (in step with `primitives`).
+    pub skinning: Vec<Option<Skinning>>,
 }
 
 pub(super) fn mesh(mesh: &gltf::Mesh<'_>, buffers: &[Vec<u8>], materials: &[PbrMaterialData]) -> Result<GltfMesh, Located> {
     let name = mesh.name().unwrap_or_default().to_string();
-    let primitives = mesh
-        .primitives()
-        .map(|p| {
-            let at = format!("meshes[{}].primitives[{}]", mesh.index(), p.index());
-            let data = primitive(&p, buffers, materials, &at)?;
-            Ok(ModelMesh { name: format!("{name}#{}", p.index()), data, material: p.material().index() })
-        })
-        .collect::<Result<_, Located>>()?;
-    Ok(GltfMesh { name, primitives })
+    let (mut primitives, mut skinning) = (Vec::new(), Vec::new());
+    for p in mesh.primitives() {
+        let at = format!("meshes[{}].primitives[{}]", mesh.index(), p.index());
+        let (data, skin) = primitive(&p, buffers, materials, &at)?;
+        primitives.push(ModelMesh { name: format!("{name}#{}", p.index()), data, material: p.material().index() });
+        skinning.push(skin);
+    }
+    Ok(GltfMesh { name, primitives, skinning })
 }
 
 fn attribute<'a>(
@@ -51,7 +53,12 @@ fn attribute<'a>(
     Ok(Some(accessor))
 }
 
-fn primitive(p: &gltf::Primitive<'_>, buffers: &[Vec<u8>], materials: &[PbrMaterialData], at: &str) -> Result<MeshData, Located> {
+fn primitive(
+    p: &gltf::Primitive<'_>,
+    buffers: &[Vec<u8>],
+    materials: &[PbrMaterialData],
+    at: &str,
+) -> Result<(MeshData, Option<Skinning>), Located> {
     use DataType::{F32, U8, U16, U32};
     let normalized = [F32, U8, U16];
     let position = attribute(p, Semantic::Positions, at, &[F32], &[Dimensions::Vec3], buffers)?
@@ -65,6 +72,8 @@ fn primitive(p: &gltf::Primitive<'_>, buffers: &[Vec<u8>], materials: &[PbrMater
         (Semantic::Tangents, &[F32], &[Dimensions::Vec4]),
         (Semantic::TexCoords(uv_set), &normalized, &[Dimensions::Vec2]),
         (Semantic::Colors(0), &normalized, &[Dimensions::Vec3, Dimensions::Vec4]),
+        (Semantic::Joints(0), &[U8, U16], &[Dimensions::Vec4]),
+        (Semantic::Weights(0), &normalized, &[Dimensions::Vec4]),
     ];
     for (semantic, types, dims) in others {
         if let Some(a) = attribute(p, semantic.clone(), at, types, dims, buffers)?
@@ -101,14 +110,20 @@ fn primitive(p: &gltf::Primitive<'_>, buffers: &[Vec<u8>], materials: &[PbrMater
     if let Some(bad) = indices.iter().find(|&&i| i as usize >= count) {
         return Err(Located::new(format!("{at}.indices"), format!("index {bad} is past the {count} vertices")));
     }
+    let mut skinning = match (reader.read_joints(0), reader.read_weights(0)) {
+        (Some(j), Some(w)) => Some(Skinning { joints: j.into_u16().collect(), weights: w.into_f32().map(Vec4::from).collect() }),
+        _ => None,
+    };
     let (topology, indices) = topology(p.mode(), indices);
     let mut data = MeshData { positions, normals, colors, uvs, tangents, indices, topology, point_size: 1.0 };
     if data.topology.is_triangles() && data.normals.is_none() {
-        // The spec: without normals, flat shading.
+        // The spec: without normals, flat shading (vertices unshared: the weights follow).
+        let corners: Vec<u32> = data.triangles().concat();
         data.compute_flat_normals();
+        skinning = skinning.map(|s| s.remapped(&corners));
     }
     data.validate(at).map_err(|e| Located::new(at, e.to_string()))?;
-    Ok(data)
+    Ok((data, skinning))
 }
 
 /// lucerna's topology for a glTF mode; fans become lists and loops closed strips.

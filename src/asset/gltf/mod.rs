@@ -11,6 +11,7 @@ mod animation;
 mod check;
 mod material;
 mod mesh;
+mod skin;
 mod source;
 
 use std::collections::BTreeSet;
@@ -21,6 +22,7 @@ use glam::{Mat4, Quat, Vec3};
 pub use animation::{AnimationData, ChannelData, Interpolation, Property};
 pub use material::{PbrMaterialData, SamplerData, TextureData, TextureRef};
 pub use mesh::GltfMesh;
+pub use skin::{SkinData, Skinning, skin_mesh};
 
 use crate::error::{Error, Result};
 
@@ -50,8 +52,8 @@ pub struct GltfData {
     pub lights: Vec<LightData>,
     /// Animations.
     pub animations: Vec<AnimationData>,
-    /// Skins in the file (not applied yet: skinned meshes show their bind pose).
-    pub skins: usize,
+    /// Skins: joints and inverse bind matrices.
+    pub skins: Vec<SkinData>,
 }
 
 /// A scene: the nodes at its top.
@@ -104,6 +106,8 @@ pub struct NodeData {
     pub camera: Option<usize>,
     /// The light it holds (shining down its −Z).
     pub light: Option<usize>,
+    /// The skin that deforms its mesh.
+    pub skin: Option<usize>,
 }
 
 /// A camera's projection.
@@ -232,7 +236,7 @@ fn parse(bytes: &[u8], folder: &Path) -> Result<GltfData, Located> {
         cameras: document.cameras().map(|c| camera(&c)).collect(),
         lights: document.lights().map(|l| l.map(|l| light(&l)).collect()).unwrap_or_default(),
         animations,
-        skins: document.skins().len(),
+        skins: document.skins().map(|s| skin::skin(&s, &buffers)).collect::<Result<_, _>>()?,
     })
 }
 
@@ -339,6 +343,7 @@ fn node(node: &gltf::Node<'_>) -> NodeData {
         mesh: node.mesh().map(|m| m.index()),
         camera: node.camera().map(|c| c.index()),
         light: node.light().map(|l| l.index()),
+        skin: node.skin().map(|s| s.index()),
     }
 }
 
