@@ -118,3 +118,26 @@ fn bounds_follow_world_transforms_and_lights_move_with_nodes() {
     g.set_visible(arm, false).unwrap();
     assert!(g.lights().is_empty(), "hidden with its parent");
 }
+
+#[test]
+fn a_node_camera_looks_down_its_minus_z_with_its_lens() {
+    use lucerna::glam::Vec4;
+    use lucerna::scene::Lens;
+    let mut g = SceneGraph::new();
+    let eye = g.add(None, "eye", at(0.5, 0.5, 3.0)).unwrap();
+    g.get_mut(eye).unwrap().lens = Some(Lens::Perspective { fov_y: 0.7, near: 0.01, far: 100.0 });
+    let flat = g.add(None, "flat", at(0.0, 0.0, 3.0)).unwrap();
+    g.get_mut(flat).unwrap().lens = Some(Lens::Orthographic { xmag: 1.0, ymag: 1.0, near: 0.01, far: 100.0 });
+    g.update();
+    let (vp, position) = g.camera(eye, 1.0).unwrap();
+    assert_eq!(position, Vec3::new(0.5, 0.5, 3.0));
+    // A point straight ahead (down −Z) lands in the middle of the view.
+    let clip = vp * Vec4::new(0.5, 0.5, 0.0, 1.0);
+    assert!((clip.x / clip.w).abs() < 1e-5 && (clip.y / clip.w).abs() < 1e-5 && clip.z / clip.w > 0.0 && clip.z / clip.w < 1.0);
+    // Orthographic: x = 1 from the axis is the view's right edge at any depth.
+    let (ortho, _) = g.camera(flat, 1.0).unwrap();
+    let edge = ortho * Vec4::new(1.0, 0.0, -5.0, 1.0);
+    assert!((edge.x / edge.w - 1.0).abs() < 1e-5, "{edge}");
+    let none = g.add(None, "none", at(0.0, 0.0, 0.0)).unwrap();
+    assert!(g.camera(eye, 2.0).is_some() && g.camera(none, 1.0).is_none(), "no lens, no camera");
+}

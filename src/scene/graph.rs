@@ -380,6 +380,21 @@ impl SceneGraph {
         stats
     }
 
+    /// The camera at node `id`, for [`Pass::set_camera`]: its view-projection (Vulkan depth
+    /// 0..1) at `aspect` (width / height) and its world position. The node looks down its −Z
+    /// with +Y up (glTF's convention); its scale is ignored. `None` without a lens.
+    pub fn camera(&self, id: NodeId, aspect: f32) -> Option<(Mat4, Vec3)> {
+        let node = self.get(id).ok()?;
+        let lens = node.lens?;
+        let (_, rotation, position) = node.world.to_scale_rotation_translation();
+        let view = Mat4::look_to_rh(position, rotation * Vec3::NEG_Z, rotation * Vec3::Y);
+        let projection = match lens {
+            Lens::Perspective { fov_y, near, far } => Mat4::perspective_rh(fov_y, aspect.max(1e-6), near, far),
+            Lens::Orthographic { xmag, ymag, near, far } => Mat4::orthographic_rh(-xmag, xmag, -ymag, ymag, near, far),
+        };
+        Some((projection * view, position))
+    }
+
     /// The lights attached to visible nodes, placed in the world.
     pub fn lights(&self) -> Vec<Light> {
         let mut out = Vec::new();

@@ -18,7 +18,9 @@ use crate::backend::batch::{
 };
 use crate::backend::desc::{Topology, VertexAttribute, VertexFormat, VertexLayout};
 use crate::backend::vulkan::descriptor::PooledSet;
-use crate::backend::vulkan::{BufferDesc, Device, FRAMES_IN_FLIGHT, GraphicsPipelineDesc, MemoryIntent, Owned, RawBuffer, RawPipeline};
+use crate::backend::vulkan::{
+    BufferDesc, Device, FRAMES_IN_FLIGHT, GraphicsPipelineDesc, MemoryIntent, Owned, RawBuffer, RawImage, RawPipeline,
+};
 use crate::error::{Error, Result};
 use crate::shaders::builtin;
 
@@ -76,6 +78,9 @@ pub(crate) struct SceneRenderer {
     /// `Backend::create_atlas_binding` makes: identically defined layouts are compatible).
     sky_map_layout: vk::DescriptorSetLayout,
     shadows: ShadowRenderer,
+    /// A white 1×1 texture bound where a batch names no environment texture (one recorded
+    /// without the render layer, whose frames always name some): set 0 must be complete.
+    fallback: (Owned<RawImage>, Owned<vk::Sampler>),
 }
 
 impl SceneRenderer {
@@ -112,7 +117,12 @@ impl SceneRenderer {
         let defaults = device.create_buffer_with_data("scene.default attributes", vk::BufferUsageFlags::VERTEX_BUFFER, &defaults)?;
         let shadows = ShadowRenderer::new(device.clone(), material_layout)?;
         let sky_map_layout = device.create_set_layout("sky.map layout", &[(0, vk::DescriptorType::COMBINED_IMAGE_SAMPLER, f)])?;
+        let fallback = (
+            Owned::new(&device, device.create_texture("scene.fallback texture", 1, 1, &[255; 4], false, false)?),
+            Owned::new(&device, device.create_sampler("scene.fallback sampler", true, vk::SamplerAddressMode::CLAMP_TO_EDGE)?),
+        );
         let mut renderer = SceneRenderer {
+            fallback,
             defaults: Owned::new(&device, defaults),
             device,
             frame_layout,
@@ -301,8 +311,10 @@ impl SceneRenderer {
         let total = batch.prepare(&mut draws);
         let lights = batch.light_layout();
         self.upload_frame_data(slot_index, batch, &draws, total)?;
-        if self.slots[slot_index].environment != batch.environment.0 {
-            write_environment_binding(&self.device, batch.environment.0, &mut self.slots[slot_index]);
+        let fallback = TextureHandle { image: self.fallback.0.view.as_raw(), sampler: self.fallback.1.as_raw() };
+        let environment = batch.environment.0.map(|t| if t.image == 0 { fallback } else { t });
+        if self.slots[slot_index].environment != environment {
+            write_environment_binding(&self.device, environment, &mut self.slots[slot_index]);
         }
         if !batch.shadow_views.is_empty() {
             self.record_shadows(slot_index, batch, &draws)?;
