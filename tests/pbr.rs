@@ -265,3 +265,18 @@ fn a_uniform_environment_lights_metals_and_dielectrics_as_the_split_sum_says() {
         }
     }
 }
+
+#[test]
+fn bad_environment_faces_fail_naming_the_face() {
+    let settings = Settings { width: 16, height: 16, ..Default::default() };
+    let e = render_scene(&settings, |gfx| {
+        let mut faces: [lucerna::image::RgbaImage; 6] = std::array::from_fn(|_| lucerna::image::RgbaImage::new(8, 8));
+        faces[3] = lucerna::image::RgbaImage::new(8, 4);
+        gfx.create_environment("lopsided", &faces, 8).map(|_| ())?;
+        Quad::new(gfx, point(), MetallicRoughness::new(0.0, 0.5), (Tonemap::Off, 1.0))
+    })
+    .err()
+    .expect("fails")
+    .to_string();
+    assert!(e.contains("environment lopsided") && e.contains("-Y (bottom)") && e.contains("8x4"), "{e}");
+}

@@ -120,20 +120,28 @@ pub fn faces_from_equirectangular(panorama: &RgbaImage, size: u32) -> [RgbaImage
     })
 }
 
+/// Checks that six faces are square, of one size, 1..=`max` pixels; `what` names them
+/// ("cube map sky") in the error, which names the face too.
+pub(crate) fn check_faces(what: &str, faces: &[RgbaImage; 6], max: u32) -> Result<()> {
+    let size = faces[0].width();
+    for (face, image) in FACE_NAMES.iter().zip(faces) {
+        if image.width() != image.height() || image.width() != size || size == 0 || size > max {
+            return Err(Error::InvalidArgument(format!(
+                "{what}: face {face} is {}x{}; every face must be square, 1..={max} pixels, and the size of the first ({size}x{size})",
+                image.width(),
+                image.height()
+            )));
+        }
+    }
+    Ok(())
+}
+
 impl Gfx {
     /// A cube map from six square faces of one size, in [`FACE_NAMES`] order (sRGB colour,
     /// mipmapped). A face of another size, or not square, fails naming it.
     pub fn create_cube_map(&self, name: &str, faces: &[RgbaImage; 6]) -> Result<CubeMap> {
+        check_faces(&format!("cube map {name}"), faces, 16384)?;
         let size = faces[0].width();
-        for (face, image) in FACE_NAMES.iter().zip(faces) {
-            if image.width() != image.height() || image.width() != size || size == 0 || size > 16384 {
-                return Err(Error::InvalidArgument(format!(
-                    "cube map {name}: face {face} is {}x{}; every face must be square, 1..=16384 pixels, and the size of the first ({size}x{size})",
-                    image.width(),
-                    image.height()
-                )));
-            }
-        }
         let bytes: Vec<u8> = faces.iter().flat_map(|f| f.as_raw().iter().copied()).collect();
         let options = TextureOptions { wrap: crate::backend::desc::Wrap::Clamp, ..Default::default() };
         let gpu = self.backend.create_cube_texture(name, size, &bytes, options)?;

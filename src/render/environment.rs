@@ -9,7 +9,7 @@ use std::sync::Arc;
 
 use image::RgbaImage;
 
-use super::cube_map::{FACE_NAMES, faces_from_equirectangular};
+use super::cube_map::faces_from_equirectangular;
 use super::gfx::Gfx;
 use super::ibl::{brdf_table, prefilter_atlas};
 use super::texture::Texture;
@@ -38,20 +38,11 @@ impl Environment {
 }
 
 impl Gfx {
-    /// Prefilters six sky faces (sRGB, square, one size, [`FACE_NAMES`] order) into an
+    /// Prefilters six sky faces (sRGB, square, one size, [`FACE_NAMES`](super::cube_map::FACE_NAMES) order) into an
     /// environment with blocks `block_height` pixels high (the split-sum table is made once per
     /// `Gfx` and shared).
     pub fn create_environment(&self, name: &str, faces: &[RgbaImage; 6], block_height: u32) -> Result<Environment> {
-        let size = faces[0].width();
-        for (face, image) in FACE_NAMES.iter().zip(faces) {
-            if image.width() != image.height() || image.width() != size || size == 0 || size > 4096 {
-                return Err(Error::InvalidArgument(format!(
-                    "environment {name}: face {face} is {}x{}; every face must be square, 1..=4096 pixels, and the size of the first",
-                    image.width(),
-                    image.height()
-                )));
-            }
-        }
+        super::cube_map::check_faces(&format!("environment {name}"), faces, 4096)?;
         if !(4..=1024).contains(&block_height) {
             return Err(Error::InvalidArgument(format!("environment {name}: block height {block_height} must be 4..=1024")));
         }
