@@ -57,7 +57,7 @@ pub use {ash, bytemuck, glam, image, log, winit};
 pub mod prelude {
     pub use crate::app::{App, Context, Frame, Settings};
     pub use crate::backend::{Blend, Cull, Msaa, PipelineDesc, PresentMode, Topology, VertexFormat, VertexLayout};
-    pub use crate::input::{Input, Key, MouseButton};
+    pub use crate::input::{Input, InputScript, Key, MouseButton};
     pub use crate::render::{
         AlphaMode, Buffer, Fog, Gfx, Light, Material, MaterialDesc, Mesh, MeshData, MetallicRoughness, Pass, Pipeline, ShadowFilter,
         ShadowSettings, Sky, Texture, TextureOptions, Tonemap,

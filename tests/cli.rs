@@ -206,3 +206,24 @@ fn without_vulkan_the_gl_backend_takes_over_and_without_either_the_error_lists_b
     assert!(!stderr.contains("panicked"), "{stderr}");
     let _ = std::fs::remove_dir_all(dir);
 }
+
+#[test]
+fn an_input_script_walks_the_terrain_camera_and_a_bad_one_names_its_line() {
+    let dir = std::env::temp_dir().join(format!("lucerna-cli-input-{}", std::process::id()));
+    let (walked, still) = (dir.join("w.png"), dir.join("s.png"));
+    let script = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/input/walk.txt");
+    let common = ["--headless", "--frames", "120", "--size", "96x64"];
+    let a = run("terrain", &[&common[..], &["--input", script, "--out", walked.to_str().unwrap_or_default()]].concat(), &[]);
+    let b = run("terrain", &[&common[..], &["--out", still.to_str().unwrap_or_default()]].concat(), &[]);
+    assert_eq!((a.status.code(), b.status.code()), (Some(0), Some(0)), "{}", String::from_utf8_lossy(&a.stderr));
+    assert_eq!(last_stderr_line(&a), clean_summary());
+    let (a, b) = (lucerna::testing::load_png(&walked), lucerna::testing::load_png(&still));
+    assert!(matches!((&a, &b), (Ok(x), Ok(y)) if x != y), "the script moved nothing");
+    let bad = dir.join("bad.txt");
+    std::fs::write(&bad, "frame 1 press W\nframe 2 hop\n").unwrap_or_default();
+    let out = run("terrain", &["--headless", "--size", "8x8", "--input", bad.to_str().unwrap_or_default()], &[]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{stderr}");
+    assert!(stderr.contains("bad.txt:2") && stderr.contains("hop"), "{stderr}");
+    let _ = std::fs::remove_dir_all(dir);
+}

@@ -1,5 +1,5 @@
 //! The command-line arguments every example accepts:
-//! `--headless --frames N --out PATH.png --size WxH`.
+//! `--headless --frames N --out PATH.png --size WxH --input SCRIPT`.
 
 use std::fmt::Display;
 use std::ops::RangeInclusive;
@@ -21,8 +21,7 @@ pub struct Cli<'a> {
 }
 
 /// The usage line printed with argument errors.
-pub const USAGE: &str =
-    "options: --headless  --frames N (default 1)  --out PATH.png (default <example>.png)  --size WxH (default 800x600)  --help";
+pub const USAGE: &str = "options: --headless  --frames N (default 1)  --out PATH.png (default <example>.png)  --size WxH (default 800x600)  --input SCRIPT  --overlay  --help";
 
 /// Parsed example arguments.
 #[derive(Debug, Clone, PartialEq, Default)]
@@ -39,6 +38,8 @@ pub struct Args {
     pub help: bool,
     /// `--overlay`: show the debug overlay headless too.
     pub overlay: bool,
+    /// `--input FILE`: an input script ([`crate::input::InputScript`]) played into the run.
+    pub input: Option<PathBuf>,
     /// Anything not recognised as one of the above is an error, except options listed in
     /// `extra` when parsing with [`Args::parse_with`]: those land here as (name, value).
     pub extra: Vec<(String, String)>,
@@ -71,6 +72,7 @@ impl Args {
                     parsed.frames = Some(n);
                 }
                 "--out" => parsed.out = Some(PathBuf::from(value("--out")?)),
+                "--input" => parsed.input = Some(PathBuf::from(value("--input")?)),
                 "--size" => {
                     let v = value("--size")?;
                     parsed.size = Some(parse_size(&v)?);
@@ -113,8 +115,13 @@ impl Args {
             .ok_or_else(|| Error::InvalidArgument(format!("--{name} {v:?}: expected one of {}", choices.join(", "))))
     }
 
-    /// Applies the arguments to `settings`. `program` names the default `--out` (`<program>.png`).
-    pub fn apply(&self, settings: &mut Settings, program: &str) {
+    /// Applies the arguments to `settings`, reading the `--input` script (a file that cannot be
+    /// read or parsed fails naming it and the line). `program` names the default `--out`
+    /// (`<program>.png`).
+    pub fn apply(&self, settings: &mut Settings, program: &str) -> Result<()> {
+        if let Some(path) = &self.input {
+            settings.input = Some(crate::input::InputScript::load(path)?);
+        }
         if self.headless {
             settings.headless = true;
         }
@@ -130,6 +137,7 @@ impl Args {
             settings.height = h;
         }
         settings.out = Some(self.out.clone().unwrap_or_else(|| PathBuf::from(format!("{program}.png"))));
+        Ok(())
     }
 }
 
@@ -163,7 +171,7 @@ mod tests {
 
     #[test]
     fn parses_every_option() {
-        let a = parse(&["--headless", "--frames", "10", "--out", "x.png", "--size", "64x48"]).ok();
+        let a = parse(&["--headless", "--frames", "10", "--out", "x.png", "--size", "64x48", "--input", "walk.txt"]).ok();
         assert_eq!(
             a,
             Some(Args {
@@ -173,6 +181,7 @@ mod tests {
                 size: Some((64, 48)),
                 help: false,
                 overlay: false,
+                input: Some("walk.txt".into()),
                 extra: vec![],
                 positional: vec![]
             })
@@ -183,6 +192,7 @@ mod tests {
     fn defaults_out_to_the_program_name() {
         let mut s = Settings::default();
         parse(&["--headless"]).map(|a| a.apply(&mut s, "triangle")).ok();
+        assert!(s.input.is_none());
         assert_eq!(s.out, Some(PathBuf::from("triangle.png")));
         assert_eq!((s.width, s.height, s.frames), (800, 600, 1));
     }

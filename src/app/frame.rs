@@ -5,7 +5,7 @@ use std::path::PathBuf;
 use std::sync::Arc;
 
 use super::clock::FpsMeter;
-use crate::input::Input;
+use crate::input::{Input, InputScript};
 use crate::render::{DebugView, Pass};
 
 /// The app's view of the running engine, in `tick` and (through [`Frame`]) in `render`.
@@ -21,6 +21,8 @@ pub struct Context {
     pub(crate) debug_mode: bool,
     pub(crate) debug_view: DebugView,
     pub(crate) overlay: bool,
+    /// Scripted input, applied at the start of each frame (`Settings::input`).
+    pub(crate) script: Option<InputScript>,
 }
 
 impl Context {
@@ -37,6 +39,7 @@ impl Context {
             debug_mode: false,
             debug_view: DebugView::Off,
             overlay: false,
+            script: None,
         }
     }
 

@@ -49,6 +49,7 @@ pub fn run_headless<A: App>(settings: &Settings, init: impl FnOnce(&mut Gfx) -> 
     let mut app = init(&mut gfx)?;
     let mut ctx = Context::new(None);
     ctx.overlay = settings.overlay.unwrap_or(false);
+    ctx.script = settings.input.clone();
     let mut clock = FixedStep::new(settings.tick_rate);
     let mut first_frame = None;
     let mut steady_start = None;

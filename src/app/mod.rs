@@ -106,7 +106,9 @@ pub fn run_main_with<A: App, F: FnOnce(&mut Gfx) -> Result<A>>(
         Ok(init) => init,
         Err(e) => return fail(&program, &e),
     };
-    args.apply(&mut settings, &program);
+    if let Err(e) = args.apply(&mut settings, &program) {
+        return fail(&program, &e);
+    }
     report(&program, run(settings, init))
 }
 
@@ -133,6 +135,9 @@ pub(crate) fn step<A: App>(
     time: f64,
     capture: bool,
 ) -> Result<Option<image::RgbaImage>> {
+    if let Some(script) = &ctx.script {
+        script.apply(ctx.frame_index, &mut ctx.input);
+    }
     clock.advance(time, |t, dt| app.tick(ctx, t, dt));
     ctx.time = time;
     let Some(size) = gfx.begin_frame()? else {

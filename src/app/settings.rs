@@ -3,7 +3,7 @@
 use std::path::PathBuf;
 
 use crate::backend::{BackendKind, GfxDesc, Msaa, PresentMode, ValidationMode};
-use crate::input::Key;
+use crate::input::{InputScript, Key};
 
 /// How to run an app. Start from `Settings { title: "…".into(), ..Default::default() }`.
 #[derive(Debug, Clone)]
@@ -50,6 +50,9 @@ pub struct Settings {
     /// The backend: `None` picks Vulkan, then OpenGL (with the `opengl` feature) when Vulkan
     /// cannot start. `LUCERNA_BACKEND=vulkan|gl` overrides this.
     pub backend: Option<BackendKind>,
+    /// Input played into the run, frame by frame (`--input FILE`): keys, mouse, wheel and
+    /// clicks at given frames, before each frame's ticks. In a window it adds to the real input.
+    pub input: Option<InputScript>,
 }
 
 impl Default for Settings {
@@ -73,6 +76,7 @@ impl Default for Settings {
             overlay: None,
             validation: ValidationMode::Auto,
             backend: None,
+            input: None,
         }
     }
 }

@@ -65,6 +65,7 @@ impl<A: App, F: FnOnce(&mut Gfx) -> Result<A>> Runner<A, F> {
         let app = init(&mut gfx)?;
         let mut ctx = Context::new(Some(window.clone()));
         ctx.overlay = s.overlay.unwrap_or(true);
+        ctx.script = s.input.clone();
         if s.hide_cursor {
             capture_cursor(&window, &mut ctx);
         }

@@ -3,8 +3,16 @@
 //!
 //! "Just pressed" and "just released" hold from the event until the end of the next displayed
 //! frame, so both `tick` (possibly several times) and `render` see them.
+//!
+//! Scripts ([`InputScript`]) feed it in headless runs and tests; an `Input` can also be built by
+//! hand for unit tests of code that reads one ([`Input::key`], [`Input::button`],
+//! [`Input::mouse_motion`], [`Input::place_cursor`], [`Input::scroll`], [`Input::end_frame`]).
+
+mod script;
 
 use std::collections::HashSet;
+
+pub use script::{InputScript, ScriptEvent, key_named};
 
 pub use winit::event::MouseButton;
 pub use winit::keyboard::KeyCode as Key;
@@ -79,7 +87,8 @@ impl Input {
         self.cursor_captured = captured;
     }
 
-    pub(crate) fn key(&mut self, key: Key, down: bool) {
+    /// `key` goes down (`true`) or up, as a window event would say (a repeat is no new press).
+    pub fn key(&mut self, key: Key, down: bool) {
         if down {
             if self.keys_down.insert(key) {
                 self.keys_pressed.insert(key);
@@ -89,7 +98,8 @@ impl Input {
         }
     }
 
-    pub(crate) fn button(&mut self, button: MouseButton, down: bool) {
+    /// `button` goes down (`true`) or up.
+    pub fn button(&mut self, button: MouseButton, down: bool) {
         if down {
             if self.buttons_down.insert(button) {
                 self.buttons_pressed.insert(button);
@@ -118,7 +128,8 @@ impl Input {
         }
     }
 
-    pub(crate) fn scroll(&mut self, x: f32, y: f32) {
+    /// The wheel turns by (x, y) lines.
+    pub fn scroll(&mut self, x: f32, y: f32) {
         self.wheel.0 += x;
         self.wheel.1 += y;
     }
@@ -129,8 +140,23 @@ impl Input {
         self.buttons_released.extend(self.buttons_down.drain());
     }
 
+    /// The mouse moves by (dx, dy) pixels: the delta grows whether or not the cursor is
+    /// captured, and a cursor in the window moves with it (what a script or a test means).
+    pub fn mouse_motion(&mut self, dx: f64, dy: f64) {
+        self.mouse_delta.0 += dx;
+        self.mouse_delta.1 += dy;
+        if let Some((x, y)) = self.cursor {
+            self.cursor = Some((x + dx, y + dy));
+        }
+    }
+
+    /// Puts the cursor at (x, y) without a delta (a jump, not a drag).
+    pub fn place_cursor(&mut self, x: f64, y: f64) {
+        self.cursor = Some((x, y));
+    }
+
     /// Ends a displayed frame: edges and deltas start over.
-    pub(crate) fn end_frame(&mut self) {
+    pub fn end_frame(&mut self) {
         self.keys_pressed.clear();
         self.keys_released.clear();
         self.buttons_pressed.clear();
