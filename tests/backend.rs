@@ -91,6 +91,7 @@ fn one_frame_through_the_boundary_draws_user_scene_and_text_draws_in_order() {
         offsets: [Some(0), None, None, None, None],
         index_buffer: indices.handle,
         index_count: 6,
+        primitives: 2,
         material,
         point_size: 1.0,
     };

@@ -64,4 +64,7 @@ fn culled_draws_leave_the_picture_unchanged() {
     assert!(s.drawn >= 4, "{s:?}");
     assert_eq!(culled.validation.errors + all.validation.errors, 0);
     assert!(culled.image == all.image, "culling changed the picture");
+    // The frame statistics carry the count, and the instances drawn say the same.
+    assert_eq!((culled.last_stats.culled_draws, all.last_stats.culled_draws), (s.culled as u64, 0));
+    assert_eq!((culled.last_stats.instances, all.last_stats.instances), (s.drawn as u64, (SIDE * SIDE) as u64));
 }

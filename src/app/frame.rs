@@ -5,6 +5,7 @@ use std::path::PathBuf;
 use std::sync::Arc;
 
 use super::clock::FpsMeter;
+use crate::backend::batch::FrameStats;
 use crate::input::{Input, InputScript};
 use crate::render::{DebugView, Pass};
 
@@ -23,6 +24,8 @@ pub struct Context {
     pub(crate) overlay: bool,
     /// Scripted input, applied at the start of each frame (`Settings::input`).
     pub(crate) script: Option<InputScript>,
+    /// The previous finished frame's statistics, and the run's totals.
+    pub(crate) stats: (FrameStats, FrameStats),
 }
 
 impl Context {
@@ -40,6 +43,7 @@ impl Context {
             debug_view: DebugView::Off,
             overlay: false,
             script: None,
+            stats: Default::default(),
         }
     }
 
@@ -71,6 +75,11 @@ impl Context {
     /// True in a headless run.
     pub fn is_headless(&self) -> bool {
         self.window.is_none()
+    }
+
+    /// What the previous finished frame drew and cost (zeros during the first frame).
+    pub fn stats(&self) -> FrameStats {
+        self.stats.0
     }
 
     /// Number of frames displayed before this one.
@@ -134,6 +143,12 @@ impl<'a> Frame<'a> {
     /// Time of this frame in seconds (virtual k/60 when headless).
     pub fn time(&self) -> f64 {
         self.ctx.time
+    }
+
+    /// What the previous finished frame drew and cost (zeros during the first frame): draw
+    /// calls, instances, primitives, binds, bytes uploaded, culled draws, CPU time.
+    pub fn stats(&self) -> FrameStats {
+        self.ctx.stats.0
     }
 
     /// Seconds since the previous frame.

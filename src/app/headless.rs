@@ -7,6 +7,7 @@ use super::frame::Context;
 use super::settings::Settings;
 use super::{App, step};
 use crate::backend::ValidationCounts;
+use crate::backend::batch::FrameStats;
 use crate::error::{Error, Result};
 use crate::render::Gfx;
 
@@ -29,6 +30,11 @@ pub struct HeadlessReport {
     pub steady_time: Duration,
     /// CPU time of the calling thread over the same frames (recording and submitting; waits excluded).
     pub steady_cpu_time: Duration,
+    /// What the frames drew and cost, summed over the run ([`FrameStats::frames`] of them):
+    /// divide by the frame count for per-frame figures.
+    pub stats: FrameStats,
+    /// The last frame's statistics alone.
+    pub last_stats: FrameStats,
 }
 
 impl HeadlessReport {
@@ -74,6 +80,7 @@ pub fn run_headless<A: App>(settings: &Settings, init: impl FnOnce(&mut Gfx) -> 
     let steady_cpu_time = thread_cpu_time().saturating_sub(steady_cpu);
     let counter = gfx.debug_counter();
     let frames = (ctx.frame_index as u32).max(1);
+    let (last_stats, stats) = ctx.stats;
     drop(app);
     drop(gfx);
     // Read after teardown, so messages from destruction (leaks) are counted too.
@@ -89,5 +96,7 @@ pub fn run_headless<A: App>(settings: &Settings, init: impl FnOnce(&mut Gfx) -> 
         frames,
         steady_time,
         steady_cpu_time,
+        stats,
+        last_stats,
     })
 }

@@ -143,6 +143,7 @@ pub(crate) fn step<A: App>(
     let Some(size) = gfx.begin_frame()? else {
         return Ok(None); // minimized: nothing to draw into
     };
+    let record_start = std::time::Instant::now();
     let rendered = {
         let mut pass = Pass::new(gfx, size, true);
         pass.overlay_on = ctx.overlay || ctx.debug_mode;
@@ -162,6 +163,9 @@ pub(crate) fn step<A: App>(
             let (fps, ms) =
                 if ctx.is_headless() { (1.0 / headless::HEADLESS_DT, headless::HEADLESS_DT * 1000.0) } else { (ctx.fps(), ctx.frame_ms()) };
             pass.debug_text(format!("{fps:.0} fps  {ms:.2} ms{}", if ctx.debug_mode { "  [debug]" } else { "" }));
+            if ctx.debug_mode {
+                pass.debug_text(ctx.stats.0.overlay_line());
+            }
         }
         let mut frame = Frame { pass, ctx: &mut *ctx };
         let rendered = app.render(&mut frame);
@@ -169,6 +173,10 @@ pub(crate) fn step<A: App>(
         let finished = frame.pass.finish();
         rendered.and(finished)
     };
+    let mut stats = gfx.take_frame_stats();
+    stats.cpu_record = record_start.elapsed();
+    ctx.stats.1.add(&stats);
+    ctx.stats.0 = stats;
     let screenshot = ctx.screenshot.take();
     // The frame is always submitted, even after a render error, so the frame ring stays valid.
     let image = gfx.end_frame(capture || screenshot.is_some())?;

@@ -33,6 +33,8 @@ pub struct Gfx {
     white: Arc<Texture>,
     builtin_font: Arc<Font>,
     text_draws: Cell<u32>,
+    /// The last drawn frame's statistics (the app layer adds its CPU time and keeps them).
+    frame_stats: Cell<crate::backend::batch::FrameStats>,
     msaa: Msaa,
     pub(crate) backend: Box<dyn Backend>,
 }
@@ -63,6 +65,7 @@ impl Gfx {
             white,
             builtin_font,
             text_draws: Cell::new(0),
+            frame_stats: Cell::new(Default::default()),
             msaa,
             backend,
         })
@@ -139,6 +142,7 @@ impl Gfx {
             indices,
             offsets,
             index_count: data.indices.len() as u32,
+            primitive_count: data.primitive_count() as u32,
             topology: data.topology,
             point_size: data.point_size,
             bounds: data.bounds(),
@@ -269,12 +273,27 @@ impl Gfx {
         self.backend.warm_scene(scene)
     }
 
-    /// Draws a finished pass's batches: the scene, then the text over it.
-    pub(crate) fn draw_batches(&self, scene: &mut SceneBatch, text: &TextBatch) -> Result<()> {
+    /// Draws a finished pass's batches: the scene, then the text over it; counts them
+    /// ([`Gfx::take_frame_stats`]), `culled` being the draws the app's culling left out.
+    pub(crate) fn draw_batches(&self, scene: &mut SceneBatch, text: &TextBatch, culled: u64) -> Result<()> {
+        let mut stats = scene.stats();
+        let pipelines = self.backend.scene_pipeline_count();
         let drawn = self.backend.draw_scene(scene);
         let draws = self.backend.draw_text(text);
-        self.text_draws.set(*draws.as_ref().unwrap_or(&0));
+        let text_draws = *draws.as_ref().unwrap_or(&0);
+        self.text_draws.set(text_draws);
+        stats.text_draws = u64::from(text_draws);
+        stats.draw_calls += stats.text_draws;
+        stats.bytes_uploaded += text.vertex_count() as u64 * crate::backend::batch::TEXT_VERTEX_SIZE;
+        stats.pipelines_created = self.backend.scene_pipeline_count().saturating_sub(pipelines) as u64;
+        stats.culled_draws = culled;
+        self.frame_stats.set(stats);
         drawn.and(draws.map(drop))
+    }
+
+    /// The statistics of the frame drawn last (its CPU time is the app layer's to add), reset.
+    pub(crate) fn take_frame_stats(&self) -> crate::backend::batch::FrameStats {
+        self.frame_stats.take()
     }
 
     /// The batches a pass fills (last frame's, emptied: their allocations are reused). A

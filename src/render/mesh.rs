@@ -40,6 +40,9 @@ pub struct Mesh {
     pub(crate) offsets: [Option<u64>; ATTRIBUTE_STREAMS],
     /// Number of indices.
     pub index_count: u32,
+    /// Primitives one instance draws (triangles, line segments or points; strips counted
+    /// between their restarts).
+    pub primitive_count: u32,
     /// How indices form primitives.
     pub topology: Topology,
     /// Diameter of points in pixels (point meshes).

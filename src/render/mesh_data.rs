@@ -105,6 +105,19 @@ impl MeshData {
         mesh
     }
 
+    /// Primitives the indices make: triangles, line segments or points (strips counted between
+    /// their [`RESTART_INDEX`]es).
+    pub fn primitive_count(&self) -> usize {
+        let strips = |per: usize| self.indices.split(|&i| i == RESTART_INDEX).map(|s| s.len().saturating_sub(per)).sum();
+        match self.topology {
+            Topology::Triangles => self.indices.len() / 3,
+            Topology::TriangleStrip => strips(2),
+            Topology::Lines => self.indices.len() / 2,
+            Topology::LineStrip => strips(1),
+            Topology::Points => self.indices.len(),
+        }
+    }
+
     /// Checks attribute lengths, index ranges and finite positions; `name` names the mesh in the error.
     pub fn validate(&self, name: &str) -> Result<()> {
         let n = self.positions.len();

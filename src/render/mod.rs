@@ -26,6 +26,7 @@ pub mod text;
 pub mod texture;
 pub mod tonemap;
 
+pub use crate::backend::batch::FrameStats;
 pub use crate::backend::{Blend, Cull, GfxDesc, Msaa, PipelineDesc, VertexAttribute, VertexFormat, VertexLayout};
 pub use crate::color::srgb_to_linear;
 pub use crate::shaders;

@@ -44,6 +44,8 @@ pub struct Pass<'a> {
     error: Option<crate::Error>,
     /// The frame's environment, held until the frame is submitted (the batch has its handles).
     environment: Option<Arc<Environment>>,
+    /// Draws the app's culling left out ([`Pass::count_culled`]).
+    culled: u64,
 }
 
 impl<'a> Pass<'a> {
@@ -66,6 +68,7 @@ impl<'a> Pass<'a> {
             overlay_on: false,
             error: None,
             environment: None,
+            culled: 0,
         }
     }
 
@@ -129,6 +132,12 @@ impl<'a> Pass<'a> {
         }
         self.scene.environment = (environment.handles(), intensity);
         self.environment = Some(environment.clone());
+    }
+
+    /// Counts `draws` the app's culling left out this frame, for the frame statistics
+    /// ([`crate::scene::SceneGraph::draw`] does).
+    pub fn count_culled(&mut self, draws: usize) {
+        self.culled += draws as u64;
     }
 
     /// Maps this frame's lit colour through `tonemap` after scaling it by `exposure` (> 0; 1
@@ -231,6 +240,7 @@ impl<'a> Pass<'a> {
             offsets: mesh.offsets,
             index_buffer: mesh.indices.raw_handle(),
             index_count: mesh.index_count,
+            primitives: mesh.primitive_count,
             material: material.binding,
             point_size: mesh.point_size,
         };
@@ -266,7 +276,7 @@ impl<'a> Pass<'a> {
         }
         self.scene.sky = self.sky.as_ref().map(|s| s.to_gpu(self.scene.view_projection));
         self.scene.sky_map = self.sky.as_ref().and_then(Sky::map_binding);
-        let drawn = self.gfx.draw_batches(&mut self.scene, &self.text);
+        let drawn = self.gfx.draw_batches(&mut self.scene, &self.text, self.culled);
         self.gfx.recycle_batches(std::mem::take(&mut self.scene), std::mem::take(&mut self.text));
         match self.error.take() {
             Some(e) => drawn.and(Err(e)),

@@ -377,6 +377,7 @@ impl SceneGraph {
             model.draw_linear(pass, node.world, linear);
             stats.drawn += 1;
         }
+        pass.count_culled(stats.culled);
         stats
     }
 

@@ -382,6 +382,8 @@ pub struct DrawHeader {
     pub index_buffer: u64,
     /// Indices to draw.
     pub index_count: u32,
+    /// Primitives one instance makes (for [`SceneBatch::stats`]).
+    pub primitives: u32,
     /// The material.
     pub material: MaterialBinding,
     /// Diameter of points in pixels (point meshes; the points vertex stage reads it at
@@ -623,6 +625,39 @@ impl SceneBatch {
         first as usize
     }
 
+    /// This frame's draw counts, in [`Self::prepare`]'s order without building its list (what
+    /// the backends draw: one call per prepared draw, a pipeline bound where the key changes
+    /// and a material where it changes). Text, culling, pipelines created and time are added by
+    /// the render layer.
+    pub fn stats(&self) -> super::FrameStats {
+        let mut stats = super::FrameStats { frames: 1, shadow_views: self.shadow_views.len() as u64, ..Default::default() };
+        let mut last: Option<(PipelineKey, MaterialBinding)> = None;
+        let runs = self.groups.iter().filter(|g| g.run.1 > 0).map(|g| (&g.header, u64::from(g.run.1)));
+        let rest = self.groups.iter().filter(|g| !g.instances.is_empty()).map(|g| (&g.header, g.instances.len() as u64));
+        let blended = self.blended.iter().map(|(h, _, _)| (h, 1u64));
+        for (header, count) in runs.chain(rest).chain(blended) {
+            stats.scene_draws += 1;
+            stats.instances += count;
+            let n = u64::from(header.primitives) * count;
+            match header.key.topology {
+                Topology::Triangles | Topology::TriangleStrip => stats.triangles += n,
+                Topology::Lines | Topology::LineStrip => stats.lines += n,
+                Topology::Points => stats.points += n,
+            }
+            if last.map(|l| l.0) != Some(header.key) {
+                stats.pipelines_bound += 1;
+            }
+            if last.map(|l| l.1) != Some(header.material) {
+                stats.material_binds += 1;
+            }
+            last = Some((header.key, header.material));
+        }
+        stats.draw_calls = stats.scene_draws + u64::from(self.sky.is_some());
+        let lights = (self.lights.len() as u64).max(1) * LIGHT_SIZE;
+        stats.bytes_uploaded = stats.instances * INSTANCE_SIZE + FRAME_UNIFORMS_SIZE + lights + stats.shadow_views * 16 * 8;
+        stats
+    }
+
     /// Writes every instance not already in the arena, in [`Self::prepare`] order, into `out`
     /// (the whole stream: at least `count × INSTANCE_SIZE` bytes), after the arena's.
     pub fn write_instances(&self, out: &mut [u8]) {
@@ -847,6 +882,7 @@ mod tests {
             offsets: [Some(0), None, None, None, None],
             index_buffer: 2,
             index_count: 3,
+            primitives: 1,
             material,
             point_size: 1.0,
         }
