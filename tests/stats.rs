@@ -88,10 +88,11 @@ fn a_known_scene_counts_exactly() {
     assert_eq!(s.material_binds, 4, "cube, glass (both boxes share it), strip, wire: {s:?}");
     assert_eq!(s.pipelines_created, 0, "the second frame builds nothing new");
     assert!(s.bytes_uploaded >= 1004 * 80, "every instance's 80 bytes at least: {}", s.bytes_uploaded);
-    assert!(s.cpu_record > std::time::Duration::ZERO && s.gpu_time.is_none());
+    assert!(s.cpu_record > std::time::Duration::ZERO);
     // The totals sum the two frames; only the first created pipelines.
     assert_eq!((report.stats.frames, report.stats.instances), (2, 2 * 1004));
-    assert!(report.stats.pipelines_created >= 4, "{:?}", report.stats);
+    // Vulkan builds a pipeline per key (4), GL a program per shader variant (lit and unlit: 2).
+    assert!(report.stats.pipelines_created >= 2, "{:?}", report.stats);
 }
 
 #[test]
@@ -107,6 +108,17 @@ fn a_frame_sees_the_previous_frames_figures() {
     assert_eq!(seen.len(), 3);
     assert_eq!(seen[0], FrameStats::default(), "nothing before the first frame");
     assert_eq!(seen[1].instances, 1004);
-    assert!(seen[1].pipelines_created >= 4 && seen[2].pipelines_created == 0);
+    assert!(seen[1].pipelines_created >= 2 && seen[2].pipelines_created == 0);
     assert_eq!(seen[2].scene_draws, report.last_stats.scene_draws);
+}
+
+#[test]
+fn gpu_time_is_measured_once_a_frame_has_finished() {
+    let (report, seen) = run(4, false);
+    // Frame 2 is recorded after frame 0's fence: from then on the time is known (lavapipe has
+    // timestamps; GL timer queries).
+    assert!(seen[0].gpu_time.is_none() && seen[1].gpu_time.is_none(), "{:?}", seen[1].gpu_time);
+    let t = report.last_stats.gpu_time.expect("measured by the fourth frame");
+    assert!(t > std::time::Duration::ZERO && t < std::time::Duration::from_secs(5), "{t:?}");
+    assert!(report.stats.gpu_time.is_some_and(|total| total >= t));
 }

@@ -122,6 +122,12 @@ pub trait Backend {
     /// The scene pipelines (GL: programs) built so far: one per shader variant and render state.
     fn scene_pipeline_count(&self) -> usize;
 
+    /// GPU time of the latest frame the device has finished and measured (`None` where it
+    /// cannot measure).
+    fn gpu_frame_time(&self) -> Option<std::time::Duration> {
+        None
+    }
+
     /// Draws the frame's text batch over everything; returns the draw calls it took.
     fn draw_text(&self, batch: &TextBatch) -> Result<u32>;
 

@@ -287,6 +287,7 @@ impl Gfx {
         stats.bytes_uploaded += text.vertex_count() as u64 * crate::backend::batch::TEXT_VERTEX_SIZE;
         stats.pipelines_created = self.backend.scene_pipeline_count().saturating_sub(pipelines) as u64;
         stats.culled_draws = culled;
+        stats.gpu_time = self.backend.gpu_frame_time();
         self.frame_stats.set(stats);
         drawn.and(draws.map(drop))
     }

@@ -25,7 +25,8 @@ pub struct FrameStats {
     pub points: u64,
     /// Times a pipeline was bound (a change of shader variant or render state between draws).
     pub pipelines_bound: u64,
-    /// Scene pipelines (shader variants × states) created during the frame.
+    /// Scene pipelines created during the frame (Vulkan: one per shader variant and render
+    /// state; GL: one program per shader variant, states being set per draw).
     pub pipelines_created: u64,
     /// Times a material's uniforms and maps were bound.
     pub material_binds: u64,
@@ -37,7 +38,9 @@ pub struct FrameStats {
     pub shadow_views: u64,
     /// CPU time recording the frame: the app's `render`, and the frame's commands.
     pub cpu_record: Duration,
-    /// GPU time of the frame where the device measures it (`None`: not measured).
+    /// GPU time of the latest frame the device had finished when this one was recorded (Vulkan
+    /// timestamps, GL timer queries; up to two frames behind; `None` where not measured). In
+    /// totals, the sum of those.
     pub gpu_time: Option<Duration>,
 }
 
@@ -69,7 +72,7 @@ impl FrameStats {
     pub fn overlay_line(&self) -> String {
         let k = |n: u64| if n >= 10_000 { format!("{}k", n / 1000) } else { n.to_string() };
         format!(
-            "draws {}  inst {}  tris {}  pipes {}/{} new  mats {}  up {} KB  culled {}  cpu {:.2} ms",
+            "draws {}  inst {}  tris {}  pipes {}/{} new  mats {}  up {} KB  culled {}  cpu {:.2} ms  gpu {}",
             self.draw_calls,
             k(self.instances),
             k(self.triangles),
@@ -78,7 +81,8 @@ impl FrameStats {
             self.material_binds,
             self.bytes_uploaded / 1024,
             self.culled_draws,
-            self.cpu_record.as_secs_f64() * 1000.0
+            self.cpu_record.as_secs_f64() * 1000.0,
+            self.gpu_time.map_or("-".to_string(), |t| format!("{:.2} ms", t.as_secs_f64() * 1000.0))
         )
     }
 }

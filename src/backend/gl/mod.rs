@@ -67,6 +67,11 @@ pub struct GlGfx {
     clear: [f32; 4],
     frames_submitted: u64,
     fences: VecDeque<glow::Fence>,
+    /// Each frame in flight's `GL_TIME_ELAPSED` query (in step with `fences`; `None` where
+    /// one could not be made), read once its fence has signalled.
+    timers: VecDeque<Option<glow::Query>>,
+    /// The GPU time of the latest frame read back.
+    gpu_time: Option<std::time::Duration>,
     garbage: Arc<GarbageQueue>,
     counter: Arc<ValidationCounter>,
     textures: TextureMaker,
@@ -129,6 +134,8 @@ impl GlGfx {
                 clear: crate::color::linear_clear(desc.clear_color),
                 frames_submitted: 0,
                 fences: VecDeque::new(),
+                timers: VecDeque::new(),
+                gpu_time: None,
                 garbage,
                 counter,
                 textures,
@@ -220,6 +227,12 @@ impl Backend for GlGfx {
             {
                 self.gl().client_wait_sync(fence, glow::SYNC_FLUSH_COMMANDS_BIT, i32::MAX);
                 self.gl().delete_sync(fence);
+                // The frame is done, so its timer's result is available.
+                if let Some(Some(query)) = self.timers.pop_front() {
+                    let nanos = self.gl().get_query_parameter_u64(query, glow::QUERY_RESULT);
+                    self.gpu_time = Some(std::time::Duration::from_nanos(nanos));
+                    self.gl().delete_query(query);
+                }
             }
             self.garbage.collect(self.gl());
             let (w, h) = self.window_size;
@@ -234,6 +247,11 @@ impl Backend for GlGfx {
                 self.target = Some(Target::new(self.gl(), w, h, self.samples, true)?);
             }
             let Some(target) = &self.target else { return Ok(None) };
+            let timer = self.gl().create_query().ok();
+            if let Some(query) = timer {
+                self.gl().begin_query(glow::TIME_ELAPSED, query);
+            }
+            self.timers.push_back(timer);
             target.begin(self.gl(), self.clear);
             Ok(Some((target.width, target.height)))
         }
@@ -283,6 +301,10 @@ impl Backend for GlGfx {
         self.scene.borrow().program_count()
     }
 
+    fn gpu_frame_time(&self) -> Option<std::time::Duration> {
+        self.gpu_time
+    }
+
     fn draw_text(&self, batch: &TextBatch) -> Result<u32> {
         let (w, h) = self.target_size();
         // SAFETY: as draw_scene.
@@ -294,9 +316,18 @@ impl Backend for GlGfx {
         let Some(target) = &self.target else { return Ok(None) };
         // SAFETY: the context is current on this thread.
         let image = unsafe {
+            if self.timers.back().is_some_and(Option::is_some) {
+                gl.end_query(glow::TIME_ELAPSED);
+            }
             let image = target.end(gl, capture, self.ctx.is_windowed());
-            if let Ok(fence) = gl.fence_sync(glow::SYNC_GPU_COMMANDS_COMPLETE, 0) {
-                self.fences.push_back(fence);
+            match gl.fence_sync(glow::SYNC_GPU_COMMANDS_COMPLETE, 0) {
+                Ok(fence) => self.fences.push_back(fence),
+                // No fence to wait on: the frame's timer could never be read in step.
+                Err(_) => {
+                    if let Some(Some(query)) = self.timers.pop_back() {
+                        gl.delete_query(query);
+                    }
+                }
             }
             image
         };
@@ -327,6 +358,9 @@ impl Drop for GlGfx {
             gl.finish();
             for fence in self.fences.drain(..) {
                 gl.delete_sync(fence);
+            }
+            for query in self.timers.drain(..).flatten() {
+                gl.delete_query(query);
             }
             self.scene.borrow().destroy(gl);
             self.text.borrow().destroy(gl);

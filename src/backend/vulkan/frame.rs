@@ -4,6 +4,9 @@
 //! that slot's fence, i.e. for frame `n − FRAMES_IN_FLIGHT`; garbage dropped up to then is freed.
 //! The fence is reset only right before the submit, so a frame that is skipped after the wait
 //! (a minimized window) leaves the fence signalled and never deadlocks.
+//!
+//! Where the device has timestamps, each frame's commands are bracketed by two, read once its
+//! fence has signalled: [`FrameRing::gpu_time`] is the GPU time of the latest finished frame.
 
 use ash::vk;
 
@@ -25,18 +28,24 @@ pub struct FrameData {
     pub fence: vk::Fence,
     /// Serial of the frame last recorded in this slot (0: none yet).
     pub serial: u64,
+    /// Its commands wrote timestamps that are not read yet.
+    timed: bool,
 }
 
 /// The ring of frames in flight.
 pub struct FrameRing {
     frames: Vec<FrameData>,
     current: usize,
+    /// Two timestamp queries per slot, and nanoseconds per tick (`None`: no timestamps).
+    timestamps: Option<(vk::QueryPool, f64)>,
+    /// The GPU time of the latest frame read back.
+    gpu_time: Option<std::time::Duration>,
 }
 
 impl FrameRing {
     /// Creates `FRAMES_IN_FLIGHT` frames, their fences signalled.
     pub fn new(device: &Device) -> Result<Self> {
-        let mut ring = FrameRing { frames: Vec::new(), current: 0 };
+        let mut ring = FrameRing { frames: Vec::new(), current: 0, timestamps: None, gpu_time: None };
         for i in 0..FRAMES_IN_FLIGHT {
             match create_frame(device, i) {
                 Ok(f) => ring.frames.push(f),
@@ -47,7 +56,25 @@ impl FrameRing {
                 }
             }
         }
+        let limits = &device.properties.limits;
+        if limits.timestamp_compute_and_graphics == vk::TRUE && limits.timestamp_period > 0.0 {
+            let info = vk::QueryPoolCreateInfo::default().query_type(vk::QueryType::TIMESTAMP).query_count(2 * FRAMES_IN_FLIGHT as u32);
+            // SAFETY: a valid create info; destroyed with the ring.
+            match unsafe { device.raw.create_query_pool(&info, None) } {
+                Ok(pool) => {
+                    device.set_name(pool, "frame timestamps");
+                    ring.timestamps = Some((pool, f64::from(limits.timestamp_period)));
+                }
+                Err(e) => log::warn!("frame timestamps unavailable ({e}); GPU time is not measured"),
+            }
+        }
         Ok(ring)
+    }
+
+    /// GPU time of the latest frame whose commands have finished (up to
+    /// [`FRAMES_IN_FLIGHT`] frames behind the one being recorded), where measured.
+    pub fn gpu_time(&self) -> Option<std::time::Duration> {
+        self.gpu_time
     }
 
     /// Waits for the current slot's previous frame, frees garbage up to it, starts a new serial.
@@ -56,6 +83,17 @@ impl FrameRing {
         // SAFETY: the fence belongs to this device.
         unsafe { device.raw.wait_for_fences(&[frame.fence], true, u64::MAX) }.vk("vkWaitForFences", "frame fence")?;
         device.collect_garbage(frame.serial);
+        if let (true, Some((pool, period))) = (frame.timed, self.timestamps) {
+            let mut ticks = [0u64; 2];
+            let first = 2 * self.current as u32;
+            // SAFETY: the queries were written by the slot's last submit, whose fence has signalled.
+            let read = unsafe { device.raw.get_query_pool_results(pool, first, &mut ticks, vk::QueryResultFlags::TYPE_64) };
+            if read.is_ok() {
+                let nanos = ticks[1].saturating_sub(ticks[0]) as f64 * period;
+                self.gpu_time = Some(std::time::Duration::from_nanos(nanos as u64));
+            }
+            frame.timed = false;
+        }
         Ok(frame)
     }
 
@@ -68,6 +106,11 @@ impl FrameRing {
             device.raw.reset_command_pool(frame.pool, vk::CommandPoolResetFlags::empty()).vk("vkResetCommandPool", "frame pool")?;
             let info = vk::CommandBufferBeginInfo::default().flags(vk::CommandBufferUsageFlags::ONE_TIME_SUBMIT);
             device.raw.begin_command_buffer(frame.cmd, &info).vk("vkBeginCommandBuffer", "frame command buffer")?;
+            if let Some((pool, _)) = self.timestamps {
+                let first = 2 * self.current as u32;
+                device.raw.cmd_reset_query_pool(frame.cmd, pool, first, 2);
+                device.raw.cmd_write_timestamp(frame.cmd, vk::PipelineStageFlags::TOP_OF_PIPE, pool, first);
+            }
         }
         Ok(frame.cmd)
     }
@@ -97,7 +140,9 @@ impl FrameRing {
         signal: Option<vk::Semaphore>,
         before: Option<vk::CommandBuffer>,
     ) -> Result<()> {
-        let frame = &self.frames[self.current];
+        let timestamps = self.timestamps;
+        let current = self.current;
+        let frame = &mut self.frames[current];
         let waits: Vec<_> = wait
             .iter()
             .map(|&s| vk::SemaphoreSubmitInfo::default().semaphore(s).stage_mask(vk::PipelineStageFlags2::COLOR_ATTACHMENT_OUTPUT))
@@ -112,6 +157,10 @@ impl FrameRing {
         // SAFETY: the command buffer is recording-complete after end; the fence is unsignalled
         // only between reset and submit.
         unsafe {
+            if let Some((pool, _)) = timestamps {
+                device.raw.cmd_write_timestamp(frame.cmd, vk::PipelineStageFlags::BOTTOM_OF_PIPE, pool, 2 * current as u32 + 1);
+                frame.timed = true;
+            }
             device.raw.end_command_buffer(frame.cmd).vk("vkEndCommandBuffer", "frame command buffer")?;
             device.raw.reset_fences(&[frame.fence]).vk("vkResetFences", "frame fence")?;
             device.raw.queue_submit2(device.queue, &submit, frame.fence).vk("vkQueueSubmit2", "frame")?;
@@ -132,6 +181,10 @@ impl FrameRing {
     /// # Safety
     /// No frame may still execute (call [`FrameRing::wait_all`] first).
     pub unsafe fn destroy(&mut self, device: &Device) {
+        if let Some((pool, _)) = self.timestamps.take() {
+            // SAFETY: no frame executes (the caller's promise).
+            unsafe { device.raw.destroy_query_pool(pool, None) };
+        }
         for f in self.frames.drain(..) {
             unsafe {
                 device.raw.destroy_fence(f.fence, None);
@@ -177,6 +230,6 @@ fn create_frame(device: &Device, i: usize) -> Result<FrameData> {
             }
         };
         device.set_name(fence, &format!("frame {i} fence"));
-        Ok(FrameData { pool, cmd, acquire, fence, serial: 0 })
+        Ok(FrameData { pool, cmd, acquire, fence, serial: 0, timed: false })
     }
 }

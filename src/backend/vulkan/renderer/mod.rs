@@ -370,6 +370,10 @@ impl Backend for VulkanGfx {
         self.scene.borrow().pipeline_count()
     }
 
+    fn gpu_frame_time(&self) -> Option<std::time::Duration> {
+        self.frames.gpu_time()
+    }
+
     fn draw_text(&self, batch: &TextBatch) -> Result<u32> {
         let cmd = self.cmd("text")?;
         let extent = self.recording.as_ref().map(|r| r.target.extent).unwrap_or_default();
