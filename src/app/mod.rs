@@ -164,7 +164,7 @@ pub(crate) fn step<A: App>(
                 if ctx.is_headless() { (1.0 / headless::HEADLESS_DT, headless::HEADLESS_DT * 1000.0) } else { (ctx.fps(), ctx.frame_ms()) };
             pass.debug_text(format!("{fps:.0} fps  {ms:.2} ms{}", if ctx.debug_mode { "  [debug]" } else { "" }));
             if ctx.debug_mode {
-                pass.debug_text(ctx.stats.0.overlay_line());
+                pass.debug_text(ctx.stats.0.overlay_line(!ctx.is_headless()));
             }
         }
         let mut frame = Frame { pass, ctx: &mut *ctx };

@@ -4,6 +4,7 @@
 
 use std::cell::{Cell, RefCell};
 use std::collections::HashMap;
+use std::panic::Location;
 use std::path::{Path, PathBuf};
 use std::sync::{Arc, Weak};
 
@@ -101,42 +102,60 @@ impl Gfx {
         self.backend.frames_submitted()
     }
 
-    /// A GPU-only vertex buffer holding `vertices` (uploaded through a staging buffer).
+    /// A GPU-only vertex buffer holding `vertices` (uploaded through a staging buffer). Its
+    /// debug name (in validation messages and errors) ends with the caller's file and line.
+    #[track_caller]
     pub fn create_vertex_buffer<T: Pod>(&self, name: &str, vertices: &[T]) -> Result<Buffer> {
-        self.create_buffer(name, BufferUsage::Vertex, bytemuck::cast_slice(vertices), vertices.len())
+        let site = Location::caller();
+        self.create_buffer(&sited(name, site), BufferUsage::Vertex, bytemuck::cast_slice(vertices), vertices.len(), site)
     }
 
-    /// A GPU-only `u32` index buffer.
+    /// A GPU-only `u32` index buffer (named with the caller's file and line, as vertex buffers).
+    #[track_caller]
     pub fn create_index_buffer(&self, name: &str, indices: &[u32]) -> Result<Buffer> {
-        self.create_buffer(name, BufferUsage::Index, bytemuck::cast_slice(indices), indices.len())
+        let site = Location::caller();
+        self.create_buffer(&sited(name, site), BufferUsage::Index, bytemuck::cast_slice(indices), indices.len(), site)
     }
 
-    fn create_buffer(&self, name: &str, usage: BufferUsage, bytes: &[u8], len: usize) -> Result<Buffer> {
+    fn create_buffer(&self, name: &str, usage: BufferUsage, bytes: &[u8], len: usize, site: &'static Location<'static>) -> Result<Buffer> {
         if bytes.is_empty() {
             return Err(Error::InvalidArgument(format!("buffer {name}: no data (a buffer needs at least one element)")));
         }
         let len = u32::try_from(len).map_err(|_| Error::InvalidArgument(format!("buffer {name}: {len} elements exceed u32")))?;
-        Ok(Buffer { gpu: self.backend.create_buffer(name, usage, bytes)?, len })
+        Ok(Buffer { gpu: self.backend.create_buffer(name, usage, bytes)?, len, created_at: site })
     }
 
     /// A graphics pipeline for this target (its formats and sample count). The shaders are
     /// checked against `desc` first, the same way on both backends. The GL backend compiles
     /// the GL form of the shaders that `lucerna_build` embeds in their SPIR-V (or
     /// `desc.vertex_gl` / `fragment_gl`).
+    #[track_caller]
     pub fn create_pipeline(&self, desc: &PipelineDesc<'_>) -> Result<Pipeline> {
+        // The shaders are checked (and named in errors) under the name the caller gave.
         crate::backend::shader::check_pipeline(desc)?;
-        Ok(Pipeline { gpu: self.backend.create_pipeline(desc)? })
+        let name = sited(desc.name, Location::caller());
+        Ok(Pipeline { gpu: self.backend.create_pipeline(&PipelineDesc { name: &name, ..desc.clone() })? })
     }
 
-    /// Uploads a mesh (attributes present in `data` only). The data is validated first.
+    /// Uploads a mesh (attributes present in `data` only). The data is validated first. Its
+    /// name (and its buffers') ends with the caller's file and line.
+    #[track_caller]
     pub fn create_mesh(&self, name: &str, data: &MeshData) -> Result<Mesh> {
+        let site = Location::caller();
+        let name = &sited(name, site);
         data.validate(name)?;
         if data.indices.is_empty() {
             return Err(Error::InvalidArgument(format!("mesh {name}: no indices")));
         }
         let (bytes, offsets) = vertex_streams(data);
-        let vertices = self.create_buffer(&format!("{name}.vertices"), BufferUsage::Vertex, &bytes, data.positions.len())?;
-        let indices = self.create_index_buffer(&format!("{name}.indices"), &data.indices)?;
+        let vertices = self.create_buffer(&format!("{name}.vertices"), BufferUsage::Vertex, &bytes, data.positions.len(), site)?;
+        let indices = self.create_buffer(
+            &format!("{name}.indices"),
+            BufferUsage::Index,
+            bytemuck::cast_slice(&data.indices),
+            data.indices.len(),
+            site,
+        )?;
         Ok(Mesh {
             vertices,
             indices,
@@ -147,16 +166,19 @@ impl Gfx {
             point_size: data.point_size,
             bounds: data.bounds(),
             name: name.into(),
+            created_at: site,
             id: next_id(),
         })
     }
 
-    /// A texture from RGBA8 pixels in memory (rows top-first).
+    /// A texture from RGBA8 pixels in memory (rows top-first), named with the caller's file and line.
+    #[track_caller]
     pub fn create_texture_rgba(&self, name: &str, width: u32, height: u32, rgba: &[u8], options: TextureOptions) -> Result<Texture> {
-        texture(&*self.backend, name, width, height, rgba, options)
+        texture(&*self.backend, &sited(name, Location::caller()), width, height, rgba, options)
     }
 
-    /// A texture from a decoded image.
+    /// A texture from a decoded image (named as [`Gfx::create_texture_rgba`]).
+    #[track_caller]
     pub fn create_texture(&self, name: &str, image: &image::RgbaImage, options: TextureOptions) -> Result<Texture> {
         self.create_texture_rgba(name, image.width(), image.height(), image.as_raw(), options)
     }
@@ -182,11 +204,15 @@ impl Gfx {
         self.white.handle()
     }
 
-    /// A material (its uniform block, its maps and the backend's binding of them).
+    /// A material (its uniform block, its maps and the backend's binding of them), named with
+    /// the caller's file and line.
+    #[track_caller]
     pub fn create_material(&self, name: &str, desc: &MaterialDesc) -> Result<Material> {
+        let site = Location::caller();
+        let name = &sited(name, site);
         desc.check(name)?;
         let uniforms = MaterialUniforms::from_desc(desc);
-        let ubo = self.create_buffer(&format!("{name}.uniforms"), BufferUsage::Uniform, bytemuck::bytes_of(&uniforms), 1)?;
+        let ubo = self.create_buffer(&format!("{name}.uniforms"), BufferUsage::Uniform, bytemuck::bytes_of(&uniforms), 1, site)?;
         let textures = desc.maps().map(|m| m.cloned().unwrap_or_else(|| self.white.clone()));
         let mut binding = MaterialBinding { set: 0, uniforms: ubo.raw_handle(), maps: textures.each_ref().map(|t| t.handle()) };
         let bind_object = self.backend.create_material_binding(name, &binding)?;
@@ -352,6 +378,12 @@ fn texture(backend: &dyn Backend, name: &str, width: u32, height: u32, rgba: &[u
 /// A path made absolute with links resolved, when it exists (cache keys).
 pub(crate) fn canonical(path: &Path) -> PathBuf {
     std::fs::canonicalize(path).unwrap_or_else(|_| path.to_path_buf())
+}
+
+/// `name` followed by where it was created: `"cube (src/main.rs:12)"`, what debug names carry
+/// so that validation messages about an object point at the user's code.
+fn sited(name: &str, site: &Location<'_>) -> String {
+    format!("{name} ({}:{})", site.file(), site.line())
 }
 
 /// Writes an RGBA8 image as a PNG (sRGB, alpha forced to 255), naming the file on failure.

@@ -49,12 +49,19 @@ pub struct Mesh {
     pub point_size: f32,
     /// Bounds of the positions.
     pub bounds: Option<Bounds>,
-    /// Its debug name (named in errors about its draws).
+    /// Its debug name (named in errors about its draws), ending with where it was created.
     pub(crate) name: String,
+    pub(crate) created_at: &'static std::panic::Location<'static>,
     pub(crate) id: u64,
 }
 
 impl Mesh {
+    /// Where the program created it (the file and line of the `Gfx::create_mesh` call, or of
+    /// the model loader's call it came through).
+    pub fn created_at(&self) -> &'static std::panic::Location<'static> {
+        self.created_at
+    }
+
     /// Whether it has tangents (normal-mapped materials need them).
     pub fn has_tangents(&self) -> bool {
         self.offsets[Attribute::Tangent as usize].is_some()

@@ -9,12 +9,18 @@ pub struct Buffer {
     pub(crate) gpu: GpuBuffer,
     /// Number of elements it was made from (vertices, indices).
     pub len: u32,
+    pub(crate) created_at: &'static std::panic::Location<'static>,
 }
 
 impl Buffer {
     /// Size in bytes.
     pub fn size(&self) -> u64 {
         self.gpu.size
+    }
+
+    /// Where the program created it (the file and line of the `Gfx::create_*` call).
+    pub fn created_at(&self) -> &'static std::panic::Location<'static> {
+        self.created_at
     }
 
     /// The backend's handle as a number (a `VkBuffer`, or a GL buffer name).

@@ -74,6 +74,7 @@ impl Model {
     /// A model of one mesh and one material (shared like a loaded one: `Arc<Model>`, which
     /// entities hold).
     /// A normal-mapped material gets tangents made for the mesh where it has none.
+    #[track_caller]
     pub fn from_mesh(gfx: &Gfx, name: &str, data: &MeshData, material: &MaterialDesc) -> Result<Arc<Model>> {
         let mesh = gfx.create_mesh(name, &*with_tangents(name, data, material.normal_map.is_some())?)?;
         let material = Arc::new(gfx.create_material(&format!("{name}.material"), material)?);

@@ -68,11 +68,12 @@ impl FrameStats {
         };
     }
 
-    /// One line for the debug overlay.
-    pub fn overlay_line(&self) -> String {
+    /// One line for the debug overlay; `times` adds the CPU and GPU times (left out headless,
+    /// where the overlay must be the same every run).
+    pub fn overlay_line(&self, times: bool) -> String {
         let k = |n: u64| if n >= 10_000 { format!("{}k", n / 1000) } else { n.to_string() };
         format!(
-            "draws {}  inst {}  tris {}  pipes {}/{} new  mats {}  up {} KB  culled {}  cpu {:.2} ms  gpu {}",
+            "draws {}  inst {}  tris {}  pipes {}/{} new  mats {}  up {} KB  culled {}{}",
             self.draw_calls,
             k(self.instances),
             k(self.triangles),
@@ -81,8 +82,12 @@ impl FrameStats {
             self.material_binds,
             self.bytes_uploaded / 1024,
             self.culled_draws,
-            self.cpu_record.as_secs_f64() * 1000.0,
-            self.gpu_time.map_or("-".to_string(), |t| format!("{:.2} ms", t.as_secs_f64() * 1000.0))
+            if times {
+                let gpu = self.gpu_time.map_or("-".to_string(), |t| format!("{:.2} ms", t.as_secs_f64() * 1000.0));
+                format!("  cpu {:.2} ms  gpu {gpu}", self.cpu_record.as_secs_f64() * 1000.0)
+            } else {
+                String::new()
+            }
         )
     }
 }
