@@ -167,6 +167,7 @@ impl Gfx {
             bounds: data.bounds(),
             name: name.into(),
             created_at: site,
+            triangles: data.topology.is_triangles().then(|| Arc::new((data.positions.clone(), data.triangles()))),
             id: next_id(),
         })
     }

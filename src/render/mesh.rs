@@ -31,6 +31,10 @@ pub enum Attribute {
     Tangent = 4,
 }
 
+/// A mesh's positions and the vertex indices of its triangles, in model space (kept for
+/// picking).
+pub type Triangles = (Vec<glam::Vec3>, Vec<[u32; 3]>);
+
 /// A mesh on the GPU: one vertex buffer holding each present attribute as its own stream, and
 /// an index buffer.
 pub struct Mesh {
@@ -52,6 +56,8 @@ pub struct Mesh {
     /// Its debug name (named in errors about its draws), ending with where it was created.
     pub(crate) name: String,
     pub(crate) created_at: &'static std::panic::Location<'static>,
+    /// Its positions and triangles on the CPU, for picking (`None` for lines and points).
+    pub(crate) triangles: Option<std::sync::Arc<Triangles>>,
     pub(crate) id: u64,
 }
 
@@ -60,6 +66,12 @@ impl Mesh {
     /// the model loader's call it came through).
     pub fn created_at(&self) -> &'static std::panic::Location<'static> {
         self.created_at
+    }
+
+    /// Its positions and triangles (model space), kept on the CPU for picking; `None` for line
+    /// and point meshes.
+    pub fn triangles(&self) -> Option<&Triangles> {
+        self.triangles.as_deref()
     }
 
     /// Whether it has tangents (normal-mapped materials need them).

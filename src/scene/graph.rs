@@ -396,6 +396,24 @@ impl SceneGraph {
         Some((projection * view, position))
     }
 
+    /// The nodes with a model that are visible (with every ancestor), depth first.
+    pub fn visible_models(&self) -> impl Iterator<Item = NodeId> + '_ {
+        let mut stack: Vec<NodeId> = self.roots.iter().rev().copied().collect();
+        std::iter::from_fn(move || {
+            while let Some(id) = stack.pop() {
+                let Ok(node) = self.get(id) else { continue };
+                if !node.visible {
+                    continue;
+                }
+                stack.extend(node.children.iter().rev());
+                if node.model.is_some() {
+                    return Some(id);
+                }
+            }
+            None
+        })
+    }
+
     /// The lights attached to visible nodes, placed in the world.
     pub fn lights(&self) -> Vec<Light> {
         let mut out = Vec::new();

@@ -6,6 +6,7 @@ pub mod frustum;
 pub mod gltf;
 pub mod graph;
 pub mod model;
+pub mod pick;
 pub mod transform;
 
 pub use camera::{Camera, FpsCamera, OrbitCamera};
@@ -13,4 +14,5 @@ pub use frustum::Frustum;
 pub use gltf::{GltfInstance, GltfScene};
 pub use graph::{DrawStats, Lens, LocalTransform, Node, NodeId, SceneGraph, UpdateStats};
 pub use model::{Entity, Model, ModelOptions};
+pub use pick::{PickHit, Ray};
 pub use transform::Transform;
