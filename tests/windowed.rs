@@ -1,6 +1,7 @@
 //! Windowed run under X11 (Xvfb in `make test`): open a window, render, resize it several
-//! times (waiting for each new size with a timeout, never sleeping), take a screenshot of the
-//! swapchain image, close. Its own process (`harness = false`): winit allows one event loop per
+//! times (waiting for each new size with a timeout, never sleeping), then a storm of 200 resize
+//! requests two per frame without waiting, back to the last size, take a screenshot of the
+//! swapchain image, close; validation must stay clean throughout. Its own process (`harness = false`): winit allows one event loop per
 //! process, on the main thread.
 
 #[allow(dead_code)]
@@ -18,11 +19,15 @@ use lucerna::winit::dpi::PhysicalSize;
 
 const SIZES: [(u32, u32); 4] = [(320, 240), (500, 300), (200, 400), (640, 480)];
 const TIMEOUT: Duration = Duration::from_secs(10);
+/// Resize requests in the storm (two per frame, each a different size).
+const STORM: usize = 200;
 
 #[derive(Default)]
 struct Outcome {
     sizes_seen: Vec<(u32, u32)>,
     frames: u64,
+    /// How long the storm's requests took, and how many distinct sizes frames saw meanwhile.
+    storm: Option<(Duration, usize)>,
     error: Option<String>,
     screenshot: Option<PathBuf>,
 }
@@ -34,6 +39,8 @@ struct Resizer {
     screenshot_frame: Option<u64>,
     outcome: Rc<RefCell<Outcome>>,
     screenshot_path: PathBuf,
+    /// Requests made in the storm, when it started, and the sizes frames had meanwhile.
+    storm: (usize, Option<Instant>, Vec<(u32, u32)>),
 }
 
 impl App for Resizer {
@@ -51,6 +58,24 @@ impl App for Resizer {
             } else if since.elapsed() > TIMEOUT {
                 outcome.error = Some(format!("no resize to {:?} within {TIMEOUT:?} (still {size:?})", SIZES[self.next]));
                 frame.ctx().quit();
+            }
+        } else if self.next == SIZES.len() && self.storm.0 < STORM {
+            let started = *self.storm.1.get_or_insert_with(Instant::now);
+            if !self.storm.2.contains(&size) {
+                self.storm.2.push(size);
+            }
+            if let Some(window) = frame.ctx().window() {
+                for _ in 0..2 {
+                    let k = self.storm.0 as u32;
+                    let _ = window.request_inner_size(PhysicalSize::new(160 + (k * 37) % 400, 120 + (k * 53) % 300));
+                    self.storm.0 += 1;
+                }
+            }
+            if self.storm.0 >= STORM {
+                outcome.storm = Some((started.elapsed(), self.storm.2.len()));
+                // Back to the last size, and wait for it as before.
+                self.next -= 1;
+                outcome.sizes_seen.pop();
             }
         } else if self.next < SIZES.len() {
             let (w, h) = SIZES[self.next];
@@ -100,6 +125,7 @@ fn main() -> ExitCode {
             screenshot_frame: None,
             outcome: shared,
             screenshot_path: path,
+            storm: (0, None, Vec::new()),
         })
     });
 
@@ -113,6 +139,11 @@ fn main() -> ExitCode {
     }
     if outcome.sizes_seen != SIZES {
         failures.push(format!("sizes seen {:?}, wanted {SIZES:?}", outcome.sizes_seen));
+    }
+    match outcome.storm {
+        Some((took, _)) if took > Duration::from_secs(2) => failures.push(format!("the storm's {STORM} requests took {took:?}, over 2 s")),
+        Some(_) => {}
+        None => failures.push("the resize storm did not run".into()),
     }
     match outcome.screenshot.as_ref().map(|p| lucerna::testing::load_png(p)) {
         Some(Ok(image)) => {
@@ -132,6 +163,9 @@ fn main() -> ExitCode {
         failures.push(format!("validation: {counts}"));
     }
     println!("windowed: {} frames, sizes {:?}", outcome.frames, outcome.sizes_seen);
+    if let Some((took, seen)) = outcome.storm {
+        println!("windowed: resize storm: {STORM} requests in {took:?}, {seen} sizes rendered meanwhile");
+    }
     for f in &failures {
         eprintln!("windowed: FAILED: {f}");
     }
