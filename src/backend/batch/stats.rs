@@ -3,8 +3,8 @@
 
 use std::time::Duration;
 
-/// What one frame drew and cost ([`crate::app::Frame::stats`] gives the previous frame's;
-/// [`crate::app::HeadlessReport::stats`] the sum over a run).
+/// What one frame drew and cost (the app layer's `Frame::stats` gives the previous frame's,
+/// `HeadlessReport::stats` the sum over a run).
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct FrameStats {
     /// Frames counted (1 for a frame's own figures; the run's length for totals).
@@ -32,7 +32,7 @@ pub struct FrameStats {
     pub material_binds: u64,
     /// Bytes written for the GPU: instances, frame uniforms, lights, shadow views.
     pub bytes_uploaded: u64,
-    /// Draws left out by culling (reported by the culling code: [`crate::render::Pass::count_culled`]).
+    /// Draws left out by culling (reported by the culling code through the render layer's `Pass::count_culled`).
     pub culled_draws: u64,
     /// Shadow views planned (maps drawn or reused).
     pub shadow_views: u64,
