@@ -64,8 +64,12 @@ impl App for Scene {
 }
 
 fn run(frames: u32, text: bool) -> (lucerna::app::HeadlessReport, Vec<FrameStats>) {
+    run_timed(frames, text, false)
+}
+
+fn run_timed(frames: u32, text: bool, gpu_timing: bool) -> (lucerna::app::HeadlessReport, Vec<FrameStats>) {
     let seen = Arc::new(Mutex::new(Vec::new()));
-    let settings = Settings { width: 96, height: 64, frames, ..Default::default() };
+    let settings = Settings { width: 96, height: 64, frames, gpu_timing, ..Default::default() };
     let report = render_scene(&settings, |gfx| scene(gfx, text, seen.clone())).unwrap();
     assert_eq!(report.validation.errors + report.validation.warnings, 0);
     let seen = seen.lock().unwrap().clone();
@@ -114,7 +118,9 @@ fn a_frame_sees_the_previous_frames_figures() {
 
 #[test]
 fn gpu_time_is_measured_once_a_frame_has_finished() {
-    let (report, seen) = run(4, false);
+    let (untimed, _) = run(4, false);
+    assert!(untimed.last_stats.gpu_time.is_none(), "off unless asked for");
+    let (report, seen) = run_timed(4, false, true);
     // Frame 2 is recorded after frame 0's fence: from then on the time is known (lavapipe has
     // timestamps; GL timer queries).
     assert!(seen[0].gpu_time.is_none() && seen[1].gpu_time.is_none(), "{:?}", seen[1].gpu_time);

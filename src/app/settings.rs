@@ -53,6 +53,9 @@ pub struct Settings {
     /// Input played into the run, frame by frame (`--input FILE`): keys, mouse, wheel and
     /// clicks at given frames, before each frame's ticks. In a window it adds to the real input.
     pub input: Option<InputScript>,
+    /// Measure each frame's GPU time into the frame statistics (`FrameStats::gpu_time`; off by
+    /// default: see `GfxDesc::gpu_timing` for its cost on lavapipe).
+    pub gpu_timing: bool,
 }
 
 impl Default for Settings {
@@ -77,6 +80,7 @@ impl Default for Settings {
             validation: ValidationMode::Auto,
             backend: None,
             input: None,
+            gpu_timing: false,
         }
     }
 }
@@ -97,6 +101,7 @@ impl Settings {
             present_mode: self.present_mode,
             validation: self.validation,
             backend: self.backend,
+            gpu_timing: self.gpu_timing,
         }
     }
 }

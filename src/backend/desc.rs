@@ -56,6 +56,10 @@ pub struct GfxDesc {
     pub validation: ValidationMode,
     /// The backend to use; `None` picks one (see [`crate::backend::select`]). `LUCERNA_BACKEND` overrides it.
     pub backend: Option<BackendKind>,
+    /// Measure each frame's GPU time (Vulkan timestamps, GL timer queries). Off by default: on
+    /// lavapipe a timestamp waits for the frame's rendering, which costs about a quarter of
+    /// `sphere-100k`'s frame rate (frames no longer overlap).
+    pub gpu_timing: bool,
 }
 
 impl Default for GfxDesc {
@@ -68,6 +72,7 @@ impl Default for GfxDesc {
             clear_color: [0.0, 0.0, 0.0, 1.0],
             present_mode: PresentMode::Vsync,
             validation: ValidationMode::Auto,
+            gpu_timing: false,
             backend: None,
         }
     }

@@ -72,6 +72,8 @@ pub struct GlGfx {
     timers: VecDeque<Option<glow::Query>>,
     /// The GPU time of the latest frame read back.
     gpu_time: Option<std::time::Duration>,
+    /// Timer queries are made (`GfxDesc::gpu_timing`).
+    timed: bool,
     garbage: Arc<GarbageQueue>,
     counter: Arc<ValidationCounter>,
     textures: TextureMaker,
@@ -136,6 +138,7 @@ impl GlGfx {
                 fences: VecDeque::new(),
                 timers: VecDeque::new(),
                 gpu_time: None,
+                timed: desc.gpu_timing,
                 garbage,
                 counter,
                 textures,
@@ -247,7 +250,7 @@ impl Backend for GlGfx {
                 self.target = Some(Target::new(self.gl(), w, h, self.samples, true)?);
             }
             let Some(target) = &self.target else { return Ok(None) };
-            let timer = self.gl().create_query().ok();
+            let timer = if self.timed { self.gl().create_query().ok() } else { None };
             if let Some(query) = timer {
                 self.gl().begin_query(glow::TIME_ELAPSED, query);
             }

@@ -5,7 +5,7 @@
 //! The fence is reset only right before the submit, so a frame that is skipped after the wait
 //! (a minimized window) leaves the fence signalled and never deadlocks.
 //!
-//! Where the device has timestamps, each frame's commands are bracketed by two, read once its
+//! When asked (`GfxDesc::gpu_timing`) and the device has timestamps, each frame's commands are bracketed by two, read once its
 //! fence has signalled: [`FrameRing::gpu_time`] is the GPU time of the latest finished frame.
 
 use ash::vk;
@@ -43,8 +43,13 @@ pub struct FrameRing {
 }
 
 impl FrameRing {
-    /// Creates `FRAMES_IN_FLIGHT` frames, their fences signalled.
+    /// Creates `FRAMES_IN_FLIGHT` frames, their fences signalled (no GPU timing).
     pub fn new(device: &Device) -> Result<Self> {
+        FrameRing::with_timing(device, false)
+    }
+
+    /// [`FrameRing::new`], measuring each frame's GPU time when `timed` and the device can.
+    pub fn with_timing(device: &Device, timed: bool) -> Result<Self> {
         let mut ring = FrameRing { frames: Vec::new(), current: 0, timestamps: None, gpu_time: None };
         for i in 0..FRAMES_IN_FLIGHT {
             match create_frame(device, i) {
@@ -57,7 +62,7 @@ impl FrameRing {
             }
         }
         let limits = &device.properties.limits;
-        if limits.timestamp_compute_and_graphics == vk::TRUE && limits.timestamp_period > 0.0 {
+        if timed && limits.timestamp_compute_and_graphics == vk::TRUE && limits.timestamp_period > 0.0 {
             let info = vk::QueryPoolCreateInfo::default().query_type(vk::QueryType::TIMESTAMP).query_count(2 * FRAMES_IN_FLIGHT as u32);
             // SAFETY: a valid create info; destroyed with the ring.
             match unsafe { device.raw.create_query_pool(&info, None) } {

@@ -125,7 +125,7 @@ impl VulkanGfx {
         let format = TargetFormat { color, samples };
         let scene = SceneRenderer::new(device.clone(), format)?;
         let text = TextRenderer::new(device.clone(), format)?;
-        let frames = FrameRing::new(&device)?;
+        let frames = FrameRing::with_timing(&device, desc.gpu_timing)?;
         Ok(VulkanGfx {
             scene: RefCell::new(scene),
             text: RefCell::new(text),
