@@ -105,4 +105,5 @@ pictures: deps
 	$(CARGO) run --release --example text -- --headless --size 480x200 --out examples/pictures/text.png
 	$(CARGO) run --release --example shadows -- --headless --frames 60 --size 400x300 --out examples/pictures/shadows.png
 	printf 'frame 1 click left 200 150\n' > target/picking-click.txt && $(CARGO) run --release --example picking -- --headless --frames 3 --size 400x300 --input target/picking-click.txt --out examples/pictures/picking.png
+	$(CARGO) run --release --example debug_draw -- --headless --frames 2 --size 400x300 --out examples/pictures/debug_draw.png
 	for e in terrain voxels caves; do $(CARGO) run --release --example $$e -- --headless --size 400x300 --out examples/pictures/$$e.png; done

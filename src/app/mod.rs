@@ -149,6 +149,7 @@ pub(crate) fn step<A: App>(
         pass.overlay_on = ctx.overlay || ctx.debug_mode;
         if ctx.debug_mode {
             pass.set_wireframe(true);
+            pass.debug_scene = true;
             if ctx.input.key_pressed(crate::input::Key::F4) {
                 ctx.debug_view = match ctx.debug_view {
                     DebugView::Off => DebugView::ShadowCascades,

@@ -10,8 +10,9 @@
 //! # A frame through the boundary
 //! `begin_frame` (wait for a frame slot, acquire and clear the target) → any number of `draw`
 //! calls (user pipelines, recorded at once) → `draw_scene` (the scene batch: instanced lit
-//! draws, blended ones sorted) → `draw_text` (the text batch, over everything) → `end_frame`
-//! (submit, present, read back when asked). Resources made in between are usable at once.
+//! draws, blended ones sorted) → `draw_debug` (debug lines and points) → `draw_text` (the text
+//! batch, over everything) → `end_frame` (submit, present, read back when asked). Resources
+//! made in between are usable at once.
 
 pub mod batch;
 pub mod desc;
@@ -35,7 +36,7 @@ pub use select::BackendKind;
 pub use validation::{ValidationCounter, ValidationCounts, ValidationMode};
 
 use crate::error::Result;
-use batch::{MaterialBinding, SceneBatch, TextBatch, TextureHandle};
+use batch::{DebugBatch, MaterialBinding, SceneBatch, TextBatch, TextureHandle};
 use object::{GpuBinding, GpuBuffer, GpuPipeline, GpuTexture};
 
 /// Vertex buffers one user draw may bind (Vulkan's guaranteed minimum of bindings).
@@ -127,6 +128,14 @@ pub trait Backend {
     fn gpu_frame_time(&self) -> Option<std::time::Duration> {
         None
     }
+
+    /// Draws the frame's debug lines and points (after the scene, before the text); returns the
+    /// draw calls it took.
+    fn draw_debug(&self, batch: &DebugBatch) -> Result<u32>;
+
+    /// The point sizes the device draws, in pixels (`(1, 1)` where it draws only 1-pixel
+    /// points: Vulkan without `largePoints`). Sizes are clamped into it before drawing.
+    fn point_size_range(&self) -> (f32, f32);
 
     /// Draws the frame's text batch over everything; returns the draw calls it took.
     fn draw_text(&self, batch: &TextBatch) -> Result<u32>;

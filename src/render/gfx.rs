@@ -18,7 +18,7 @@ use super::pass::Pass;
 use super::resources::{Buffer, Pipeline};
 use super::text::{ATLAS_OPTIONS, BUILTIN_LAYOUT, BUILTIN_REPLACEMENT, Font, GridLayout, builtin_atlas};
 use super::texture::{Texture, TextureAlpha, TextureOptions, check_rgba};
-use crate::backend::batch::{MaterialBinding, SceneBatch, TextBatch};
+use crate::backend::batch::{DebugBatch, MaterialBinding, SceneBatch, TextBatch};
 use crate::backend::select::{self, BackendKind};
 use crate::backend::{Backend, BufferUsage, GfxDesc, Msaa, PipelineDesc, ValidationCounter, ValidationCounts};
 use crate::error::{Error, Result};
@@ -31,6 +31,7 @@ pub struct Gfx {
     cache: Cache,
     spare_scene: RefCell<SceneBatch>,
     spare_text: RefCell<TextBatch>,
+    spare_debug: RefCell<DebugBatch>,
     white: Arc<Texture>,
     builtin_font: Arc<Font>,
     text_draws: Cell<u32>,
@@ -63,6 +64,7 @@ impl Gfx {
             cache: Default::default(),
             spare_scene: Default::default(),
             spare_text: Default::default(),
+            spare_debug: Default::default(),
             white,
             builtin_font,
             text_draws: Cell::new(0),
@@ -269,6 +271,14 @@ impl Gfx {
         Ok(Font::new(texture, layout, 0, binding))
     }
 
+    /// `size` (pixels) within the point sizes the device draws: `largePoints`'s range on
+    /// Vulkan (1 without it), `GL_POINT_SIZE_RANGE` on GL. Point meshes and debug points are
+    /// clamped by it.
+    pub fn clamp_point_size(&self, size: f32) -> f32 {
+        let (min, max) = self.backend.point_size_range();
+        if size.is_nan() { min } else { size.clamp(min, max) }
+    }
+
     /// Draw calls the text of the last frame took.
     pub fn text_draw_calls(&self) -> u32 {
         self.text_draws.get()
@@ -300,12 +310,20 @@ impl Gfx {
         self.backend.warm_scene(scene)
     }
 
-    /// Draws a finished pass's batches: the scene, then the text over it; counts them
-    /// ([`Gfx::take_frame_stats`]), `culled` being the draws the app's culling left out.
-    pub(crate) fn draw_batches(&self, scene: &mut SceneBatch, text: &TextBatch, culled: u64) -> Result<()> {
+    /// Draws a finished pass's batches: the scene, the debug shapes, then the text over them;
+    /// counts them ([`Gfx::take_frame_stats`]), `culled` being the draws the app's culling
+    /// left out.
+    pub(crate) fn draw_batches(&self, scene: &mut SceneBatch, debug: &DebugBatch, text: &TextBatch, culled: u64) -> Result<()> {
         let mut stats = scene.stats();
         let pipelines = self.backend.scene_pipeline_count();
         let drawn = self.backend.draw_scene(scene);
+        let debug_draws = self.backend.draw_debug(debug);
+        stats.debug_draws = u64::from(*debug_draws.as_ref().unwrap_or(&0));
+        stats.draw_calls += stats.debug_draws;
+        stats.lines += debug.line_count();
+        stats.points += debug.point_count();
+        stats.bytes_uploaded += debug.vertex_count() as u64 * crate::backend::batch::DEBUG_VERTEX_SIZE;
+        let drawn = drawn.and(debug_draws.map(drop));
         let draws = self.backend.draw_text(text);
         let text_draws = *draws.as_ref().unwrap_or(&0);
         self.text_draws.set(text_draws);
@@ -327,20 +345,23 @@ impl Gfx {
     /// The batches a pass fills (last frame's, emptied: their allocations are reused). A
     /// frame's pass (`drawn`) has its scene batch write instances straight into the frame's
     /// stream; a warm-up pass draws nothing and writes nowhere.
-    pub(crate) fn take_batches(&self, drawn: bool) -> (SceneBatch, TextBatch) {
+    pub(crate) fn take_batches(&self, drawn: bool) -> (SceneBatch, TextBatch, DebugBatch) {
         let mut scene = std::mem::take(&mut *self.spare_scene.borrow_mut());
         scene.set_arena(if drawn { self.backend.instance_arena() } else { None });
         let mut text = std::mem::take(&mut *self.spare_text.borrow_mut());
         text.boxes_atlas = self.builtin_font.binding;
-        (scene, text)
+        let debug = std::mem::take(&mut *self.spare_debug.borrow_mut());
+        (scene, text, debug)
     }
 
     /// Returns a pass's batches for the next frame, emptied.
-    pub(crate) fn recycle_batches(&self, mut scene: SceneBatch, mut text: TextBatch) {
+    pub(crate) fn recycle_batches(&self, mut scene: SceneBatch, mut text: TextBatch, mut debug: DebugBatch) {
         scene.clear();
         text.clear();
+        debug.clear();
         *self.spare_scene.borrow_mut() = scene;
         *self.spare_text.borrow_mut() = text;
+        *self.spare_debug.borrow_mut() = debug;
     }
 
     /// Tells the context the window's new physical size (the target follows on the next frame).

@@ -44,6 +44,27 @@ impl Attenuation {
         }
     }
 
+    /// The distance at which the falloff has dropped to 1/256 (one step of an 8-bit colour):
+    /// how far the light visibly reaches. `None` where it never does (no distance terms).
+    pub fn reach(&self) -> Option<f32> {
+        const FLOOR: f32 = 256.0;
+        match *self {
+            Attenuation::Range(range) => (range > 0.0).then_some(range),
+            Attenuation::Inverse { constant, linear, quadratic } => {
+                let rest = FLOOR - constant;
+                if rest <= 0.0 {
+                    Some(0.0)
+                } else if quadratic > 0.0 {
+                    Some((-linear + (linear * linear + 4.0 * quadratic * rest).sqrt()) / (2.0 * quadratic))
+                } else if linear > 0.0 {
+                    Some(rest / linear)
+                } else {
+                    None
+                }
+            }
+        }
+    }
+
     /// The GPU form, one formula for both (`phong.glsl`: a branch costs more than the terms):
     /// `(constant, linear, quadratic)` and 1/range (0: no window).
     fn terms(&self) -> (Vec3, f32) {
@@ -196,6 +217,17 @@ impl Light {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn reach_is_where_the_falloff_reaches_one_in_256() {
+        let classic = Attenuation::default();
+        let d = classic.reach().expect("the classic falloff has distance terms");
+        assert!((classic.at(d) - 1.0 / 256.0).abs() < 1e-6, "{d}: {}", classic.at(d));
+        assert_eq!(Attenuation::range(12.0).reach(), Some(12.0));
+        let linear = Attenuation::Inverse { constant: 1.0, linear: 0.5, quadratic: 0.0 };
+        assert!((linear.at(linear.reach().unwrap()) - 1.0 / 256.0).abs() < 1e-6);
+        assert_eq!(Attenuation::Inverse { constant: 1.0, linear: 0.0, quadratic: 0.0 }.reach(), None);
+    }
 
     #[test]
     fn short_constructors_fill_the_same_lights_as_the_long_forms() {

@@ -30,6 +30,16 @@ impl Bounds {
         (self.max - self.min).length() * 0.5
     }
 
+    /// The axis-aligned box holding these bounds moved by `m` (Arvo's: the centre moved, the
+    /// half size through |m|).
+    pub fn transformed(&self, m: Mat4) -> Bounds {
+        let center = m.transform_point3(self.center());
+        let half = (self.max - self.min) * 0.5;
+        let abs = glam::Mat3::from_cols(m.x_axis.truncate().abs(), m.y_axis.truncate().abs(), m.z_axis.truncate().abs());
+        let extent = abs * half;
+        Bounds { min: center - extent, max: center + extent }
+    }
+
     /// The smallest bounds holding both.
     pub fn union(&self, other: &Bounds) -> Bounds {
         Bounds { min: self.min.min(other.min), max: self.max.max(other.max) }

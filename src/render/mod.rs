@@ -6,6 +6,7 @@
 //! that name a backend ([`raw_vulkan`], and `raw_gl` with the `opengl` feature).
 
 pub mod cube_map;
+pub mod debug_draw;
 pub mod environment;
 pub mod fog;
 pub mod gfx;

@@ -18,7 +18,7 @@ use super::shadow::{self, DebugView, ShadowSettings, ShadowedLight};
 use super::sky::Sky;
 use super::text::{Font, TextStyle};
 use super::tonemap::Tonemap;
-use crate::backend::batch::{DrawHeader, Instance, PipelineKey, SceneBatch, TextBatch};
+use crate::backend::batch::{DebugBatch, DrawHeader, Instance, PipelineKey, SceneBatch, TextBatch};
 use crate::backend::{CustomDraw, MAX_VERTEX_BUFFERS};
 use std::sync::Arc;
 
@@ -46,12 +46,18 @@ pub struct Pass<'a> {
     environment: Option<Arc<Environment>>,
     /// Draws the app's culling left out ([`Pass::count_culled`]).
     culled: u64,
+    /// The frame's debug lines and points (`render::debug_draw`).
+    pub(crate) debug: DebugBatch,
+    /// Debug shapes added now are depth-tested.
+    pub(crate) debug_depth_test: bool,
+    /// Debug mode: every model's bounds and every light are drawn as debug shapes too.
+    pub(crate) debug_scene: bool,
 }
 
 impl<'a> Pass<'a> {
     /// A pass of the frame being recorded (`drawn`), or one that only warms pipelines.
     pub(crate) fn new(gfx: &'a Gfx, size: (u32, u32), drawn: bool) -> Self {
-        let (mut scene, text) = gfx.take_batches(drawn);
+        let (mut scene, text, debug) = gfx.take_batches(drawn);
         // No environment until one is set: the bindings hold the white texture (never read).
         let white = gfx.white_handle();
         scene.environment = ([white, white], 0.0);
@@ -69,6 +75,9 @@ impl<'a> Pass<'a> {
             error: None,
             environment: None,
             culled: 0,
+            debug,
+            debug_depth_test: true,
+            debug_scene: false,
         }
     }
 
@@ -170,6 +179,9 @@ impl<'a> Pass<'a> {
 
     /// Adds a light for this frame (any number).
     pub fn add_light(&mut self, light: Light) {
+        if self.debug_scene {
+            self.debug_light(&light);
+        }
         self.scene.lights.push(light.to_gpu());
     }
 
@@ -179,6 +191,9 @@ impl<'a> Pass<'a> {
     /// the frame with the reason.
     pub fn add_shadowed_light(&mut self, light: Light, settings: ShadowSettings) {
         let index = self.scene.lights.len();
+        if self.debug_scene {
+            self.debug_light(&light);
+        }
         self.scene.lights.push(light.to_gpu());
         match settings.check() {
             Ok(()) => self.shadowed.push(ShadowedLight { index, light, settings }),
@@ -219,6 +234,7 @@ impl<'a> Pass<'a> {
                 mesh.name, material.name
             )));
         }
+        let point_size = if mesh.topology == crate::render::Topology::Points { self.gfx.clamp_point_size(mesh.point_size) } else { 1.0 };
         // Only a draw that starts a group (or is blended) needs its header.
         let header = || DrawHeader {
             key: PipelineKey {
@@ -242,23 +258,24 @@ impl<'a> Pass<'a> {
             index_count: mesh.index_count,
             primitives: mesh.primitive_count,
             material: material.binding,
-            point_size: mesh.point_size,
+            point_size,
         };
         let center = if blend { transform.transform_point3(mesh.bounds.map_or(Vec3::ZERO, |b| b.center())) } else { Vec3::ZERO };
         let instance = Instance::new(transform, linear_tint * material.diffuse);
-        // Casters' world box (Arvo's: the centre moved, the half size through |M|), so that
-        // shadow views holding none are skipped.
+        // Casters' world box, so that shadow views holding none are skipped.
         if material.lit && !blend && mesh.topology.is_triangles() {
             match (&mesh.bounds, self.shadowed.is_empty()) {
                 (_, true) => self.untracked_casters = true,
                 (Some(b), false) => {
-                    let (c, e) = (transform.transform_point3(b.center()), (b.max - b.min) * 0.5);
-                    let m = glam::Mat3::from_mat4(transform);
-                    let half = m.x_axis.abs() * e.x + m.y_axis.abs() * e.y + m.z_axis.abs() * e.z;
-                    self.scene.add_caster(c - half, c + half, (mesh.id, material.id), &transform);
+                    let world = b.transformed(transform);
+                    self.scene.add_caster(world.min, world.max, (mesh.id, material.id), &transform);
                 }
                 (None, false) => {}
             }
+        }
+        if let (true, Some(b)) = (self.debug_scene, &mesh.bounds) {
+            let world = b.transformed(transform);
+            self.debug_bounds(world.min, world.max);
         }
         self.scene.push_lazy((material.id, mesh.id), blend, header, instance, center);
     }
@@ -276,8 +293,9 @@ impl<'a> Pass<'a> {
         }
         self.scene.sky = self.sky.as_ref().map(|s| s.to_gpu(self.scene.view_projection));
         self.scene.sky_map = self.sky.as_ref().and_then(Sky::map_binding);
-        let drawn = self.gfx.draw_batches(&mut self.scene, &self.text, self.culled);
-        self.gfx.recycle_batches(std::mem::take(&mut self.scene), std::mem::take(&mut self.text));
+        self.debug.view_projection = self.scene.view_projection;
+        let drawn = self.gfx.draw_batches(&mut self.scene, &self.debug, &self.text, self.culled);
+        self.recycle();
         match self.error.take() {
             Some(e) => drawn.and(Err(e)),
             None => drawn,
@@ -288,11 +306,15 @@ impl<'a> Pass<'a> {
     pub(crate) fn warm(mut self) -> crate::Result<usize> {
         shadow::plan(&mut self.scene, &self.shadowed, !self.untracked_casters);
         let built = self.gfx.warm_batch(&mut self.scene);
-        self.gfx.recycle_batches(std::mem::take(&mut self.scene), std::mem::take(&mut self.text));
+        self.recycle();
         match self.error.take() {
             Some(e) => Err(e),
             None => built,
         }
+    }
+
+    fn recycle(&mut self) {
+        self.gfx.recycle_batches(std::mem::take(&mut self.scene), std::mem::take(&mut self.text), std::mem::take(&mut self.debug));
     }
 
     /// The graphics context (create resources mid-frame).

@@ -35,15 +35,6 @@ impl Frustum {
     }
 }
 
-/// The axis-aligned box holding `bounds` moved by `m` (centre and extent through |m|).
-pub fn transform_bounds(bounds: &Bounds, m: Mat4) -> Bounds {
-    let center = m.transform_point3(bounds.center());
-    let half = (bounds.max - bounds.min) * 0.5;
-    let abs = glam::Mat3::from_cols(m.x_axis.truncate().abs(), m.y_axis.truncate().abs(), m.z_axis.truncate().abs());
-    let extent = abs * half;
-    Bounds { min: center - extent, max: center + extent }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -66,7 +57,7 @@ mod tests {
 
     #[test]
     fn transformed_bounds_hold_the_rotated_box() {
-        let b = transform_bounds(&unit_at(Vec3::ZERO), Mat4::from_rotation_z(std::f32::consts::FRAC_PI_4));
+        let b = unit_at(Vec3::ZERO).transformed(Mat4::from_rotation_z(std::f32::consts::FRAC_PI_4));
         let h = std::f32::consts::FRAC_1_SQRT_2;
         assert!((b.max - Vec3::new(h, h, 0.5)).abs().max_element() < 1e-6, "{b:?}");
     }

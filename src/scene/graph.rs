@@ -7,7 +7,7 @@ use std::sync::Arc;
 
 use glam::{Mat4, Vec3, Vec4};
 
-use super::frustum::{Frustum, transform_bounds};
+use super::frustum::Frustum;
 use super::model::Model;
 use super::transform::Transform;
 use crate::error::{Error, Result};
@@ -342,7 +342,7 @@ impl SceneGraph {
     pub fn bounds(&self, id: NodeId) -> Option<Bounds> {
         let node = self.get(id).ok()?;
         let model_bounds = node.model.as_ref()?.0.bounds?;
-        Some(transform_bounds(&model_bounds, node.world))
+        Some(model_bounds.transformed(node.world))
     }
 
     /// World bounds of every model at or below `id` (for framing a camera).
@@ -368,7 +368,7 @@ impl SceneGraph {
             }
             stack.extend(node.children.iter().rev());
             let Some((model, tint)) = &node.model else { continue };
-            if model.bounds.is_some_and(|b| !frustum.intersects(&transform_bounds(&b, node.world))) {
+            if model.bounds.is_some_and(|b| !frustum.intersects(&b.transformed(node.world))) {
                 stats.culled += 1;
                 continue;
             }

@@ -5,7 +5,6 @@
 use glam::{Mat4, Vec3};
 
 use super::camera::Camera;
-use super::frustum::transform_bounds;
 use super::graph::{NodeId, SceneGraph};
 use crate::render::Bounds;
 
@@ -100,7 +99,7 @@ impl SceneGraph {
             .filter_map(|id| {
                 let node = self.get(id).ok()?;
                 let bounds = node.model.as_ref()?.0.bounds?;
-                ray.hit_bounds(&transform_bounds(&bounds, node.world())).map(|t| (t, id))
+                ray.hit_bounds(&bounds.transformed(node.world())).map(|t| (t, id))
             })
             .collect();
         candidates.sort_by(|a, b| a.0.total_cmp(&b.0));

@@ -6,12 +6,14 @@
 //! name outlive the frame through the backends' deferred destruction.
 
 pub mod arena;
+pub mod debug_draw;
 pub mod scene;
 pub mod shadow;
 pub mod stats;
 pub mod text;
 
 pub use arena::InstanceArena;
+pub use debug_draw::{DEBUG_VERTEX_SIZE, DebugBatch, DebugDraw, DebugKind, DebugVertex};
 pub use scene::{
     ABSENT_COLOR, ABSENT_NORMAL, ABSENT_UV, ATTRIBUTE_SIZES, ATTRIBUTE_STREAMS, DrawHeader, FRAME_UNIFORMS_SIZE, FrameUniforms, GpuFog,
     GpuLight, GpuSky, INSTANCE_SIZE, Instance, LIGHT_SIZE, LightLayout, MAX_FIXED_LIGHTS, MAX_UNIFORM_LIGHTS, PipelineKey, PreparedDraw,

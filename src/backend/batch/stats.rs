@@ -9,19 +9,21 @@ use std::time::Duration;
 pub struct FrameStats {
     /// Frames counted (1 for a frame's own figures; the run's length for totals).
     pub frames: u64,
-    /// Draw calls: scene draws (each instanced), the sky, and text batches.
+    /// Draw calls: scene draws (each instanced), the sky, debug shapes and text batches.
     pub draw_calls: u64,
     /// Scene draw calls alone.
     pub scene_draws: u64,
     /// Text draw calls (one per font in use).
     pub text_draws: u64,
+    /// Debug-draw calls (one per kind in use: lines or points, depth-tested or on top).
+    pub debug_draws: u64,
     /// Instances drawn by the scene draws.
     pub instances: u64,
     /// Triangles drawn (all instances; strips count `n − 2` per strip).
     pub triangles: u64,
-    /// Line segments drawn.
+    /// Line segments drawn (line meshes' and debug lines).
     pub lines: u64,
-    /// Points drawn.
+    /// Points drawn (point meshes' and debug points).
     pub points: u64,
     /// Times a pipeline was bound (a change of shader variant or render state between draws).
     pub pipelines_bound: u64,
@@ -51,6 +53,7 @@ impl FrameStats {
         self.draw_calls += other.draw_calls;
         self.scene_draws += other.scene_draws;
         self.text_draws += other.text_draws;
+        self.debug_draws += other.debug_draws;
         self.instances += other.instances;
         self.triangles += other.triangles;
         self.lines += other.lines;

@@ -17,6 +17,7 @@
 
 mod context;
 pub mod debug;
+mod debug_draw;
 mod pipeline;
 pub mod program;
 pub(crate) mod resources;
@@ -39,7 +40,7 @@ use raw_window_handle::{HasDisplayHandle, HasWindowHandle};
 pub use pipeline::GlPipeline;
 pub use resources::{GlBuffer, GlTexture};
 
-use crate::backend::batch::{MaterialBinding, SceneBatch, TextBatch, TextureHandle};
+use crate::backend::batch::{DebugBatch, MaterialBinding, SceneBatch, TextBatch, TextureHandle};
 use crate::backend::desc::{BufferUsage, GfxDesc, PipelineDesc, PresentMode, TextureOptions, check_size};
 use crate::backend::object::{GpuBinding, GpuBuffer, GpuPipeline, GpuTexture};
 use crate::backend::validation::ValidationCounter;
@@ -60,6 +61,7 @@ const FRAMES_IN_FLIGHT: usize = 2;
 pub struct GlGfx {
     scene: RefCell<scene::GlScene>,
     text: RefCell<text::GlText>,
+    debug_draw: RefCell<debug_draw::GlDebugDraw>,
     push_constants: stream::Stream,
     target: Option<Target>,
     window_size: (u32, u32),
@@ -77,6 +79,8 @@ pub struct GlGfx {
     garbage: Arc<GarbageQueue>,
     counter: Arc<ValidationCounter>,
     textures: TextureMaker,
+    /// `GL_POINT_SIZE_RANGE`.
+    point_size_range: (f32, f32),
     // Last: dropped after every GL object above was deleted (Drop).
     ctx: GlContext,
 }
@@ -124,11 +128,15 @@ impl GlGfx {
             let textures = TextureMaker { garbage: garbage.clone(), max_anisotropy };
             let scene = scene::GlScene::new(gl)?;
             let text = text::GlText::new(gl)?;
+            let debug_draw = debug_draw::GlDebugDraw::new(gl)?;
+            let mut range = [1.0f32; 2];
+            gl.get_parameter_f32_slice(glow::POINT_SIZE_RANGE, &mut range);
             let push_constants = stream::Stream::new(gl, "push constants", glow::UNIFORM_BUFFER)?;
             let target = Target::new(gl, size.0.max(1), size.1.max(1), samples, ctx.is_windowed())?;
             Ok(GlGfx {
                 scene: RefCell::new(scene),
                 text: RefCell::new(text),
+                debug_draw: RefCell::new(debug_draw),
                 push_constants,
                 target: Some(target),
                 window_size: size,
@@ -142,6 +150,7 @@ impl GlGfx {
                 garbage,
                 counter,
                 textures,
+                point_size_range: (range[0].max(1.0), range[1].max(1.0)),
                 ctx,
             })
         }
@@ -308,6 +317,15 @@ impl Backend for GlGfx {
         self.gpu_time
     }
 
+    fn draw_debug(&self, batch: &DebugBatch) -> Result<u32> {
+        // SAFETY: as draw_scene.
+        unsafe { self.debug_draw.borrow_mut().record(self.gl(), batch) }
+    }
+
+    fn point_size_range(&self) -> (f32, f32) {
+        self.point_size_range
+    }
+
     fn draw_text(&self, batch: &TextBatch) -> Result<u32> {
         let (w, h) = self.target_size();
         // SAFETY: as draw_scene.
@@ -367,6 +385,7 @@ impl Drop for GlGfx {
             }
             self.scene.borrow().destroy(gl);
             self.text.borrow().destroy(gl);
+            self.debug_draw.borrow().destroy(gl);
             self.push_constants.destroy(gl);
             if let Some(t) = self.target.take() {
                 t.destroy(gl);

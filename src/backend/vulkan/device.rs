@@ -27,6 +27,8 @@ pub struct DeviceFeatures {
     pub max_anisotropy: Option<f32>,
     /// 4× MSAA on colour and depth attachments.
     pub msaa_4x: bool,
+    /// Point sizes drawn, in pixels: `pointSizeRange` with `largePoints` (turned on), else 1.
+    pub point_size_range: (f32, f32),
 }
 
 /// What the selection saw of one physical device.
@@ -277,8 +279,13 @@ impl Parts {
             fill_mode_non_solid: supported.fill_mode_non_solid == vk::TRUE,
             max_anisotropy: (supported.sampler_anisotropy == vk::TRUE).then_some(limits.max_sampler_anisotropy),
             msaa_4x,
+            point_size_range: match supported.large_points == vk::TRUE {
+                true => (limits.point_size_range[0].max(1.0), limits.point_size_range[1].max(1.0)),
+                false => (1.0, 1.0),
+            },
         };
         let core = vk::PhysicalDeviceFeatures::default()
+            .large_points(supported.large_points == vk::TRUE)
             .fill_mode_non_solid(features.fill_mode_non_solid)
             .sampler_anisotropy(features.max_anisotropy.is_some());
         let mut v13 = vk::PhysicalDeviceVulkan13Features::default().dynamic_rendering(true).synchronization2(true);

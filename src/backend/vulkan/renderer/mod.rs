@@ -2,9 +2,11 @@
 //! flight, the target a frame draws into (offscreen image or swapchain), and the scene and
 //! text batches recorded with the built-in shaders.
 
+mod debug_draw;
 mod map;
 mod scene;
 mod shadow;
+mod stream;
 mod text;
 
 use std::any::Any;
@@ -15,6 +17,7 @@ use ash::vk;
 use ash::vk::Handle;
 use raw_window_handle::{HasDisplayHandle, HasWindowHandle};
 
+use debug_draw::DebugRenderer;
 pub use map::TargetFormat;
 use scene::SceneRenderer;
 use text::TextRenderer;
@@ -25,7 +28,7 @@ use super::{
     Acquire, Attachments, COLOR_FORMAT, Device, FrameRing, FrameTarget, GraphicsPipelineDesc, Instance, InstanceDesc, OffscreenTarget,
     Owned, RawImage, RawPipeline, Readback, Surface, Swapchain,
 };
-use crate::backend::batch::{InstanceArena, MaterialBinding, SceneBatch, TextBatch, TextureHandle};
+use crate::backend::batch::{DebugBatch, InstanceArena, MaterialBinding, SceneBatch, TextBatch, TextureHandle};
 use crate::backend::desc::{BufferUsage, GfxDesc, PipelineDesc, TextureOptions, check_size};
 use crate::backend::object::{GpuBinding, GpuBuffer, GpuPipeline, GpuTexture};
 use crate::backend::validation::ValidationCounter;
@@ -56,6 +59,7 @@ pub struct VulkanGfx {
     // Declared first: their objects are `Owned` (deferred) and go before the device.
     scene: RefCell<SceneRenderer>,
     text: RefCell<TextRenderer>,
+    debug: RefCell<DebugRenderer>,
     frames: FrameRing,
     target: Option<Target>,
     readback: Option<Readback>,
@@ -125,10 +129,12 @@ impl VulkanGfx {
         let format = TargetFormat { color, samples };
         let scene = SceneRenderer::new(device.clone(), format)?;
         let text = TextRenderer::new(device.clone(), format)?;
+        let debug = DebugRenderer::new(device.clone(), format)?;
         let frames = FrameRing::with_timing(&device, desc.gpu_timing)?;
         Ok(VulkanGfx {
             scene: RefCell::new(scene),
             text: RefCell::new(text),
+            debug: RefCell::new(debug),
             frames,
             target: Some(target),
             readback: None,
@@ -372,6 +378,16 @@ impl Backend for VulkanGfx {
 
     fn gpu_frame_time(&self) -> Option<std::time::Duration> {
         self.frames.gpu_time()
+    }
+
+    fn draw_debug(&self, batch: &DebugBatch) -> Result<u32> {
+        let cmd = self.cmd("debug draw")?;
+        self.bound.set(vk::Pipeline::null());
+        self.debug.borrow_mut().record(cmd, self.frames.index(), batch)
+    }
+
+    fn point_size_range(&self) -> (f32, f32) {
+        self.device.features.point_size_range
     }
 
     fn draw_text(&self, batch: &TextBatch) -> Result<u32> {

@@ -7,18 +7,19 @@ use ash::vk;
 use ash::vk::Handle;
 
 use super::map::TargetFormat;
+use super::stream::VertexStream;
 use crate::backend::batch::{TEXT_VERTEX_SIZE, TextBatch, TextDraw, TextureHandle};
 use crate::backend::desc::{VertexFormat, VertexLayout};
 use crate::backend::vulkan::descriptor::PooledSet;
-use crate::backend::vulkan::{BufferDesc, Device, FRAMES_IN_FLIGHT, GraphicsPipelineDesc, MemoryIntent, Owned, RawBuffer, RawPipeline};
-use crate::error::{Error, Result};
+use crate::backend::vulkan::{Device, GraphicsPipelineDesc, Owned, RawPipeline};
+use crate::error::Result;
 use crate::shaders::builtin;
 
 pub(crate) struct TextRenderer {
     device: Arc<Device>,
     set_layout: vk::DescriptorSetLayout,
     pipeline: Owned<RawPipeline>,
-    buffers: Vec<(Owned<RawBuffer>, u64)>,
+    vertices: VertexStream,
     draws: Vec<TextDraw>,
 }
 
@@ -40,11 +41,8 @@ impl TextRenderer {
             ..Default::default()
         })?;
         let pipeline = Owned::new(&device, pipeline);
-        let mut buffers = Vec::new();
-        for i in 0..FRAMES_IN_FLIGHT {
-            buffers.push((Owned::new(&device, create_vertex_buffer(&device, i, 4096)?), 4096));
-        }
-        Ok(TextRenderer { device, set_layout, pipeline, buffers, draws: Vec::new() })
+        let vertices = VertexStream::new(&device, "text", TEXT_VERTEX_SIZE, 4096)?;
+        Ok(TextRenderer { device, set_layout, pipeline, vertices, draws: Vec::new() })
     }
 
     /// Records the frame's text (inside rendering, after the scene); returns the draw calls.
@@ -52,16 +50,7 @@ impl TextRenderer {
         if batch.is_empty() {
             return Ok(0);
         }
-        let total = batch.vertex_count() as u64;
-        if total > self.buffers[slot].1 {
-            let capacity = total.next_power_of_two();
-            // The old buffer is deferred: the frame before may still read it.
-            self.buffers[slot] = (Owned::new(&self.device, create_vertex_buffer(&self.device, slot, capacity)?), capacity);
-        }
-        let buffer = &mut self.buffers[slot].0;
-        let handle = buffer.handle;
-        let name = buffer.name.clone();
-        let mapped = buffer.mapped_mut().ok_or_else(|| Error::InvalidArgument(format!("{name}: not host-visible")))?;
+        let (handle, mapped) = self.vertices.map(slot, batch.vertex_count() as u64)?;
         let mut draws = std::mem::take(&mut self.draws);
         batch.pack(mapped, &mut draws);
         let raw = &self.device.raw;
@@ -105,15 +94,6 @@ impl TextRenderer {
         unsafe { self.device.raw.update_descriptor_sets(&write, &[]) };
         Ok(set)
     }
-}
-
-fn create_vertex_buffer(device: &Device, slot: usize, vertices: u64) -> Result<RawBuffer> {
-    device.create_buffer(&BufferDesc {
-        name: &format!("text.frame {slot}.vertices"),
-        size: vertices * TEXT_VERTEX_SIZE,
-        usage: vk::BufferUsageFlags::VERTEX_BUFFER,
-        intent: MemoryIntent::Upload,
-    })
 }
 
 impl Drop for TextRenderer {

@@ -1,0 +1,9 @@
+#version 450
+// Debug lines and points: the colour as given (linear, alpha blended).
+
+layout(location = 0) in vec4 v_color;
+layout(location = 0) out vec4 out_color;
+
+void main() {
+    out_color = v_color;
+}
