@@ -2,7 +2,7 @@
 #   make demo   the showcase: a window if there is a display, else ./showcase.png (HEADLESS=1 forces it)
 #   make test   formatting, lints, every test (validation on) on Vulkan and again on OpenGL,
 #               sync validation, 20 back-to-back rounds of windowed examples, soak, dependent crate,
-#               no GL crates without the opengl feature
+#               shader hot reload (feature hot-reload), no GL crates without the opengl feature
 # Each installs the Debian packages it needs first (scripts/install-deps.sh).
 
 CARGO ?= cargo
@@ -11,7 +11,7 @@ SYNC_VALIDATION := VK_VALIDATION_FEATURE_ENABLE_SYNCHRONIZATION_VALIDATION_EXT
 # feature set. Set CARGO_INCREMENTAL=1 to keep them.
 export CARGO_INCREMENTAL ?= 0
 
-.PHONY: demo test deps toolchain fmt clippy doc unit gl no-gl-deps sync windowed soak dependent bench pictures
+.PHONY: demo test deps toolchain fmt clippy doc unit gl hot-reload no-gl-deps sync windowed soak dependent bench pictures
 
 deps:
 	@bash scripts/install-deps.sh
@@ -27,7 +27,7 @@ demo: deps
 		$(CARGO) run --release --example showcase; \
 	fi
 
-test: deps toolchain fmt clippy doc unit gl no-gl-deps sync windowed soak dependent
+test: deps toolchain fmt clippy doc unit gl hot-reload no-gl-deps sync windowed soak dependent
 	@echo "make test: all passed"
 
 fmt:
@@ -36,11 +36,11 @@ fmt:
 
 clippy:
 	$(CARGO) clippy --workspace --all-targets -- -D warnings
-	$(CARGO) clippy --workspace --all-targets --features opengl -- -D warnings
+	$(CARGO) clippy --workspace --all-targets --features opengl,hot-reload -- -D warnings
 
 # API docs build without broken links.
 doc:
-	RUSTDOCFLAGS="-D warnings" $(CARGO) doc --no-deps -p lucerna -p lucerna-build --features lucerna/opengl
+	RUSTDOCFLAGS="-D warnings" $(CARGO) doc --no-deps -p lucerna -p lucerna-build --features lucerna/opengl,lucerna/hot-reload
 
 # Every test with validation on, the windowed one under a private Xvfb when DISPLAY is unset.
 unit:
@@ -52,6 +52,11 @@ unit:
 gl:
 	$(CARGO) build --examples --features opengl
 	LUCERNA_BACKEND=gl LUCERNA_VALIDATION=1 LUCERNA_REQUIRE_DISPLAY=1 bash scripts/with-display.sh $(CARGO) test --features opengl --tests
+
+# Shader hot reload (feature hot-reload): edits of a shader file in a headless run, on both backends.
+hot-reload:
+	LUCERNA_VALIDATION=1 $(CARGO) test --features hot-reload --test hot_reload
+	LUCERNA_BACKEND=gl LUCERNA_VALIDATION=1 $(CARGO) test --features hot-reload,opengl --test hot_reload
 
 # Without the feature, not one GL crate is in the build.
 no-gl-deps:

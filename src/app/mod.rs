@@ -140,6 +140,9 @@ pub(crate) fn step<A: App>(
     }
     clock.advance(time, |t, dt| app.tick(ctx, t, dt));
     ctx.time = time;
+    // Between frames: a pipeline rebuilt from an edited shader draws from this frame on.
+    #[cfg(feature = "hot-reload")]
+    gfx.reload_shaders();
     let Some(size) = gfx.begin_frame()? else {
         return Ok(None); // minimized: nothing to draw into
     };

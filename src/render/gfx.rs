@@ -32,6 +32,9 @@ pub struct Gfx {
     spare_scene: RefCell<SceneBatch>,
     spare_text: RefCell<TextBatch>,
     spare_debug: RefCell<DebugBatch>,
+    /// Pipelines made from shader files, rebuilt when they change (`render::hot_reload`).
+    #[cfg(feature = "hot-reload")]
+    pub(crate) reloadable: super::hot_reload::Registry,
     white: Arc<Texture>,
     builtin_font: Arc<Font>,
     text_draws: Cell<u32>,
@@ -65,6 +68,8 @@ impl Gfx {
             spare_scene: Default::default(),
             spare_text: Default::default(),
             spare_debug: Default::default(),
+            #[cfg(feature = "hot-reload")]
+            reloadable: Default::default(),
             white,
             builtin_font,
             text_draws: Cell::new(0),
@@ -133,9 +138,14 @@ impl Gfx {
     /// `desc.vertex_gl` / `fragment_gl`).
     #[track_caller]
     pub fn create_pipeline(&self, desc: &PipelineDesc<'_>) -> Result<Pipeline> {
+        self.create_pipeline_at(desc, Location::caller())
+    }
+
+    /// [`Gfx::create_pipeline`], named for `site`.
+    pub(crate) fn create_pipeline_at(&self, desc: &PipelineDesc<'_>, site: &Location<'_>) -> Result<Pipeline> {
         // The shaders are checked (and named in errors) under the name the caller gave.
         crate::backend::shader::check_pipeline(desc)?;
-        let name = sited(desc.name, Location::caller());
+        let name = sited(desc.name, site);
         Ok(Pipeline { gpu: self.backend.create_pipeline(&PipelineDesc { name: &name, ..desc.clone() })? })
     }
 

@@ -10,6 +10,8 @@ pub mod debug_draw;
 pub mod environment;
 pub mod fog;
 pub mod gfx;
+#[cfg(feature = "hot-reload")]
+pub mod hot_reload;
 pub mod ibl;
 pub mod light;
 pub mod material;
@@ -35,6 +37,8 @@ pub use cube_map::CubeMap;
 pub use environment::Environment;
 pub use fog::{Fog, FogFalloff};
 pub use gfx::{Gfx, save_png};
+#[cfg(feature = "hot-reload")]
+pub use hot_reload::ShaderPipeline;
 pub use light::{Attenuation, Light};
 pub use material::{AlphaMode, Material, MaterialDesc, MetallicRoughness};
 pub use mesh::Mesh;

@@ -282,6 +282,8 @@ impl<'a> Pass<'a> {
 
     /// Draws the collected batches. Called once when the frame's `render` returns.
     pub(crate) fn finish(mut self) -> crate::Result<()> {
+        #[cfg(feature = "hot-reload")]
+        self.draw_shader_errors();
         if self.overlay_on && !self.overlay.is_empty() {
             let lines = std::mem::take(&mut self.overlay).join("\n");
             let style = TextStyle { scale: 1, color: glam::Vec4::ONE, background: Some(glam::Vec4::new(0.0, 0.0, 0.0, 0.6)), padding: 3 };
@@ -311,6 +313,33 @@ impl<'a> Pass<'a> {
             Some(e) => Err(e),
             None => built,
         }
+    }
+
+    /// Every failing shader edit's message at the bottom of the frame, shown whether or not the
+    /// overlay is (`render::hot_reload`).
+    #[cfg(feature = "hot-reload")]
+    fn draw_shader_errors(&mut self) {
+        let errors = self.gfx.shader_errors();
+        if errors.is_empty() {
+            return;
+        }
+        // Wrapped to the frame's width in the 8-pixel font, so the line numbers stay in view.
+        let columns = ((self.size.0 as usize).saturating_sub(12) / 8).max(16);
+        let wrapped: Vec<String> = errors
+            .iter()
+            .flat_map(|e| e.lines())
+            .flat_map(|line| line.chars().collect::<Vec<_>>().chunks(columns).map(|c| c.iter().collect::<String>()).collect::<Vec<_>>())
+            .collect();
+        let text = wrapped.join("\n");
+        let lines = wrapped.len() as f32;
+        let style = TextStyle {
+            scale: 1,
+            color: glam::Vec4::new(1.0, 0.45, 0.4, 1.0),
+            background: Some(glam::Vec4::new(0.0, 0.0, 0.0, 0.8)),
+            padding: 3,
+        };
+        let y = self.size.1 as f32 - lines * 9.0 - 6.0;
+        self.draw_text(&text, 6.0, y.max(0.0), &style);
     }
 
     fn recycle(&mut self) {

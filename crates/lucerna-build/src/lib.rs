@@ -156,16 +156,30 @@ fn stage_of(path: &Path) -> Option<shaderc::ShaderKind> {
     }
 }
 
-fn compile_one(
-    compiler: &shaderc::Compiler,
-    src_dir: &Path,
-    path: &Path,
-    out_dir: &Path,
-    options: &Options,
-) -> Result<CompiledShader, BuildError> {
+/// One shader compiled in memory ([`compile_file`]).
+#[derive(Debug, Clone)]
+pub struct CompiledSource {
+    /// SPIR-V with the OpenGL form embedded (see [`gl`]), as lucerna's pipelines take it.
+    pub spirv: Vec<u8>,
+    /// The OpenGL form alone.
+    pub gl_source: String,
+    /// Every file read to build it: the source first, then its includes.
+    pub dependencies: Vec<PathBuf>,
+    /// The compiler's warnings (`file:line: warning: text` lines), empty when none.
+    pub warnings: String,
+}
+
+/// Compiles one `.vert`, `.frag` or `.comp` file at run time (what a build script does for a
+/// folder, for shader hot reload): `#include "file.glsl"` resolves next to the including file,
+/// then in `include_dir`.
+pub fn compile_file(path: &Path, include_dir: &Path, options: &Options) -> Result<CompiledSource, BuildError> {
+    let compiler = shaderc::Compiler::new().map_err(|e| BuildError::Compiler(e.to_string()))?;
+    compile_source(&compiler, path, include_dir, options)
+}
+
+fn compile_source(compiler: &shaderc::Compiler, path: &Path, include_dir: &Path, options: &Options) -> Result<CompiledSource, BuildError> {
     let source = fs::read_to_string(path).map_err(|source| BuildError::Io { path: path.to_path_buf(), source })?;
-    let name = relative_name(src_dir, path);
-    let kind = stage_of(path).ok_or_else(|| BuildError::Compiler(format!("{}: unknown stage", path.display())))?;
+    let kind = stage_of(path).ok_or_else(|| BuildError::Compiler(format!("{}: unknown stage (.vert, .frag or .comp)", path.display())))?;
 
     let mut opts = shaderc::CompileOptions::new().map_err(|e| BuildError::Compiler(e.to_string()))?;
     opts.set_target_env(shaderc::TargetEnv::Vulkan, shaderc::EnvVersion::Vulkan1_3 as u32);
@@ -177,14 +191,14 @@ fn compile_one(
     for (key, value) in &options.defines {
         opts.add_macro_definition(key, Some(value));
     }
-    let include_dir = src_dir.join("include");
+    let search_dir = include_dir.to_path_buf();
     let dependencies = std::rc::Rc::new(std::cell::RefCell::new(vec![path.to_path_buf()]));
     let deps = dependencies.clone();
     opts.set_include_callback(move |requested, _kind, requester, _depth| {
         let requester_dir = Path::new(requester).parent().map(Path::to_path_buf).unwrap_or_default();
-        let candidates = [requester_dir.join(requested), include_dir.join(requested)];
+        let candidates = [requester_dir.join(requested), search_dir.join(requested)];
         let found = candidates.iter().find(|c| c.is_file()).ok_or_else(|| {
-            format!("cannot find include \"{requested}\" (looked in {} and {})", requester_dir.display(), include_dir.display())
+            format!("cannot find include \"{requested}\" (looked in {} and {})", requester_dir.display(), search_dir.display())
         })?;
         let content = fs::read_to_string(found).map_err(|e| format!("{}: {e}", found.display()))?;
         deps.borrow_mut().push(found.clone());
@@ -195,25 +209,37 @@ fn compile_one(
     let artifact = compiler
         .compile_into_spirv(&source, kind, &file_name, "main", Some(&opts))
         .map_err(|e| BuildError::Compile { path: path.to_path_buf(), message: e.to_string() })?;
-    if artifact.get_num_warnings() > 0 {
-        // Build scripts surface warnings through cargo; a warning is worth seeing, not failing.
-        for line in artifact.get_warning_messages().lines() {
-            println!("cargo:warning={line}");
-        }
+    let warnings = if artifact.get_num_warnings() > 0 { artifact.get_warning_messages() } else { String::new() };
+    drop(opts);
+    let (gl_source, _) = gl::translate(path, include_dir, &options.defines)?;
+    let spirv =
+        gl::embed(artifact.as_binary_u8(), &gl_source).map_err(|message| BuildError::Compile { path: path.to_path_buf(), message })?;
+    let dependencies = dependencies.borrow().clone();
+    Ok(CompiledSource { spirv, gl_source, dependencies, warnings })
+}
+
+fn compile_one(
+    compiler: &shaderc::Compiler,
+    src_dir: &Path,
+    path: &Path,
+    out_dir: &Path,
+    options: &Options,
+) -> Result<CompiledShader, BuildError> {
+    let name = relative_name(src_dir, path);
+    let include_dir = src_dir.join("include");
+    let compiled = compile_source(compiler, path, &include_dir, options)?;
+    // Build scripts surface warnings through cargo; a warning is worth seeing, not failing.
+    for line in compiled.warnings.lines() {
+        println!("cargo:warning={line}");
     }
     let spv_path = out_dir.join(format!("{name}.spv"));
     if let Some(parent) = spv_path.parent() {
         fs::create_dir_all(parent).map_err(|source| BuildError::Io { path: parent.to_path_buf(), source })?;
     }
-    drop(opts);
-    let (gl_source, _) = gl::translate(path, &src_dir.join("include"), &options.defines)?;
-    let spirv =
-        gl::embed(artifact.as_binary_u8(), &gl_source).map_err(|message| BuildError::Compile { path: path.to_path_buf(), message })?;
-    fs::write(&spv_path, spirv).map_err(|source| BuildError::Io { path: spv_path.clone(), source })?;
+    fs::write(&spv_path, &compiled.spirv).map_err(|source| BuildError::Io { path: spv_path.clone(), source })?;
     let gl_path = out_dir.join(format!("{name}.gl"));
-    fs::write(&gl_path, gl_source).map_err(|source| BuildError::Io { path: gl_path.clone(), source })?;
-    let dependencies = dependencies.borrow().clone();
-    Ok(CompiledShader { name, spv_path, gl_path, dependencies })
+    fs::write(&gl_path, &compiled.gl_source).map_err(|source| BuildError::Io { path: gl_path.clone(), source })?;
+    Ok(CompiledShader { name, spv_path, gl_path, dependencies: compiled.dependencies })
 }
 
 fn relative_name(src_dir: &Path, path: &Path) -> String {
