@@ -33,6 +33,26 @@ pub enum Error {
         /// The names of every device the loader reported.
         found: Vec<String>,
     },
+    /// A resource is larger than the device can hold (a buffer past its size limit or its
+    /// largest memory heap).
+    #[error("{object}: {bytes} bytes do not fit: {reason}")]
+    OutOfMemory {
+        /// The resource's debug name.
+        object: String,
+        /// Bytes asked for.
+        bytes: u64,
+        /// The limit it passes.
+        reason: String,
+    },
+    /// The device was lost (a GPU reset, a driver crash or a hang the driver gave up on): the
+    /// context cannot draw again; make a new one.
+    #[error("{call} on {object}: the device was lost (GPU reset, driver crash or hang); this context cannot draw again: create a new one")]
+    DeviceLost {
+        /// The Vulkan entry point that reported it.
+        call: &'static str,
+        /// The debug name of the object involved.
+        object: String,
+    },
     /// gpu-allocator refused an allocation.
     #[error("allocating memory for {object}: {source}")]
     Allocation {
@@ -111,7 +131,10 @@ pub(crate) trait VkResultExt<T> {
 
 impl<T> VkResultExt<T> for std::result::Result<T, vk::Result> {
     fn vk(self, call: &'static str, object: &str) -> Result<T> {
-        self.map_err(|result| Error::Vulkan { call, object: object.to_string(), result })
+        self.map_err(|result| match result {
+            vk::Result::ERROR_DEVICE_LOST => Error::DeviceLost { call, object: object.to_string() },
+            result => Error::Vulkan { call, object: object.to_string(), result },
+        })
     }
 }
 
@@ -123,5 +146,19 @@ impl Error {
 
     pub(crate) fn io(path: impl Into<PathBuf>, source: std::io::Error) -> Self {
         Error::Io { path: path.into(), source }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_lost_device_is_its_own_error_saying_what_to_do() {
+        let lost: Result<()> = Err(vk::Result::ERROR_DEVICE_LOST).vk("vkQueueSubmit", "frame 1");
+        let message = lost.unwrap_err().to_string();
+        assert!(message.starts_with("vkQueueSubmit on frame 1: the device was lost") && message.contains("create a new one"), "{message}");
+        let other: Result<()> = Err(vk::Result::ERROR_OUT_OF_DEVICE_MEMORY).vk("vkAllocateMemory", "cube.vertices");
+        assert!(matches!(other, Err(Error::Vulkan { result: vk::Result::ERROR_OUT_OF_DEVICE_MEMORY, .. })));
     }
 }

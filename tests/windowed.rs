@@ -1,8 +1,9 @@
 //! Windowed run under X11 (Xvfb in `make test`): open a window, render, resize it several
 //! times (waiting for each new size with a timeout, never sleeping), then a storm of 200 resize
 //! requests two per frame without waiting, back to the last size, take a screenshot of the
-//! swapchain image, close; validation must stay clean throughout. Its own process (`harness = false`): winit allows one event loop per
-//! process, on the main thread.
+//! swapchain image, minimise and hide the window for 30 frames (or half a second) and restore
+//! it, close; validation must stay clean throughout. Its own process (`harness = false`): winit
+//! allows one event loop per process, on the main thread.
 
 #[allow(dead_code)]
 #[path = "../examples/triangle.rs"]
@@ -28,6 +29,8 @@ struct Outcome {
     frames: u64,
     /// How long the storm's requests took, and how many distinct sizes frames saw meanwhile.
     storm: Option<(Duration, usize)>,
+    /// Frames rendered while the window was hidden (unmapped), and after it came back.
+    hidden: Option<(u64, u64)>,
     error: Option<String>,
     screenshot: Option<PathBuf>,
 }
@@ -41,7 +44,14 @@ struct Resizer {
     screenshot_path: PathBuf,
     /// Requests made in the storm, when it started, and the sizes frames had meanwhile.
     storm: (usize, Option<Instant>, Vec<(u32, u32)>),
+    /// The hidden phase: when the window was hidden and shown again (frame index, time).
+    hide: (Option<(u64, Instant)>, Option<u64>),
 }
+
+/// Frames (at least, and at most this long) the window stays hidden, and frames after showing it.
+const HIDDEN_FRAMES: u64 = 30;
+const HIDDEN_TIME: Duration = Duration::from_millis(500);
+const SHOWN_FRAMES: u64 = 10;
 
 impl App for Resizer {
     fn render(&mut self, frame: &mut Frame<'_>) -> lucerna::Result<()> {
@@ -83,6 +93,26 @@ impl App for Resizer {
                 let _ = window.request_inner_size(PhysicalSize::new(w, h));
             }
             self.waiting_since = Some(Instant::now());
+        } else if self.hide.1.is_none_or(|shown| index < shown + SHOWN_FRAMES) {
+            // Minimise and restore: a window manager iconifies by unmapping the window; Xvfb has
+            // none, so the window is unmapped directly (and asked to minimise, for a real WM).
+            if let Some(window) = frame.ctx().window() {
+                match self.hide {
+                    (None, _) => {
+                        window.set_minimized(true);
+                        window.set_visible(false);
+                        self.hide.0 = Some((index, Instant::now()));
+                    }
+                    (Some((from, since)), None) if index >= from + HIDDEN_FRAMES || since.elapsed() > HIDDEN_TIME => {
+                        window.set_minimized(false);
+                        window.set_visible(true);
+                        self.hide.1 = Some(index);
+                        outcome.hidden = Some((index - from, 0));
+                    }
+                    (Some(_), Some(shown)) => outcome.hidden = outcome.hidden.map(|(h, _)| (h, index - shown)),
+                    _ => {}
+                }
+            }
         } else if let Some(shot_frame) = self.screenshot_frame {
             if index > shot_frame {
                 outcome.screenshot = Some(self.screenshot_path.clone());
@@ -126,6 +156,7 @@ fn main() -> ExitCode {
             outcome: shared,
             screenshot_path: path,
             storm: (0, None, Vec::new()),
+            hide: (None, None),
         })
     });
 
@@ -144,6 +175,10 @@ fn main() -> ExitCode {
         Some((took, _)) if took > Duration::from_secs(2) => failures.push(format!("the storm's {STORM} requests took {took:?}, over 2 s")),
         Some(_) => {}
         None => failures.push("the resize storm did not run".into()),
+    }
+    match outcome.hidden {
+        Some((_, after)) if after + 1 >= SHOWN_FRAMES => {}
+        other => failures.push(format!("hide and show: frames (hidden, shown) {other:?}, wanted {SHOWN_FRAMES} after showing")),
     }
     match outcome.screenshot.as_ref().map(|p| lucerna::testing::load_png(p)) {
         Some(Ok(image)) => {
@@ -165,6 +200,9 @@ fn main() -> ExitCode {
     println!("windowed: {} frames, sizes {:?}", outcome.frames, outcome.sizes_seen);
     if let Some((took, seen)) = outcome.storm {
         println!("windowed: resize storm: {STORM} requests in {took:?}, {seen} sizes rendered meanwhile");
+    }
+    if let Some((hidden, shown)) = outcome.hidden {
+        println!("windowed: minimised and hidden for {hidden} frames, {shown} frames after restoring");
     }
     for f in &failures {
         eprintln!("windowed: FAILED: {f}");

@@ -189,12 +189,19 @@ impl Backend for GlGfx {
 
     fn create_buffer(&self, name: &str, _usage: BufferUsage, bytes: &[u8]) -> Result<GpuBuffer> {
         let gl = self.gl();
+        // GL sizes are GLsizeiptr, but glow (and many drivers) take them as 32-bit: a larger
+        // size would wrap to a negative one (GL_INVALID_VALUE) instead of an error here.
+        let size = i32::try_from(bytes.len()).map_err(|_| Error::OutOfMemory {
+            object: name.into(),
+            bytes: bytes.len() as u64,
+            reason: format!("GL buffers here hold at most {} bytes", i32::MAX),
+        })?;
         // SAFETY: the context is current on this thread.
         unsafe {
             let buffer = gl.create_buffer().map_err(|e| Error::Gl(format!("glCreateBuffer {name}: {e}")))?;
             // COPY_WRITE_BUFFER: a binding point that disturbs no vertex-array or uniform state.
             gl.bind_buffer(glow::COPY_WRITE_BUFFER, Some(buffer));
-            gl.buffer_storage(glow::COPY_WRITE_BUFFER, bytes.len() as i32, Some(bytes), 0);
+            gl.buffer_storage(glow::COPY_WRITE_BUFFER, size, Some(bytes), 0);
             gl.bind_buffer(glow::COPY_WRITE_BUFFER, None);
             gl.object_label(glow::BUFFER, buffer.0.get(), Some(name));
             let object = GlBuffer { name: buffer, garbage: self.garbage.clone() };

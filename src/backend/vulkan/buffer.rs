@@ -71,6 +71,17 @@ impl Device {
         if desc.size == 0 {
             return Err(Error::InvalidArgument(format!("buffer {}: size must be at least 1 byte", desc.name)));
         }
+        let limits = self.memory_limits;
+        if desc.size > limits.max_buffer_size.min(limits.largest_heap) {
+            return Err(Error::OutOfMemory {
+                object: desc.name.into(),
+                bytes: desc.size,
+                reason: format!(
+                    "the device allows buffers of {} bytes (maxBufferSize) in heaps of at most {} bytes",
+                    limits.max_buffer_size, limits.largest_heap
+                ),
+            });
+        }
         let info = vk::BufferCreateInfo::default().size(desc.size).usage(desc.usage).sharing_mode(vk::SharingMode::EXCLUSIVE);
         // SAFETY: valid create info.
         let handle = unsafe { self.raw.create_buffer(&info, None) }.vk("vkCreateBuffer", desc.name)?;

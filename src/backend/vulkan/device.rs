@@ -31,6 +31,17 @@ pub struct DeviceFeatures {
     pub point_size_range: (f32, f32),
 }
 
+/// How large one buffer and one allocation may be: requests past these fail with an error
+/// naming the object before any Vulkan call (a driver may abort, or the layer complain, past
+/// them).
+#[derive(Debug, Clone, Copy)]
+pub struct MemoryLimits {
+    /// `maxBufferSize` (Vulkan 1.3's maintenance4 limit).
+    pub max_buffer_size: u64,
+    /// The largest memory heap, in bytes: no single allocation can be larger.
+    pub largest_heap: u64,
+}
+
 /// What the selection saw of one physical device.
 #[derive(Debug, Clone)]
 pub struct Candidate {
@@ -90,6 +101,8 @@ pub struct Device {
     pub properties: vk::PhysicalDeviceProperties,
     /// Optional features that are on.
     pub features: DeviceFeatures,
+    /// Buffer and heap sizes.
+    pub memory_limits: MemoryLimits,
     /// The graphics (and present) queue.
     pub queue: vk::Queue,
     /// Its family index.
@@ -256,6 +269,7 @@ struct Parts {
     physical: vk::PhysicalDevice,
     properties: vk::PhysicalDeviceProperties,
     features: DeviceFeatures,
+    memory_limits: MemoryLimits,
     queue: vk::Queue,
     queue_family: u32,
     swapchain_fn: Option<khr::swapchain::Device>,
@@ -284,6 +298,7 @@ impl Parts {
                 false => (1.0, 1.0),
             },
         };
+        let memory_limits = memory_limits(raw_instance, physical);
         let core = vk::PhysicalDeviceFeatures::default()
             .large_points(supported.large_points == vk::TRUE)
             .fill_mode_non_solid(features.fill_mode_non_solid)
@@ -349,6 +364,7 @@ impl Parts {
             physical,
             properties,
             features,
+            memory_limits,
             queue,
             queue_family,
             swapchain_fn,
@@ -365,6 +381,7 @@ impl Parts {
             physical: self.physical,
             properties: self.properties,
             features: self.features,
+            memory_limits: self.memory_limits,
             queue: self.queue,
             queue_family: self.queue_family,
             swapchain_fn: self.swapchain_fn,
@@ -443,6 +460,18 @@ fn check_suitable(
         return Err("no queue family with graphics (and present) support".into());
     }
     Ok(())
+}
+
+fn memory_limits(instance: &ash::Instance, physical: vk::PhysicalDevice) -> MemoryLimits {
+    let mut maintenance4 = vk::PhysicalDeviceMaintenance4Properties::default();
+    let mut properties = vk::PhysicalDeviceProperties2::default().push_next(&mut maintenance4);
+    // SAFETY: `physical` came from this instance, which is Vulkan 1.3 (maintenance4 is core).
+    let memory = unsafe {
+        instance.get_physical_device_properties2(physical, &mut properties);
+        instance.get_physical_device_memory_properties(physical)
+    };
+    let heaps = &memory.memory_heaps[..memory.memory_heap_count as usize];
+    MemoryLimits { max_buffer_size: maintenance4.max_buffer_size, largest_heap: heaps.iter().map(|h| h.size).max().unwrap_or(0) }
 }
 
 #[cfg(test)]
