@@ -128,3 +128,40 @@ fn gpu_time_is_measured_once_a_frame_has_finished() {
     assert!(t > std::time::Duration::ZERO && t < std::time::Duration::from_secs(5), "{t:?}");
     assert!(report.stats.gpu_time.is_some_and(|total| total >= t));
 }
+
+/// A cube moving over a ground under a shadowed sun (so every frame redraws its shadow map),
+/// with a line of text.
+struct Shadowed {
+    cube: Arc<Model>,
+    ground: Arc<Model>,
+}
+
+impl App for Shadowed {
+    fn render(&mut self, frame: &mut Frame<'_>) -> lucerna::Result<()> {
+        Camera::look_at(Vec3::new(0.0, 3.0, 6.0), Vec3::ZERO).apply(frame);
+        frame.add_shadowed_light(Light::directional(Vec3::new(-0.3, -1.0, -0.2)), lucerna::render::ShadowSettings::default());
+        let x = frame.time() as f32;
+        self.cube.draw(frame, Mat4::from_translation(Vec3::new(x, 0.5, 0.0)));
+        self.ground.draw(frame, Mat4::from_scale(Vec3::new(8.0, 0.1, 8.0)));
+        frame.draw_text("gpu passes", 2.0, 2.0, &TextStyle::default());
+        Ok(())
+    }
+}
+
+#[test]
+fn gpu_time_is_split_into_shadow_scene_and_overlay_passes() {
+    let settings = Settings { width: 96, height: 64, frames: 5, gpu_timing: true, ..Default::default() };
+    let report = render_scene(&settings, |gfx| {
+        let cube = Model::from_mesh(gfx, "cube", &MeshData::cube(1.0), &MaterialDesc::default())?;
+        Ok(Shadowed { cube: cube.clone(), ground: cube })
+    })
+    .unwrap();
+    assert_eq!(report.validation.errors + report.validation.warnings, 0);
+    let s = report.last_stats;
+    let (total, passes) = (s.gpu_time.expect("measured"), s.gpu_passes.expect("measured per pass"));
+    let zero = std::time::Duration::ZERO;
+    assert!(passes.shadows > zero && passes.scene > zero && passes.overlay > zero, "{passes:?}");
+    // The passes do not overlap: together they are at most the frame.
+    assert!(passes.shadows + passes.scene + passes.overlay <= total, "{passes:?} in {total:?}");
+    assert!(report.stats.gpu_passes.is_some_and(|sum| sum.scene >= passes.scene));
+}

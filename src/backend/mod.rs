@@ -129,6 +129,11 @@ pub trait Backend {
         None
     }
 
+    /// The same frame's GPU time per pass (`None` where not measured).
+    fn gpu_pass_times(&self) -> Option<batch::GpuPassTimes> {
+        None
+    }
+
     /// Draws the frame's debug lines and points (after the scene, before the text); returns the
     /// draw calls it took.
     fn draw_debug(&self, batch: &DebugBatch) -> Result<u32>;

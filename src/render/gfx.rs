@@ -343,6 +343,7 @@ impl Gfx {
         stats.pipelines_created = self.backend.scene_pipeline_count().saturating_sub(pipelines) as u64;
         stats.culled_draws = culled;
         stats.gpu_time = self.backend.gpu_frame_time();
+        stats.gpu_passes = self.backend.gpu_pass_times();
         self.frame_stats.set(stats);
         drawn.and(draws.map(drop))
     }

@@ -29,7 +29,7 @@ pub mod text;
 pub mod texture;
 pub mod tonemap;
 
-pub use crate::backend::batch::FrameStats;
+pub use crate::backend::batch::{FrameStats, GpuPassTimes};
 pub use crate::backend::{Blend, Cull, GfxDesc, Msaa, PipelineDesc, VertexAttribute, VertexFormat, VertexLayout};
 pub use crate::color::srgb_to_linear;
 pub use crate::shaders;

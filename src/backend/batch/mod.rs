@@ -23,7 +23,7 @@ pub use shadow::{
     CASCADE_SLOTS, GpuShadowView, INSET_STATE, MAX_SHADOW_VIEWS, MAX_SHADOWED_LIGHTS, SHADOW_STATE, SHADOW_VIEWS_SIZE, ShadowInset,
     ShadowSignature, ShadowView,
 };
-pub use stats::FrameStats;
+pub use stats::{FrameStats, GPU_MARKS, GpuMark, GpuPassTimes};
 pub use text::{TEXT_STATE, TEXT_VERTEX_SIZE, TextBatch, TextDraw, TextVertex};
 
 /// A sampled texture as raw handles: Vulkan's image view and sampler, or GL's texture and

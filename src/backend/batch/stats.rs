@@ -44,6 +44,64 @@ pub struct FrameStats {
     /// timestamps, GL timer queries; up to two frames behind; `None` where not measured). In
     /// totals, the sum of those.
     pub gpu_time: Option<Duration>,
+    /// The same frame's GPU time per pass (summed in totals).
+    pub gpu_passes: Option<GpuPassTimes>,
+}
+
+/// GPU time of one frame's passes, in the order they run.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct GpuPassTimes {
+    /// Drawing the shadow maps (zero when the frame drew none or reused them).
+    pub shadows: Duration,
+    /// The main pass up to the end of the scene: user draws, lit and unlit draws, sky, blended.
+    pub scene: Duration,
+    /// The rest: debug shapes, text, and the read-back copy of captured frames.
+    pub overlay: Duration,
+}
+
+/// Where a frame takes its GPU timestamps, the same on both backends: Vulkan's shadow commands
+/// run before the frame's own, GL draws its shadow maps inside the scene's draw.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum GpuMark {
+    /// The shadow views begin (frames that draw some).
+    ShadowStart,
+    /// The shadow views end.
+    ShadowEnd,
+    /// The frame's main pass begins.
+    MainStart,
+    /// The scene batch has been drawn (user draws, scene, sky, blended).
+    SceneEnd,
+    /// The frame's commands end (debug shapes, text and the read-back copy before).
+    FrameEnd,
+}
+
+/// Timestamps a frame takes.
+pub const GPU_MARKS: usize = 5;
+
+impl GpuPassTimes {
+    /// The frame's total and per-pass times from its marks in nanoseconds (by [`GpuMark`] order;
+    /// `None` where not written): `None` unless the main, scene-end and frame-end marks are
+    /// there. Shadow time inside the main pass (GL) is taken out of the scene's.
+    pub fn from_marks(ns: &[Option<u64>; GPU_MARKS]) -> Option<(Duration, GpuPassTimes)> {
+        let at = |m: GpuMark| ns[m as usize];
+        let span = |a: u64, b: u64| Duration::from_nanos(b.saturating_sub(a));
+        let (main, scene_end, end) = (at(GpuMark::MainStart)?, at(GpuMark::SceneEnd)?, at(GpuMark::FrameEnd)?);
+        let shadows = at(GpuMark::ShadowStart).zip(at(GpuMark::ShadowEnd));
+        let inside = shadows.map_or(Duration::ZERO, |(a, b)| span(a.max(main), b.min(scene_end)));
+        let start = shadows.map_or(main, |(a, _)| a.min(main));
+        let passes = GpuPassTimes {
+            shadows: shadows.map_or(Duration::ZERO, |(a, b)| span(a, b)),
+            scene: span(main, scene_end).saturating_sub(inside),
+            overlay: span(scene_end, end),
+        };
+        Some((span(start, end), passes))
+    }
+
+    fn add(&mut self, other: &GpuPassTimes) {
+        self.shadows += other.shadows;
+        self.scene += other.scene;
+        self.overlay += other.overlay;
+    }
 }
 
 impl FrameStats {
@@ -69,6 +127,13 @@ impl FrameStats {
             (Some(a), Some(b)) => Some(a + b),
             (a, b) => a.or(b),
         };
+        self.gpu_passes = match (self.gpu_passes, other.gpu_passes) {
+            (Some(mut a), Some(b)) => {
+                a.add(&b);
+                Some(a)
+            }
+            (a, b) => a.or(b),
+        };
     }
 
     /// One line for the debug overlay; `times` adds the CPU and GPU times (left out headless,
@@ -86,11 +151,38 @@ impl FrameStats {
             self.bytes_uploaded / 1024,
             self.culled_draws,
             if times {
-                let gpu = self.gpu_time.map_or("-".to_string(), |t| format!("{:.2} ms", t.as_secs_f64() * 1000.0));
+                let ms = |t: Duration| t.as_secs_f64() * 1000.0;
+                let mut gpu = self.gpu_time.map_or("-".to_string(), |t| format!("{:.2} ms", ms(t)));
+                if let Some(p) = self.gpu_passes {
+                    gpu += &format!(" (shadows {:.2}, scene {:.2}, overlay {:.2})", ms(p.shadows), ms(p.scene), ms(p.overlay));
+                }
                 format!("  cpu {:.2} ms  gpu {gpu}", self.cpu_record.as_secs_f64() * 1000.0)
             } else {
                 String::new()
             }
         )
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn ms(n: u64) -> Duration {
+        Duration::from_millis(n)
+    }
+
+    #[test]
+    fn passes_split_the_frame_whether_shadows_come_before_or_inside_the_main_pass() {
+        let m = |n: u64| Some(n * 1_000_000);
+        // Vulkan: shadows 0-3 ms, then main 3-10 (scene to 8).
+        let (total, p) = GpuPassTimes::from_marks(&[m(0), m(3), m(3), m(8), m(10)]).unwrap();
+        assert_eq!((total, p), (ms(10), GpuPassTimes { shadows: ms(3), scene: ms(5), overlay: ms(2) }));
+        // GL: main 0-10, shadows 1-4 inside the scene (to 8).
+        let (total, p) = GpuPassTimes::from_marks(&[m(1), m(4), m(0), m(8), m(10)]).unwrap();
+        assert_eq!((total, p), (ms(10), GpuPassTimes { shadows: ms(3), scene: ms(5), overlay: ms(2) }));
+        // No shadows; a missing scene end gives nothing.
+        assert_eq!(GpuPassTimes::from_marks(&[None, None, m(0), m(6), m(7)]).unwrap().1.shadows, Duration::ZERO);
+        assert_eq!(GpuPassTimes::from_marks(&[None, None, m(0), None, m(7)]), None);
     }
 }

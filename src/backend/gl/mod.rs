@@ -28,6 +28,7 @@ mod stream;
 mod target;
 mod text;
 mod texture;
+mod timing;
 
 use std::any::Any;
 use std::cell::RefCell;
@@ -40,7 +41,7 @@ use raw_window_handle::{HasDisplayHandle, HasWindowHandle};
 pub use pipeline::GlPipeline;
 pub use resources::{GlBuffer, GlTexture};
 
-use crate::backend::batch::{DebugBatch, MaterialBinding, SceneBatch, TextBatch, TextureHandle};
+use crate::backend::batch::{DebugBatch, GpuMark, GpuPassTimes, MaterialBinding, SceneBatch, TextBatch, TextureHandle};
 use crate::backend::desc::{BufferUsage, GfxDesc, PipelineDesc, PresentMode, TextureOptions, check_size};
 use crate::backend::object::{GpuBinding, GpuBuffer, GpuPipeline, GpuTexture};
 use crate::backend::validation::ValidationCounter;
@@ -69,11 +70,11 @@ pub struct GlGfx {
     clear: [f32; 4],
     frames_submitted: u64,
     fences: VecDeque<glow::Fence>,
-    /// Each frame in flight's `GL_TIME_ELAPSED` query (in step with `fences`; `None` where
-    /// one could not be made), read once its fence has signalled.
-    timers: VecDeque<Option<glow::Query>>,
-    /// The GPU time of the latest frame read back.
-    gpu_time: Option<std::time::Duration>,
+    /// Each frame in flight's timestamp queries (in step with `fences`; `None` where not
+    /// timing), read once its fence has signalled.
+    timers: VecDeque<Option<timing::FrameTimer>>,
+    /// The GPU times of the latest frame read back.
+    gpu_times: Option<(std::time::Duration, GpuPassTimes)>,
     /// Timer queries are made (`GfxDesc::gpu_timing`).
     timed: bool,
     garbage: Arc<GarbageQueue>,
@@ -145,7 +146,7 @@ impl GlGfx {
                 frames_submitted: 0,
                 fences: VecDeque::new(),
                 timers: VecDeque::new(),
-                gpu_time: None,
+                gpu_times: None,
                 timed: desc.gpu_timing,
                 garbage,
                 counter,
@@ -246,11 +247,9 @@ impl Backend for GlGfx {
             {
                 self.gl().client_wait_sync(fence, glow::SYNC_FLUSH_COMMANDS_BIT, i32::MAX);
                 self.gl().delete_sync(fence);
-                // The frame is done, so its timer's result is available.
-                if let Some(Some(query)) = self.timers.pop_front() {
-                    let nanos = self.gl().get_query_parameter_u64(query, glow::QUERY_RESULT);
-                    self.gpu_time = Some(std::time::Duration::from_nanos(nanos));
-                    self.gl().delete_query(query);
+                // The frame is done, so its timestamps are available.
+                if let Some(Some(timer)) = self.timers.pop_front() {
+                    self.gpu_times = GpuPassTimes::from_marks(&timer.read(self.gl()));
                 }
             }
             self.garbage.collect(self.gl());
@@ -266,9 +265,9 @@ impl Backend for GlGfx {
                 self.target = Some(Target::new(self.gl(), w, h, self.samples, true)?);
             }
             let Some(target) = &self.target else { return Ok(None) };
-            let timer = if self.timed { self.gl().create_query().ok() } else { None };
-            if let Some(query) = timer {
-                self.gl().begin_query(glow::TIME_ELAPSED, query);
+            let timer = if self.timed { timing::FrameTimer::new(self.gl()) } else { None };
+            if let Some(timer) = &timer {
+                timer.mark(self.gl(), GpuMark::MainStart);
             }
             self.timers.push_back(timer);
             target.begin(self.gl(), self.clear);
@@ -307,8 +306,15 @@ impl Backend for GlGfx {
 
     fn draw_scene(&self, batch: &mut SceneBatch) -> Result<()> {
         let Some(target) = &self.target else { return Ok(()) };
+        let timer = self.timers.back().and_then(Option::as_ref);
         // SAFETY: the context is current; the target is bound (begin_frame).
-        unsafe { self.scene.borrow_mut().record(self.gl(), batch, target) }
+        unsafe {
+            let recorded = self.scene.borrow_mut().record(self.gl(), batch, target, timer);
+            if let Some(timer) = timer {
+                timer.mark(self.gl(), GpuMark::SceneEnd);
+            }
+            recorded
+        }
     }
 
     fn warm_scene(&self, batch: &mut SceneBatch) -> Result<usize> {
@@ -321,7 +327,11 @@ impl Backend for GlGfx {
     }
 
     fn gpu_frame_time(&self) -> Option<std::time::Duration> {
-        self.gpu_time
+        self.gpu_times.map(|t| t.0)
+    }
+
+    fn gpu_pass_times(&self) -> Option<GpuPassTimes> {
+        self.gpu_times.map(|t| t.1)
     }
 
     fn draw_debug(&self, batch: &DebugBatch) -> Result<u32> {
@@ -344,16 +354,16 @@ impl Backend for GlGfx {
         let Some(target) = &self.target else { return Ok(None) };
         // SAFETY: the context is current on this thread.
         let image = unsafe {
-            if self.timers.back().is_some_and(Option::is_some) {
-                gl.end_query(glow::TIME_ELAPSED);
+            if let Some(Some(timer)) = self.timers.back() {
+                timer.mark(gl, GpuMark::FrameEnd);
             }
             let image = target.end(gl, capture, self.ctx.is_windowed());
             match gl.fence_sync(glow::SYNC_GPU_COMMANDS_COMPLETE, 0) {
                 Ok(fence) => self.fences.push_back(fence),
                 // No fence to wait on: the frame's timer could never be read in step.
                 Err(_) => {
-                    if let Some(Some(query)) = self.timers.pop_back() {
-                        gl.delete_query(query);
+                    if let Some(Some(timer)) = self.timers.pop_back() {
+                        timer.delete(gl);
                     }
                 }
             }
@@ -387,8 +397,8 @@ impl Drop for GlGfx {
             for fence in self.fences.drain(..) {
                 gl.delete_sync(fence);
             }
-            for query in self.timers.drain(..).flatten() {
-                gl.delete_query(query);
+            for timer in self.timers.drain(..).flatten() {
+                timer.delete(gl);
             }
             self.scene.borrow().destroy(gl);
             self.text.borrow().destroy(gl);

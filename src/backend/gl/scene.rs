@@ -13,8 +13,9 @@ use super::shadow::GlShadows;
 use super::state::{self, bind_texture};
 use super::stream::Stream;
 use super::target::Target;
+use super::timing::FrameTimer;
 use crate::backend::batch::{
-    ABSENT_COLOR, ABSENT_NORMAL, ABSENT_UV, ATTRIBUTE_SIZES, GpuSky, INSTANCE_SIZE, LIGHT_SIZE, LightLayout, MAX_UNIFORM_LIGHTS,
+    ABSENT_COLOR, ABSENT_NORMAL, ABSENT_UV, ATTRIBUTE_SIZES, GpuMark, GpuSky, INSTANCE_SIZE, LIGHT_SIZE, LightLayout, MAX_UNIFORM_LIGHTS,
     MaterialBinding, PipelineKey, PreparedDraw, SKY_STATE, SceneBatch, SceneSpecialization, TANGENT_LOCATION, TextureBinding,
     scene_specialization, shadow,
 };
@@ -110,7 +111,7 @@ impl GlScene {
     /// # Safety
     /// `gl` is current on this thread; every name drawn with is alive until the frame's
     /// garbage collection.
-    pub unsafe fn record(&mut self, gl: &glow::Context, frame: &mut SceneBatch, target: &Target) -> Result<()> {
+    pub unsafe fn record(&mut self, gl: &glow::Context, frame: &mut SceneBatch, target: &Target, timer: Option<&FrameTimer>) -> Result<()> {
         if frame.is_empty() {
             return Ok(());
         }
@@ -141,7 +142,13 @@ impl GlScene {
             if !frame.shadow_views.is_empty() {
                 self.casters.clear();
                 self.casters.extend(shadow::shadow_casters(&self.draws).copied());
+                if let Some(timer) = timer {
+                    timer.mark(gl, GpuMark::ShadowStart);
+                }
                 self.shadows.record(gl, (&frame.shadow_views, frame.shadow_signature), &self.casters, self.instances.buffer, target)?;
+                if let Some(timer) = timer {
+                    timer.mark(gl, GpuMark::ShadowEnd);
+                }
                 self.shadow_views.upload(gl, bytemuck::cast_slice(&shadow::gpu_shadow_views(&frame.shadow_views)));
                 gl.bind_buffer_base(glow::UNIFORM_BUFFER, SHADOW_VIEWS, Some(self.shadow_views.buffer));
             }

@@ -29,6 +29,8 @@ pub struct DeviceFeatures {
     pub msaa_4x: bool,
     /// Point sizes drawn, in pixels: `pointSizeRange` with `largePoints` (turned on), else 1.
     pub point_size_range: (f32, f32),
+    /// `hostQueryReset` (Vulkan 1.2): timestamp queries are reset from the CPU (GPU timing).
+    pub host_query_reset: bool,
 }
 
 /// How large one buffer and one allocation may be: requests past these fail with an error
@@ -289,7 +291,13 @@ impl Parts {
         let limits = &properties.limits;
         let msaa_4x = limits.framebuffer_color_sample_counts.contains(vk::SampleCountFlags::TYPE_4)
             && limits.framebuffer_depth_sample_counts.contains(vk::SampleCountFlags::TYPE_4);
+        let mut supported12 = vk::PhysicalDeviceVulkan12Features::default();
+        let mut supported2 = vk::PhysicalDeviceFeatures2::default().push_next(&mut supported12);
+        // SAFETY: a plain query on a 1.3 device (checked by the selection).
+        unsafe { raw_instance.get_physical_device_features2(physical, &mut supported2) };
+        let host_query_reset = supported12.host_query_reset == vk::TRUE;
         let features = DeviceFeatures {
+            host_query_reset,
             fill_mode_non_solid: supported.fill_mode_non_solid == vk::TRUE,
             max_anisotropy: (supported.sampler_anisotropy == vk::TRUE).then_some(limits.max_sampler_anisotropy),
             msaa_4x,
@@ -304,6 +312,7 @@ impl Parts {
             .fill_mode_non_solid(features.fill_mode_non_solid)
             .sampler_anisotropy(features.max_anisotropy.is_some());
         let mut v13 = vk::PhysicalDeviceVulkan13Features::default().dynamic_rendering(true).synchronization2(true);
+        let mut v12 = vk::PhysicalDeviceVulkan12Features::default().host_query_reset(host_query_reset);
         let priorities = [1.0f32];
         let queue_info = [vk::DeviceQueueCreateInfo::default().queue_family_index(queue_family).queue_priorities(&priorities)];
         let mut extensions = Vec::new();
@@ -314,7 +323,8 @@ impl Parts {
             .queue_create_infos(&queue_info)
             .enabled_extension_names(&extensions)
             .enabled_features(&core)
-            .push_next(&mut v13);
+            .push_next(&mut v13)
+            .push_next(&mut v12);
         let name = device_name(&properties);
         // SAFETY: valid physical device and create info.
         let raw = unsafe { raw_instance.create_device(physical, &info, None) }.vk("vkCreateDevice", &name)?;

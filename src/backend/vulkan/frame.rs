@@ -5,13 +5,20 @@
 //! The fence is reset only right before the submit, so a frame that is skipped after the wait
 //! (a minimized window) leaves the fence signalled and never deadlocks.
 //!
-//! When asked (`GfxDesc::gpu_timing`) and the device has timestamps, each frame's commands are bracketed by two, read once its
-//! fence has signalled: [`FrameRing::gpu_time`] is the GPU time of the latest finished frame.
+//! When asked (`GfxDesc::gpu_timing`) and the device has timestamps (and `hostQueryReset`),
+//! each frame writes one at each [`GpuMark`], read once its fence has signalled:
+//! [`FrameRing::gpu_times`] gives the latest finished frame's time per pass.
+
+use std::time::Duration;
 
 use ash::vk;
 
 use super::device::Device;
+use crate::backend::batch::{GPU_MARKS, GpuMark, GpuPassTimes};
 use crate::error::{Result, VkResultExt};
+
+/// Timestamps per frame slot.
+const MARKS: u32 = GPU_MARKS as u32;
 
 /// How many frames the CPU may record while the GPU still works on earlier ones.
 pub const FRAMES_IN_FLIGHT: usize = 2;
@@ -36,10 +43,10 @@ pub struct FrameData {
 pub struct FrameRing {
     frames: Vec<FrameData>,
     current: usize,
-    /// Two timestamp queries per slot, and nanoseconds per tick (`None`: no timestamps).
+    /// [`MARKS`] timestamp queries per slot, and nanoseconds per tick (`None`: no timestamps).
     timestamps: Option<(vk::QueryPool, f64)>,
-    /// The GPU time of the latest frame read back.
-    gpu_time: Option<std::time::Duration>,
+    /// The GPU times of the latest frame read back.
+    gpu_times: Option<(Duration, GpuPassTimes)>,
 }
 
 impl FrameRing {
@@ -50,7 +57,7 @@ impl FrameRing {
 
     /// [`FrameRing::new`], measuring each frame's GPU time when `timed` and the device can.
     pub fn with_timing(device: &Device, timed: bool) -> Result<Self> {
-        let mut ring = FrameRing { frames: Vec::new(), current: 0, timestamps: None, gpu_time: None };
+        let mut ring = FrameRing { frames: Vec::new(), current: 0, timestamps: None, gpu_times: None };
         for i in 0..FRAMES_IN_FLIGHT {
             match create_frame(device, i) {
                 Ok(f) => ring.frames.push(f),
@@ -62,11 +69,17 @@ impl FrameRing {
             }
         }
         let limits = &device.properties.limits;
-        if timed && limits.timestamp_compute_and_graphics == vk::TRUE && limits.timestamp_period > 0.0 {
-            let info = vk::QueryPoolCreateInfo::default().query_type(vk::QueryType::TIMESTAMP).query_count(2 * FRAMES_IN_FLIGHT as u32);
-            // SAFETY: a valid create info; destroyed with the ring.
+        let can = limits.timestamp_compute_and_graphics == vk::TRUE && limits.timestamp_period > 0.0 && device.features.host_query_reset;
+        if timed && !can {
+            log::warn!("{}: no timestamps (or no hostQueryReset); GPU time is not measured", device.name());
+        }
+        if timed && can {
+            let count = MARKS * FRAMES_IN_FLIGHT as u32;
+            let info = vk::QueryPoolCreateInfo::default().query_type(vk::QueryType::TIMESTAMP).query_count(count);
+            // SAFETY: a valid create info; destroyed with the ring. Queries start reset (host).
             match unsafe { device.raw.create_query_pool(&info, None) } {
                 Ok(pool) => {
+                    unsafe { device.raw.reset_query_pool(pool, 0, count) };
                     device.set_name(pool, "frame timestamps");
                     ring.timestamps = Some((pool, f64::from(limits.timestamp_period)));
                 }
@@ -78,8 +91,24 @@ impl FrameRing {
 
     /// GPU time of the latest frame whose commands have finished (up to
     /// [`FRAMES_IN_FLIGHT`] frames behind the one being recorded), where measured.
-    pub fn gpu_time(&self) -> Option<std::time::Duration> {
-        self.gpu_time
+    pub fn gpu_time(&self) -> Option<Duration> {
+        self.gpu_times.map(|t| t.0)
+    }
+
+    /// The same frame's time per pass.
+    pub fn gpu_times(&self) -> Option<GpuPassTimes> {
+        self.gpu_times.map(|t| t.1)
+    }
+
+    /// The current slot's timestamp query pool and its first query (see [`GpuMark`]), for
+    /// command buffers recorded elsewhere (the shadow views'); `None` when not timing.
+    pub fn timing_queries(&self) -> Option<(vk::QueryPool, u32)> {
+        self.timestamps.map(|(pool, _)| (pool, MARKS * self.current as u32))
+    }
+
+    /// Writes `mark`'s timestamp into `cmd` (recording, for the current slot) when timing.
+    pub fn mark(&self, device: &Device, cmd: vk::CommandBuffer, mark: GpuMark) {
+        write_mark(device, cmd, self.timing_queries(), mark);
     }
 
     /// Waits for the current slot's previous frame, frees garbage up to it, starts a new serial.
@@ -89,13 +118,18 @@ impl FrameRing {
         unsafe { device.raw.wait_for_fences(&[frame.fence], true, u64::MAX) }.vk("vkWaitForFences", "frame fence")?;
         device.collect_garbage(frame.serial);
         if let (true, Some((pool, period))) = (frame.timed, self.timestamps) {
-            let mut ticks = [0u64; 2];
-            let first = 2 * self.current as u32;
-            // SAFETY: the queries were written by the slot's last submit, whose fence has signalled.
-            let read = unsafe { device.raw.get_query_pool_results(pool, first, &mut ticks, vk::QueryResultFlags::TYPE_64) };
-            if read.is_ok() {
-                let nanos = ticks[1].saturating_sub(ticks[0]) as f64 * period;
-                self.gpu_time = Some(std::time::Duration::from_nanos(nanos as u64));
+            // (ticks, available) per mark: frames without shadow commands leave those two unwritten.
+            let mut ticks = [[0u64; 2]; MARKS as usize];
+            let first = MARKS * self.current as u32;
+            let flags = vk::QueryResultFlags::TYPE_64 | vk::QueryResultFlags::WITH_AVAILABILITY;
+            // SAFETY: the queries were written by the slot's last submit, whose fence has signalled;
+            // they are reset (host) for the slot's next frame once read.
+            let read = unsafe { device.raw.get_query_pool_results(pool, first, &mut ticks, flags) };
+            unsafe { device.raw.reset_query_pool(pool, first, MARKS) };
+            // NOT_READY: some query is unavailable (the shadow marks of a frame without shadow
+            // commands); the others are written with their availability all the same.
+            if matches!(read, Ok(()) | Err(vk::Result::NOT_READY)) {
+                self.gpu_times = pass_times(&ticks, period);
             }
             frame.timed = false;
         }
@@ -111,13 +145,10 @@ impl FrameRing {
             device.raw.reset_command_pool(frame.pool, vk::CommandPoolResetFlags::empty()).vk("vkResetCommandPool", "frame pool")?;
             let info = vk::CommandBufferBeginInfo::default().flags(vk::CommandBufferUsageFlags::ONE_TIME_SUBMIT);
             device.raw.begin_command_buffer(frame.cmd, &info).vk("vkBeginCommandBuffer", "frame command buffer")?;
-            if let Some((pool, _)) = self.timestamps {
-                let first = 2 * self.current as u32;
-                device.raw.cmd_reset_query_pool(frame.cmd, pool, first, 2);
-                device.raw.cmd_write_timestamp(frame.cmd, vk::PipelineStageFlags::TOP_OF_PIPE, pool, first);
-            }
         }
-        Ok(frame.cmd)
+        let cmd = frame.cmd;
+        self.mark(device, cmd, GpuMark::MainStart);
+        Ok(cmd)
     }
 
     /// Index of the current slot (0..FRAMES_IN_FLIGHT), for per-frame resources.
@@ -145,7 +176,7 @@ impl FrameRing {
         signal: Option<vk::Semaphore>,
         before: Option<vk::CommandBuffer>,
     ) -> Result<()> {
-        let timestamps = self.timestamps;
+        let queries = self.timing_queries();
         let current = self.current;
         let frame = &mut self.frames[current];
         let waits: Vec<_> = wait
@@ -162,8 +193,8 @@ impl FrameRing {
         // SAFETY: the command buffer is recording-complete after end; the fence is unsignalled
         // only between reset and submit.
         unsafe {
-            if let Some((pool, _)) = timestamps {
-                device.raw.cmd_write_timestamp(frame.cmd, vk::PipelineStageFlags::BOTTOM_OF_PIPE, pool, 2 * current as u32 + 1);
+            if queries.is_some() {
+                write_mark(device, frame.cmd, queries, GpuMark::FrameEnd);
                 frame.timed = true;
             }
             device.raw.end_command_buffer(frame.cmd).vk("vkEndCommandBuffer", "frame command buffer")?;
@@ -198,6 +229,24 @@ impl FrameRing {
             }
         }
     }
+}
+
+/// Writes `mark`'s timestamp into `cmd` at the slot's `queries` (none: not timing). Starts are
+/// taken at the top of the pipe, ends once all earlier work has completed.
+pub fn write_mark(device: &Device, cmd: vk::CommandBuffer, queries: Option<(vk::QueryPool, u32)>, mark: GpuMark) {
+    let Some((pool, first)) = queries else { return };
+    let stage = match mark {
+        GpuMark::ShadowStart | GpuMark::MainStart => vk::PipelineStageFlags2::TOP_OF_PIPE,
+        _ => vk::PipelineStageFlags2::ALL_COMMANDS,
+    };
+    // SAFETY: cmd is recording for the slot whose queries these are; they were reset (host)
+    // after the slot's previous frame was read, and each mark is written once per frame.
+    unsafe { device.raw.cmd_write_timestamp2(cmd, stage, pool, first + mark as u32) };
+}
+
+/// The frame's total and per-pass times from its marks' `(ticks, available)`.
+fn pass_times(ticks: &[[u64; 2]; MARKS as usize], period: f64) -> Option<(Duration, GpuPassTimes)> {
+    GpuPassTimes::from_marks(&ticks.map(|[t, available]| (available != 0).then_some((t as f64 * period) as u64)))
 }
 
 fn create_frame(device: &Device, i: usize) -> Result<FrameData> {

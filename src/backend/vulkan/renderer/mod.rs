@@ -365,7 +365,9 @@ impl Backend for VulkanGfx {
     fn draw_scene(&self, batch: &mut SceneBatch) -> Result<()> {
         let cmd = self.cmd("the scene")?;
         self.bound.set(vk::Pipeline::null());
-        self.scene.borrow_mut().record(cmd, self.frames.index(), batch)
+        let recorded = self.scene.borrow_mut().record(cmd, self.frames.index(), batch, self.frames.timing_queries());
+        self.frames.mark(&self.device, cmd, crate::backend::batch::GpuMark::SceneEnd);
+        recorded
     }
 
     fn warm_scene(&self, batch: &mut SceneBatch) -> Result<usize> {
@@ -374,6 +376,10 @@ impl Backend for VulkanGfx {
 
     fn scene_pipeline_count(&self) -> usize {
         self.scene.borrow().pipeline_count()
+    }
+
+    fn gpu_pass_times(&self) -> Option<crate::backend::batch::GpuPassTimes> {
+        self.frames.gpu_times()
     }
 
     fn gpu_frame_time(&self) -> Option<std::time::Duration> {

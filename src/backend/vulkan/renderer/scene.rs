@@ -302,8 +302,16 @@ impl SceneRenderer {
         self.pipelines.len()
     }
 
-    /// Records the frame's scene draws into `cmd` (inside rendering). `slot_index` is the frame-in-flight index.
-    pub fn record(&mut self, cmd: vk::CommandBuffer, slot_index: usize, batch: &mut SceneBatch) -> Result<()> {
+    /// Records the frame's scene draws into `cmd` (inside rendering). `slot_index` is the
+    /// frame-in-flight index; `timing` its timestamp queries (the shadow commands mark theirs).
+    pub fn record(
+        &mut self,
+        cmd: vk::CommandBuffer,
+        slot_index: usize,
+        batch: &mut SceneBatch,
+        timing: Option<(vk::QueryPool, u32)>,
+    ) -> Result<()> {
+        self.shadows.timing = timing;
         if batch.is_empty() {
             return Ok(());
         }

@@ -13,9 +13,11 @@ use std::sync::Arc;
 use ash::vk;
 use ash::vk::Handle;
 
+use crate::backend::batch::GpuMark;
 use crate::backend::batch::{INSTANCE_SIZE, PreparedDraw, SHADOW_STATE, ShadowSignature, ShadowView, shadow};
 use crate::backend::desc::{RenderState, Topology, VertexAttribute, VertexFormat, VertexLayout};
 use crate::backend::vulkan::barrier::{ImageState, image_barrier, transition};
+use crate::backend::vulkan::frame::write_mark;
 use crate::backend::vulkan::{DEPTH_FORMAT, Device, FRAMES_IN_FLIGHT, GraphicsPipelineDesc, ImageDesc, Owned, RawImage, RawPipeline};
 use crate::error::{Error, Result, VkResultExt};
 use crate::shaders::builtin;
@@ -53,6 +55,8 @@ pub(crate) struct ShadowRenderer {
     commands: Vec<Commands>,
     /// What the array holds: the signature of the views last drawn into it.
     drawn: Option<ShadowSignature>,
+    /// The frame's timestamp queries (`FrameRing::timing_queries`) while GPU time is measured.
+    pub timing: Option<(vk::QueryPool, u32)>,
 }
 
 impl ShadowRenderer {
@@ -80,8 +84,16 @@ impl ShadowRenderer {
         let sampler = unsafe { device.raw.create_sampler(&info, None) }.vk("vkCreateSampler", "shadow maps.sampler")?;
         device.set_name(sampler, "shadow maps.sampler");
         let sampler = Owned::new(&device, sampler);
-        let mut renderer =
-            ShadowRenderer { device, pipelines: HashMap::new(), material_layout, maps, sampler, commands: Vec::new(), drawn: None };
+        let mut renderer = ShadowRenderer {
+            device,
+            pipelines: HashMap::new(),
+            material_layout,
+            maps,
+            sampler,
+            commands: Vec::new(),
+            drawn: None,
+            timing: None,
+        };
         for i in 0..FRAMES_IN_FLIGHT {
             let commands = renderer.create_commands(i)?;
             renderer.commands.push(commands);
@@ -175,6 +187,7 @@ impl ShadowRenderer {
             raw.begin_command_buffer(commands.cmd, &info).vk("vkBeginCommandBuffer", "shadow commands")?;
         }
         let cmd = commands.cmd;
+        write_mark(&device, cmd, self.timing, GpuMark::ShadowStart);
         let image = self.maps.image.handle;
         let depth = vk::ImageAspectFlags::DEPTH;
         // Earlier frames' reads first; the old contents are not needed.
@@ -189,10 +202,10 @@ impl ShadowRenderer {
         }
         let to_read = image_barrier(image, depth, ImageState::DepthAttachment, ImageState::ShaderRead);
         // SAFETY: cmd is recording.
-        unsafe {
-            transition(raw, cmd, &[to_read]);
-            raw.end_command_buffer(cmd).vk("vkEndCommandBuffer", "shadow commands")?;
-        }
+        unsafe { transition(raw, cmd, &[to_read]) };
+        write_mark(&device, cmd, self.timing, GpuMark::ShadowEnd);
+        // SAFETY: cmd is recording.
+        unsafe { raw.end_command_buffer(cmd) }.vk("vkEndCommandBuffer", "shadow commands")?;
         self.commands[slot].pending = true;
         self.commands[slot].signature = signature;
         Ok(())
