@@ -150,3 +150,94 @@ fn a_first_compile_that_fails_or_a_missing_file_is_an_error_naming_it() {
     assert!(errors[0].contains("fill") && errors[0].contains("broken.frag:5") && errors[0].contains("undefined_colour"), "{}", errors[0]);
     assert!(errors[1].contains("missing.frag"), "{}", errors[1]);
 }
+
+/// Copies lucerna's built-in shader sources (and their include/) into `dir`.
+fn copy_builtin_shaders(dir: &Path) {
+    let source = Path::new(lucerna::shaders::SOURCE_DIR);
+    for sub in ["", "include"] {
+        std::fs::create_dir_all(dir.join(sub)).unwrap();
+        for entry in std::fs::read_dir(source.join(sub)).unwrap() {
+            let path = entry.unwrap().path();
+            if path.is_file() {
+                std::fs::copy(&path, dir.join(sub).join(path.file_name().unwrap())).unwrap();
+            }
+        }
+    }
+}
+
+/// A white debug line across the middle; frame 1 breaks the built-in `debug.frag`, frame 3
+/// makes it draw red.
+struct EditedBuiltin {
+    fragment: PathBuf,
+    shots: PathBuf,
+    /// A lit cube top left: its pipeline is rebuilt from the reloaded (unchanged) lit shaders.
+    cube: std::sync::Arc<Model>,
+}
+
+impl EditedBuiltin {
+    fn save_and_wait(&self, frame: &Frame<'_>, text: &str) {
+        save(&self.fragment, text);
+        let start = Instant::now();
+        while !frame.gfx().shader_changes_pending() {
+            assert!(start.elapsed() < Duration::from_secs(10), "the watcher never saw {}", self.fragment.display());
+            std::thread::sleep(Duration::from_millis(5));
+        }
+    }
+}
+
+impl App for EditedBuiltin {
+    fn render(&mut self, frame: &mut Frame<'_>) -> lucerna::Result<()> {
+        frame.set_camera(Mat4::orthographic_rh(-1.0, 1.0, -1.0, 1.0, -1.0, 1.0), Vec3::Z);
+        frame.add_light(Light::directional(Vec3::new(-0.3, -0.5, -1.0)));
+        self.cube.draw(frame, Mat4::from_translation(Vec3::new(-0.8, 0.8, 0.0)) * Mat4::from_scale(Vec3::splat(0.2)));
+        frame.set_debug_depth_test(false);
+        for y in [0.49, 0.5, 0.51] {
+            frame.debug_line(Vec3::new(-1.0, y, 0.0), Vec3::new(1.0, y, 0.0), Vec4::ONE);
+        }
+        let index = frame.ctx().frame_index();
+        frame.screenshot(self.shots.join(format!("{index}.png")));
+        match index {
+            1 => self.save_and_wait(frame, BROKEN),
+            3 => self.save_and_wait(frame, "#version 450\nlayout(location = 0) in vec4 v_color;\nlayout(location = 0) out vec4 out_color;\n\nvoid main() {\n    out_color = vec4(1.0, 0.0, 0.0, v_color.a);\n}\n"),
+            _ => {}
+        }
+        Ok(())
+    }
+}
+
+#[test]
+fn built_in_shaders_reload_from_a_watched_copy_of_their_sources() {
+    let dir = shader_dir("hot_reload_builtin");
+    copy_builtin_shaders(&dir);
+    let shots = dir.join("frames");
+    let settings = Settings { width: 320, height: 160, frames: 5, clear_color: [0.0, 0.0, 0.0, 1.0], ..Default::default() };
+    let report = render_scene(&settings, |gfx| {
+        gfx.watch_builtin_shaders(&dir)?;
+        let cube = Model::from_mesh(gfx, "cube", &MeshData::cube(1.0), &MaterialDesc::default())?;
+        Ok(EditedBuiltin { fragment: dir.join("debug.frag"), shots: shots.clone(), cube })
+    })
+    .unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!((report.validation.errors, report.validation.warnings), (0, 0));
+    let frame = |i: u32| lucerna::testing::load_png(&shots.join(format!("{i}.png"))).unwrap();
+    // The line is 40 pixels from the top (y = 0.5 of −1..1 over 160 rows).
+    let line = |image: &image::RgbaImage| image.get_pixel(160, 40).0;
+    for i in [0, 1] {
+        assert_eq!(line(&frame(i)), [255, 255, 255, 255], "frame {i}: the embedded debug.frag");
+    }
+    for i in [2, 3] {
+        let image = frame(i);
+        assert_eq!(line(&image), [255, 255, 255, 255], "frame {i}: the broken edit changes nothing");
+        let text =
+            (80..160).flat_map(|y| (0..320).map(move |x| (x, y))).filter(|&(x, y)| image.get_pixel(x, y).0 != [0, 0, 0, 255]).count();
+        assert!(text > 200, "frame {i}: the error is drawn ({text} pixels)");
+    }
+    assert_eq!(line(&report.image), [255, 0, 0, 255], "the good edit draws the line red");
+    // The lit cube's pipeline was made again from the recompiled lit shaders: the same pixels.
+    let cube = |image: &image::RgbaImage| {
+        (8..24).flat_map(|y| (16..48).map(move |x| (x, y))).map(|(x, y)| image.get_pixel(x, y).0).collect::<Vec<_>>()
+    };
+    assert!(cube(&frame(0)).iter().any(|p| *p != [0, 0, 0, 255]), "the cube is drawn");
+    assert_eq!(cube(&frame(0)), cube(&report.image), "the reloaded lit shaders draw the cube as before");
+    assert!(report.last_stats.pipelines_created >= 1, "the cube's pipeline was made again: {:?}", report.last_stats);
+    assert!(report.image.pixels().skip(100 * 320).all(|p| p.0 == [0, 0, 0, 255]), "and the error is gone");
+}

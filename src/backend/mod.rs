@@ -142,6 +142,11 @@ pub trait Backend {
     /// points: Vulkan without `largePoints`). Sizes are clamped into it before drawing.
     fn point_size_range(&self) -> (f32, f32);
 
+    /// Builds every pipeline made from the built-in shaders again, from them as they are now
+    /// (`shaders::builtin` after a hot reload): the scene's at their next use, the text's and
+    /// debug shapes' at once.
+    fn rebuild_builtin_pipelines(&self) -> Result<()>;
+
     /// Draws the frame's text batch over everything; returns the draw calls it took.
     fn draw_text(&self, batch: &TextBatch) -> Result<u32>;
 

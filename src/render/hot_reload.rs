@@ -9,6 +9,11 @@
 //! differs. A compile or link error keeps the last good pipeline drawing and shows the error
 //! (file:line and message) at the bottom of every frame, in the built-in font, until a later
 //! edit compiles; [`ShaderPipeline::error`] gives it to code.
+//!
+//! The built-in shaders reload the same way once a context watches their sources
+//! ([`Gfx::watch_builtin_shaders`], e.g. `lucerna::shaders::SOURCE_DIR` while working on the
+//! engine): every one is recompiled, the changed ones replace the embedded ones for this
+//! context's thread, and the backend rebuilds the pipelines made from them.
 
 use std::cell::{Cell, Ref, RefCell};
 use std::panic::Location;
@@ -61,9 +66,27 @@ pub(crate) struct Reloadable {
     _watcher: notify::RecommendedWatcher,
 }
 
-/// The pipelines of a `Gfx` that reload (weak: dropping a [`ShaderPipeline`] removes it).
+/// The pipelines of a `Gfx` that reload (weak: dropping a [`ShaderPipeline`] removes it), and
+/// the watch on the built-in shaders' sources.
 #[derive(Default)]
-pub(crate) struct Registry(RefCell<Vec<Weak<Reloadable>>>);
+pub(crate) struct Registry(RefCell<Vec<Weak<Reloadable>>>, RefCell<Option<BuiltinWatch>>);
+
+/// The built-in shaders' source folder under watch.
+pub(crate) struct BuiltinWatch {
+    dir: PathBuf,
+    changed: Arc<AtomicBool>,
+    /// The SPIR-V each file compiled to last (empty until the first reload).
+    last: std::collections::HashMap<String, Vec<u8>>,
+    error: Option<String>,
+    _watcher: notify::RecommendedWatcher,
+}
+
+impl Drop for BuiltinWatch {
+    fn drop(&mut self) {
+        // Back to the embedded shaders for whatever this thread makes next.
+        crate::shaders::reloaded::clear();
+    }
+}
 
 impl ShaderPipeline {
     /// The pipeline to draw with: the latest that compiled.
@@ -131,13 +154,37 @@ impl Gfx {
         Ok(ShaderPipeline { state })
     }
 
+    /// Watches the built-in shaders' sources in `dir` (a copy of lucerna's `shaders/`, with its
+    /// `include/`; [`crate::shaders::SOURCE_DIR`] is where they were built from): when a file
+    /// there changes, the next frame recompiles them all and the changed ones replace the
+    /// embedded ones, for this context's thread; a failing edit changes nothing and shows its
+    /// error in the frame. Replaces an earlier watch.
+    pub fn watch_builtin_shaders(&self, dir: impl AsRef<Path>) -> Result<()> {
+        let dir = dir.as_ref().to_path_buf();
+        if !dir.is_dir() {
+            return Err(Error::InvalidArgument(format!("{}: no such folder of built-in shaders to watch", dir.display())));
+        }
+        let changed = Arc::new(AtomicBool::new(false));
+        let watcher = watch(&[&dir.join("lit.vert")], &dir.join("include"), changed.clone())?;
+        let watch = BuiltinWatch { dir, changed, last: Default::default(), error: None, _watcher: watcher };
+        *self.reloadable.1.borrow_mut() = Some(watch);
+        Ok(())
+    }
+
+    /// Whether a watched shader file changed on disk and the next frame will recompile it.
+    pub fn shader_changes_pending(&self) -> bool {
+        let builtin = self.reloadable.1.borrow().as_ref().is_some_and(|w| w.changed.load(Ordering::Acquire));
+        builtin || self.reloadable.0.borrow().iter().filter_map(Weak::upgrade).any(|s| s.changed.load(Ordering::Acquire))
+    }
+
     /// Recompiles the pipelines whose files changed since the last call (the app loop calls it
-    /// before each frame); returns how many were rebuilt. One that fails keeps its last good
-    /// pipeline and its error ([`ShaderPipeline::error`]).
+    /// before each frame), and the built-in shaders when watched; returns how many pipelines
+    /// (all made from the built-in shaders counting as one) were rebuilt. One that fails keeps
+    /// its last good pipeline and its error ([`ShaderPipeline::error`]).
     pub fn reload_shaders(&self) -> usize {
+        let mut rebuilt = usize::from(self.reload_builtin());
         let mut live = std::mem::take(&mut *self.reloadable.0.borrow_mut());
         live.retain(|w| w.strong_count() > 0);
-        let mut rebuilt = 0;
         for state in live.iter().filter_map(Weak::upgrade) {
             if state.changed.swap(false, Ordering::AcqRel) && self.reload(&state) {
                 rebuilt += 1;
@@ -149,7 +196,45 @@ impl Gfx {
 
     /// The errors of every reloading pipeline whose latest edit fails, for the frame to show.
     pub(crate) fn shader_errors(&self) -> Vec<String> {
-        self.reloadable.0.borrow().iter().filter_map(Weak::upgrade).filter_map(|s| s.error.borrow().clone()).collect()
+        let builtin = self.reloadable.1.borrow().as_ref().and_then(|w| w.error.clone());
+        builtin
+            .into_iter()
+            .chain(self.reloadable.0.borrow().iter().filter_map(Weak::upgrade).filter_map(|s| s.error.borrow().clone()))
+            .collect()
+    }
+
+    /// Recompiles the built-in shaders when their folder changed; true when pipelines were rebuilt.
+    fn reload_builtin(&self) -> bool {
+        let mut guard = self.reloadable.1.borrow_mut();
+        let Some(watch) = guard.as_mut().filter(|w| w.changed.swap(false, Ordering::AcqRel)) else { return false };
+        let compiled = compile_folder(&watch.dir);
+        let changed = compiled.map(|all| {
+            let changed: Vec<_> = all.into_iter().filter(|(name, c)| watch.last.get(name) != Some(&c.spirv)).collect();
+            for (name, c) in &changed {
+                watch.last.insert(name.clone(), c.spirv.clone());
+                crate::shaders::reloaded::set(name, c.spirv.clone(), c.gl_source.clone());
+            }
+            changed.len()
+        });
+        let rebuilt = match changed {
+            Ok(0) => Ok(false),
+            Ok(n) => self.backend.rebuild_builtin_pipelines().map(|()| {
+                log::info!("{n} built-in shaders reloaded from {}", watch.dir.display());
+                true
+            }),
+            Err(e) => Err(e),
+        };
+        match rebuilt {
+            Ok(done) => {
+                watch.error = None;
+                done
+            }
+            Err(reason) => {
+                log::warn!("built-in shaders: {reason} (the last good ones still draw)");
+                watch.error = Some(reason.to_string());
+                false
+            }
+        }
     }
 
     fn reload(&self, state: &Reloadable) -> bool {
@@ -220,6 +305,30 @@ fn shorten(message: &str, path: &Path) -> String {
         Some(dir) => message.replace(&format!("{dir}/"), ""),
         None => message.to_string(),
     }
+}
+
+/// Every shader directly in `dir`, compiled (includes from `dir/include`) as the build compiles
+/// the built-in ones; the first error, naming file and line, if one fails.
+fn compile_folder(dir: &Path) -> Result<Vec<(String, lucerna_build::CompiledSource)>> {
+    let options = lucerna_build::Options { optimize: !cfg!(debug_assertions), ..Default::default() };
+    let entries = std::fs::read_dir(dir).map_err(|e| Error::io(dir, e))?;
+    let mut paths: Vec<PathBuf> = entries
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|x| x == "vert" || x == "frag" || x == "comp"))
+        .collect();
+    paths.sort();
+    let mut compiled = Vec::new();
+    for path in paths {
+        let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+        match lucerna_build::compile_file(&path, &dir.join("include"), &options) {
+            Ok(c) => compiled.push((name, c)),
+            Err(lucerna_build::BuildError::Compile { message, .. }) => {
+                return Err(Error::Shader { name, reason: shorten(message.trim_end(), &path) });
+            }
+            Err(e) => return Err(Error::Shader { name, reason: e.to_string() }),
+        }
+    }
+    Ok(compiled)
 }
 
 /// Watches the folders holding `files` and `include_dir` (where it exists): any write, creation,

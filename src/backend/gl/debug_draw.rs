@@ -25,8 +25,7 @@ impl GlDebugDraw {
     pub unsafe fn new(gl: &glow::Context) -> Result<Self> {
         // SAFETY: the caller guarantees a current context.
         unsafe {
-            let program =
-                program::link(gl, "debug draw", ("debug.vert", builtin_gl("debug.vert")?), ("debug.frag", builtin_gl("debug.frag")?))?;
+            let program = link(gl)?;
             let vao = gl.create_vertex_array().map_err(|e| Error::Gl(format!("glCreateVertexArray debug draw: {e}")))?;
             gl.bind_vertex_array(Some(vao));
             for (location, components, offset) in [(0u32, 3, 0u32), (1, 1, 12), (2, 4, 16)] {
@@ -43,6 +42,19 @@ impl GlDebugDraw {
                 draws: Vec::new(),
             })
         }
+    }
+
+    /// Links the program again from the built-in shaders as they are now (hot reload).
+    ///
+    /// # Safety
+    /// `gl` is current on this thread.
+    pub unsafe fn relink(&mut self, gl: &glow::Context) -> Result<()> {
+        // SAFETY: the caller guarantees a current context.
+        unsafe {
+            let program = link(gl)?;
+            gl.delete_program(std::mem::replace(&mut self.program, program));
+        }
+        Ok(())
     }
 
     /// Draws the frame's debug lines and points; returns the draw calls.
@@ -86,4 +98,11 @@ impl GlDebugDraw {
             self.push.destroy(gl);
         }
     }
+}
+
+/// # Safety
+/// `gl` is current on this thread.
+unsafe fn link(gl: &glow::Context) -> Result<glow::Program> {
+    // SAFETY: the caller guarantees a current context.
+    unsafe { program::link(gl, "debug draw", ("debug.vert", builtin_gl("debug.vert")?), ("debug.frag", builtin_gl("debug.frag")?)) }
 }

@@ -343,6 +343,16 @@ impl Backend for GlGfx {
         self.point_size_range
     }
 
+    fn rebuild_builtin_pipelines(&self) -> Result<()> {
+        let gl = self.gl();
+        // SAFETY: the context is current on this thread.
+        unsafe {
+            self.scene.borrow_mut().forget_programs(gl);
+            self.text.borrow_mut().relink(gl)?;
+            self.debug_draw.borrow_mut().relink(gl)
+        }
+    }
+
     fn draw_text(&self, batch: &TextBatch) -> Result<u32> {
         let (w, h) = self.target_size();
         // SAFETY: as draw_scene.

@@ -266,6 +266,25 @@ impl GlScene {
         Ok(self.programs.len() - before)
     }
 
+    /// Deletes every program linked from the built-in shaders (hot reload): each is linked
+    /// again at its next use, from the shaders as they are then.
+    ///
+    /// # Safety
+    /// `gl` is current on this thread.
+    pub unsafe fn forget_programs(&mut self, gl: &glow::Context) {
+        // SAFETY: the caller guarantees a current context; GL keeps a deleted program alive
+        // while the frame's commands still use it.
+        unsafe {
+            for (_, program) in self.programs.drain() {
+                gl.delete_program(program);
+            }
+            for program in self.sky.iter_mut().filter_map(Option::take) {
+                gl.delete_program(program);
+            }
+            self.shadows.forget_programs(gl);
+        }
+    }
+
     /// Programs linked so far.
     pub fn program_count(&self) -> usize {
         self.programs.len()

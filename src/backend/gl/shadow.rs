@@ -246,6 +246,23 @@ impl GlShadows {
         Ok(program)
     }
 
+    /// Deletes the casters' and insets' programs (hot reload: linked again at next use).
+    ///
+    /// # Safety
+    /// `gl` is current on this thread.
+    pub unsafe fn forget_programs(&mut self, gl: &glow::Context) {
+        // SAFETY: the caller guarantees a current context.
+        unsafe {
+            for program in self.programs.iter_mut().filter_map(Option::take) {
+                gl.delete_program(program);
+            }
+            if let Some((program, sampler)) = self.insets.take() {
+                gl.delete_program(program);
+                gl.delete_sampler(sampler);
+            }
+        }
+    }
+
     /// # Safety
     /// `gl` is the context these names were made in, current on this thread; call once.
     pub unsafe fn destroy(&self, gl: &glow::Context) {

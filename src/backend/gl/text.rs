@@ -47,6 +47,19 @@ impl GlText {
         }
     }
 
+    /// Links the program again from the built-in shaders as they are now (hot reload).
+    ///
+    /// # Safety
+    /// `gl` is current on this thread.
+    pub unsafe fn relink(&mut self, gl: &glow::Context) -> Result<()> {
+        // SAFETY: the caller guarantees a current context.
+        unsafe {
+            let program = program::link(gl, "text", ("text.vert", builtin_gl("text.vert")?), ("text.frag", builtin_gl("text.frag")?))?;
+            gl.delete_program(std::mem::replace(&mut self.program, program));
+        }
+        Ok(())
+    }
+
     /// Draws the frame's text over the scene; returns the draw calls.
     ///
     /// # Safety

@@ -20,27 +20,20 @@ pub(crate) struct DebugRenderer {
     pipelines: Vec<Owned<RawPipeline>>,
     vertices: VertexStream,
     draws: Vec<DebugDraw>,
+    target: TargetFormat,
 }
 
 impl DebugRenderer {
     pub fn new(device: Arc<Device>, target: TargetFormat) -> Result<Self> {
-        let mut pipelines = Vec::new();
-        for kind in DebugKind::ALL {
-            let pipeline = device.create_graphics_pipeline(&GraphicsPipelineDesc {
-                name: &format!("debug draw {kind:?}"),
-                vertex_spirv: builtin("debug.vert")?,
-                fragment_spirv: builtin("debug.frag")?,
-                vertex_layout: VertexLayout::interleaved(&[VertexFormat::Float32x3, VertexFormat::Float32, VertexFormat::Float32x4]),
-                state: kind.state(),
-                push_constant_size: 64,
-                color_format: target.color,
-                samples: target.samples,
-                ..Default::default()
-            })?;
-            pipelines.push(Owned::new(&device, pipeline));
-        }
+        let pipelines = create_pipelines(&device, target)?;
         let vertices = VertexStream::new(&device, "debug draw", DEBUG_VERTEX_SIZE, 1024)?;
-        Ok(DebugRenderer { device, pipelines, vertices, draws: Vec::new() })
+        Ok(DebugRenderer { device, pipelines, vertices, draws: Vec::new(), target })
+    }
+
+    /// Builds the pipelines again from the built-in shaders as they are now (hot reload).
+    pub fn rebuild(&mut self) -> Result<()> {
+        self.pipelines = create_pipelines(&self.device, self.target)?;
+        Ok(())
     }
 
     /// Records the frame's debug lines and points (inside rendering, after the scene); returns
@@ -74,4 +67,23 @@ impl DebugRenderer {
         self.draws = draws;
         Ok(n)
     }
+}
+
+fn create_pipelines(device: &Arc<Device>, target: TargetFormat) -> Result<Vec<Owned<RawPipeline>>> {
+    let mut pipelines = Vec::new();
+    for kind in DebugKind::ALL {
+        let pipeline = device.create_graphics_pipeline(&GraphicsPipelineDesc {
+            name: &format!("debug draw {kind:?}"),
+            vertex_spirv: builtin("debug.vert")?,
+            fragment_spirv: builtin("debug.frag")?,
+            vertex_layout: VertexLayout::interleaved(&[VertexFormat::Float32x3, VertexFormat::Float32, VertexFormat::Float32x4]),
+            state: kind.state(),
+            push_constant_size: 64,
+            color_format: target.color,
+            samples: target.samples,
+            ..Default::default()
+        })?;
+        pipelines.push(Owned::new(device, pipeline));
+    }
+    Ok(pipelines)
 }

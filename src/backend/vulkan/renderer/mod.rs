@@ -396,6 +396,13 @@ impl Backend for VulkanGfx {
         self.device.features.point_size_range
     }
 
+    fn rebuild_builtin_pipelines(&self) -> Result<()> {
+        self.bound.set(vk::Pipeline::null());
+        self.scene.borrow_mut().forget_pipelines();
+        self.text.borrow_mut().rebuild()?;
+        self.debug.borrow_mut().rebuild()
+    }
+
     fn draw_text(&self, batch: &TextBatch) -> Result<u32> {
         let cmd = self.cmd("text")?;
         let extent = self.recording.as_ref().map(|r| r.target.extent).unwrap_or_default();

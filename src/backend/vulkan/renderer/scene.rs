@@ -297,6 +297,16 @@ impl SceneRenderer {
         built.map(|()| self.pipelines.len() - before)
     }
 
+    /// Forgets every pipeline made from the built-in shaders (hot reload): each is made again
+    /// at its next use, from the shaders as they are then. The old ones are released once the
+    /// frames using them have finished.
+    pub fn forget_pipelines(&mut self) {
+        self.pipelines.clear();
+        self.sky = [None, None];
+        self.insets = None;
+        self.shadows.forget_pipelines();
+    }
+
     /// Pipelines created so far.
     pub fn pipeline_count(&self) -> usize {
         self.pipelines.len()

@@ -60,6 +60,11 @@ pub(crate) struct ShadowRenderer {
 }
 
 impl ShadowRenderer {
+    /// Forgets the casters' pipelines (hot reload: made again at next use).
+    pub fn forget_pipelines(&mut self) {
+        self.pipelines.clear();
+    }
+
     pub fn new(device: Arc<Device>, material_layout: vk::DescriptorSetLayout) -> Result<Self> {
         // A 1×1 array until a frame has shadows: the lit shaders' set always binds one.
         let maps = create_maps(&device, 1, 1)?;

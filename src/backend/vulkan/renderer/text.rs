@@ -21,28 +21,23 @@ pub(crate) struct TextRenderer {
     pipeline: Owned<RawPipeline>,
     vertices: VertexStream,
     draws: Vec<TextDraw>,
+    target: TargetFormat,
 }
 
 impl TextRenderer {
     pub fn new(device: Arc<Device>, target: TargetFormat) -> Result<Self> {
         let set_layout =
             device.create_set_layout("text.layout", &[(0, vk::DescriptorType::COMBINED_IMAGE_SAMPLER, vk::ShaderStageFlags::FRAGMENT)])?;
-        let layouts = [set_layout];
-        let pipeline = device.create_graphics_pipeline(&GraphicsPipelineDesc {
-            name: "text",
-            vertex_spirv: builtin("text.vert")?,
-            fragment_spirv: builtin("text.frag")?,
-            vertex_layout: VertexLayout::interleaved(&[VertexFormat::Float32x2, VertexFormat::Float32x2, VertexFormat::Float32x4]),
-            state: crate::backend::batch::TEXT_STATE,
-            push_constant_size: 8,
-            set_layouts: &layouts,
-            color_format: target.color,
-            samples: target.samples,
-            ..Default::default()
-        })?;
-        let pipeline = Owned::new(&device, pipeline);
+        let pipeline = Owned::new(&device, create_pipeline(&device, set_layout, target)?);
         let vertices = VertexStream::new(&device, "text", TEXT_VERTEX_SIZE, 4096)?;
-        Ok(TextRenderer { device, set_layout, pipeline, vertices, draws: Vec::new() })
+        Ok(TextRenderer { device, set_layout, pipeline, vertices, draws: Vec::new(), target })
+    }
+
+    /// Builds the pipeline again from the built-in shaders as they are now (hot reload); the
+    /// old one is released once the frames using it have finished.
+    pub fn rebuild(&mut self) -> Result<()> {
+        self.pipeline = Owned::new(&self.device, create_pipeline(&self.device, self.set_layout, self.target)?);
+        Ok(())
     }
 
     /// Records the frame's text (inside rendering, after the scene); returns the draw calls.
@@ -94,6 +89,21 @@ impl TextRenderer {
         unsafe { self.device.raw.update_descriptor_sets(&write, &[]) };
         Ok(set)
     }
+}
+
+fn create_pipeline(device: &Device, set_layout: vk::DescriptorSetLayout, target: TargetFormat) -> Result<RawPipeline> {
+    device.create_graphics_pipeline(&GraphicsPipelineDesc {
+        name: "text",
+        vertex_spirv: builtin("text.vert")?,
+        fragment_spirv: builtin("text.frag")?,
+        vertex_layout: VertexLayout::interleaved(&[VertexFormat::Float32x2, VertexFormat::Float32x2, VertexFormat::Float32x4]),
+        state: crate::backend::batch::TEXT_STATE,
+        push_constant_size: 8,
+        set_layouts: &[set_layout],
+        color_format: target.color,
+        samples: target.samples,
+        ..Default::default()
+    })
 }
 
 impl Drop for TextRenderer {
