@@ -228,14 +228,11 @@ impl<'a> Pass<'a> {
         let [diffuse_map, specular_map, wants_normal_map, emissive_map, occlusion_map] = material.maps;
         let normal_map = wants_normal_map && mesh.topology.is_triangles() && mesh.has_tangents();
         if wants_normal_map && mesh.topology.is_triangles() && !mesh.has_tangents() && self.error.is_none() {
-            self.error = Some(crate::Error::InvalidArgument(format!(
-                "mesh {} has no tangents, which material {}'s normal map needs (drawn without it): call \
-                 MeshData::compute_tangents before Gfx::create_mesh (Model::from_mesh and OBJ loading do)",
-                mesh.name, material.name
-            )));
+            self.missing_tangents(mesh, material);
         }
-        let point_size = if mesh.topology == crate::render::Topology::Points { self.gfx.clamp_point_size(mesh.point_size) } else { 1.0 };
-        // Only a draw that starts a group (or is blended) needs its header.
+        let gfx = self.gfx;
+        // Only a draw that starts a group (or is blended) needs its header (this function runs
+        // per instance: what only a group needs stays in here).
         let header = || DrawHeader {
             key: PipelineKey {
                 mask: mesh.attribute_mask(),
@@ -258,7 +255,7 @@ impl<'a> Pass<'a> {
             index_count: mesh.index_count,
             primitives: mesh.primitive_count,
             material: material.binding,
-            point_size,
+            point_size: if mesh.topology == crate::render::Topology::Points { gfx.clamp_point_size(mesh.point_size) } else { 1.0 },
         };
         let center = if blend { transform.transform_point3(mesh.bounds.map_or(Vec3::ZERO, |b| b.center())) } else { Vec3::ZERO };
         let instance = Instance::new(transform, linear_tint * material.diffuse);
@@ -273,11 +270,31 @@ impl<'a> Pass<'a> {
                 (None, false) => {}
             }
         }
-        if let (true, Some(b)) = (self.debug_scene, &mesh.bounds) {
+        if self.debug_scene {
+            self.debug_mesh_bounds(mesh, transform);
+        }
+        self.scene.push_lazy((material.id, mesh.id), blend, header, instance, center);
+    }
+
+    /// The error of a normal-mapped material drawn on a mesh without tangents (once a frame).
+    #[cold]
+    #[inline(never)]
+    fn missing_tangents(&mut self, mesh: &Mesh, material: &Material) {
+        self.error = Some(crate::Error::InvalidArgument(format!(
+            "mesh {} has no tangents, which material {}'s normal map needs (drawn without it): call \
+             MeshData::compute_tangents before Gfx::create_mesh (Model::from_mesh and OBJ loading do)",
+            mesh.name, material.name
+        )));
+    }
+
+    /// Debug mode's box around a drawn mesh (out of the per-instance path).
+    #[cold]
+    #[inline(never)]
+    fn debug_mesh_bounds(&mut self, mesh: &Mesh, transform: Mat4) {
+        if let Some(b) = &mesh.bounds {
             let world = b.transformed(transform);
             self.debug_bounds(world.min, world.max);
         }
-        self.scene.push_lazy((material.id, mesh.id), blend, header, instance, center);
     }
 
     /// Draws the collected batches. Called once when the frame's `render` returns.

@@ -503,7 +503,9 @@ impl SceneBatch {
 
     /// [`Self::push`] for the hot path: the header is made only when the draw starts a group (or
     /// is blended), since the ids and this frame's wireframe switch already say which group it
-    /// joins — a draw's key follows from its mesh, its material and the switch.
+    /// joins — a draw's key follows from its mesh, its material and the switch. Always inlined:
+    /// called out of line, the header's closure is built (all its captures copied) per instance.
+    #[inline(always)]
     pub fn push_lazy(&mut self, ids: (u64, u64), blend: bool, header: impl FnOnce() -> DrawHeader, instance: Instance, center: Vec3) {
         if blend {
             let distance = center.distance_squared(self.camera_position);
