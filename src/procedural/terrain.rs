@@ -15,7 +15,23 @@ pub enum Palette {
     /// Water, sand, grass, rock, snow bands.
     #[default]
     Banded,
+    /// The same bands blended into each other over [`BLEND_WIDTH`] of height around each
+    /// border: no stair-stepped band edges where a border crosses the grid's triangles.
+    Blended,
 }
+
+/// The bands of [`Palette::Banded`]: (upper limit of normalised height, sRGB colour).
+const BANDS: [(f32, Vec3); 5] = [
+    (0.18, Vec3::new(0.16, 0.33, 0.60)), // water
+    (0.24, Vec3::new(0.76, 0.70, 0.50)), // sand
+    (0.55, Vec3::new(0.28, 0.52, 0.22)), // grass
+    (0.80, Vec3::new(0.45, 0.40, 0.36)), // rock
+    (1.01, Vec3::new(0.95, 0.95, 0.97)), // snow
+];
+
+/// Normalised height over which [`Palette::Blended`] goes from one band to the next (centred on
+/// the border; narrower than the thinnest band, sand's 0.06).
+pub const BLEND_WIDTH: f32 = 0.05;
 
 impl Palette {
     /// The sRGB colour at normalised height `t` (0 lowest, 1 highest).
@@ -23,18 +39,33 @@ impl Palette {
         let t = t.clamp(0.0, 1.0);
         match self {
             Palette::Grey => Vec3::splat(t).extend(1.0),
-            Palette::Banded => {
-                let bands = [
-                    (0.18, Vec3::new(0.16, 0.33, 0.60)), // water
-                    (0.24, Vec3::new(0.76, 0.70, 0.50)), // sand
-                    (0.55, Vec3::new(0.28, 0.52, 0.22)), // grass
-                    (0.80, Vec3::new(0.45, 0.40, 0.36)), // rock
-                    (1.01, Vec3::new(0.95, 0.95, 0.97)), // snow
-                ];
-                bands.iter().find(|(limit, _)| t < *limit).map_or(Vec3::ONE, |(_, c)| *c).extend(1.0)
+            Palette::Banded => BANDS.iter().find(|(limit, _)| t < *limit).map_or(Vec3::ONE, |(_, c)| *c).extend(1.0),
+            Palette::Blended => {
+                // Start from the band t is in, then blend towards each neighbour whose border
+                // is within half the width (smoothstep: no kink where the blend begins).
+                let i = BANDS.iter().position(|(limit, _)| t < *limit).unwrap_or(BANDS.len() - 1);
+                let mut color = BANDS[i].1;
+                let half = BLEND_WIDTH * 0.5;
+                if i + 1 < BANDS.len() {
+                    let border = BANDS[i].0;
+                    let s = smoothstep(border - half, border + half, t);
+                    color = color.lerp(BANDS[i + 1].1, s);
+                }
+                if i > 0 {
+                    let border = BANDS[i - 1].0;
+                    let s = smoothstep(border - half, border + half, t);
+                    color = BANDS[i - 1].1.lerp(color, s);
+                }
+                color.extend(1.0)
             }
         }
     }
+}
+
+/// 0 below `a`, 1 above `b`, the cubic Hermite ramp between.
+fn smoothstep(a: f32, b: f32, x: f32) -> f32 {
+    let t = ((x - a) / (b - a)).clamp(0.0, 1.0);
+    t * t * (3.0 - 2.0 * t)
 }
 
 /// How to build a terrain.
@@ -126,6 +157,24 @@ mod tests {
         // Grey ramp: lowest black, highest white.
         let colors = mesh.colors.as_ref().map(|c| (c[0], c[15]));
         assert_eq!(colors, Some((Vec4::new(0.0, 0.0, 0.0, 1.0), Vec4::ONE)));
+    }
+
+    #[test]
+    fn the_blended_palette_is_continuous_and_keeps_each_bands_colour_inside_it() {
+        // Steps of 1e-4 in height change no channel by more than 0.02 (the banded palette jumps
+        // by up to 0.4 at a border).
+        let max_step = |p: Palette| {
+            (0..10_000).map(|i| (p.color(i as f32 / 1e4) - p.color((i + 1) as f32 / 1e4)).abs().max_element()).fold(0.0, f32::max)
+        };
+        assert!(max_step(Palette::Blended) < 0.02, "{}", max_step(Palette::Blended));
+        assert!(max_step(Palette::Banded) > 0.3);
+        // Away from the borders it is the banded palette.
+        for t in [0.05, 0.21, 0.4, 0.7, 0.95] {
+            assert_eq!(Palette::Blended.color(t), Palette::Banded.color(t), "t = {t}");
+        }
+        // On a border: halfway between the two bands.
+        let mid = (BANDS[2].1 + BANDS[3].1) * 0.5;
+        assert!((Palette::Blended.color(BANDS[2].0).truncate() - mid).abs().max_element() < 1e-5);
     }
 
     #[test]
