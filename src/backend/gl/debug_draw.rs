@@ -4,18 +4,14 @@
 
 use glow::HasContext;
 
-use super::stream::Stream;
-use super::{PUSH_CONSTANT_BINDING, program, state};
+use super::state;
+use super::streamed::StreamedProgram;
 use crate::backend::batch::{DEBUG_VERTEX_SIZE, DebugBatch, DebugDraw};
 use crate::backend::desc::Topology;
-use crate::error::{Error, Result};
-use crate::shaders::builtin_gl;
+use crate::error::Result;
 
 pub(crate) struct GlDebugDraw {
-    program: glow::Program,
-    vao: glow::VertexArray,
-    vertices: Stream,
-    push: Stream,
+    pub program: StreamedProgram,
     draws: Vec<DebugDraw>,
 }
 
@@ -23,38 +19,10 @@ impl GlDebugDraw {
     /// # Safety
     /// `gl` is current on this thread.
     pub unsafe fn new(gl: &glow::Context) -> Result<Self> {
+        let attributes = [(0u32, 3, 0u32), (1, 1, 12), (2, 4, 16)];
         // SAFETY: the caller guarantees a current context.
-        unsafe {
-            let program = link(gl)?;
-            let vao = gl.create_vertex_array().map_err(|e| Error::Gl(format!("glCreateVertexArray debug draw: {e}")))?;
-            gl.bind_vertex_array(Some(vao));
-            for (location, components, offset) in [(0u32, 3, 0u32), (1, 1, 12), (2, 4, 16)] {
-                gl.enable_vertex_attrib_array(location);
-                gl.vertex_attrib_format_f32(location, components, glow::FLOAT, false, offset);
-                gl.vertex_attrib_binding(location, 0);
-            }
-            gl.bind_vertex_array(None);
-            Ok(GlDebugDraw {
-                program,
-                vao,
-                vertices: Stream::new(gl, "debug draw.vertices", glow::ARRAY_BUFFER)?,
-                push: Stream::new(gl, "debug draw.push constants", glow::UNIFORM_BUFFER)?,
-                draws: Vec::new(),
-            })
-        }
-    }
-
-    /// Links the program again from the built-in shaders as they are now (hot reload).
-    ///
-    /// # Safety
-    /// `gl` is current on this thread.
-    pub unsafe fn relink(&mut self, gl: &glow::Context) -> Result<()> {
-        // SAFETY: the caller guarantees a current context.
-        unsafe {
-            let program = link(gl)?;
-            gl.delete_program(std::mem::replace(&mut self.program, program));
-        }
-        Ok(())
+        let program = unsafe { StreamedProgram::new(gl, "debug draw", ("debug.vert", "debug.frag"), &attributes, DEBUG_VERTEX_SIZE)? };
+        Ok(GlDebugDraw { program, draws: Vec::new() })
     }
 
     /// Draws the frame's debug lines and points; returns the draw calls.
@@ -66,15 +34,10 @@ impl GlDebugDraw {
             return Ok(0);
         }
         let draws = &mut self.draws;
+        let len = batch.vertex_count() * DEBUG_VERTEX_SIZE as usize;
         // SAFETY: the caller guarantees a current context.
         unsafe {
-            let len = batch.vertex_count() * DEBUG_VERTEX_SIZE as usize;
-            self.vertices.fill(gl, len, |out| batch.pack(out, draws))?;
-            self.push.upload(gl, bytemuck::bytes_of(&batch.view_projection));
-            gl.bind_buffer_base(glow::UNIFORM_BUFFER, PUSH_CONSTANT_BINDING, Some(self.push.buffer));
-            gl.use_program(Some(self.program));
-            gl.bind_vertex_array(Some(self.vao));
-            gl.bind_vertex_buffer(0, Some(self.vertices.buffer), 0, DEBUG_VERTEX_SIZE as i32);
+            self.program.bind(gl, len, |out| batch.pack(out, draws), bytemuck::bytes_of(&batch.view_projection))?;
             for &(kind, first, count) in &self.draws {
                 let render_state = kind.state();
                 state::apply(gl, &render_state);
@@ -85,24 +48,4 @@ impl GlDebugDraw {
         }
         Ok(self.draws.len() as u32)
     }
-
-    /// # Safety
-    /// `gl` is the context these names were made in, current on this thread; nothing uses
-    /// them afterwards (call once).
-    pub unsafe fn destroy(&self, gl: &glow::Context) {
-        // SAFETY: the caller guarantees a current context.
-        unsafe {
-            gl.delete_program(self.program);
-            gl.delete_vertex_array(self.vao);
-            self.vertices.destroy(gl);
-            self.push.destroy(gl);
-        }
-    }
-}
-
-/// # Safety
-/// `gl` is current on this thread.
-unsafe fn link(gl: &glow::Context) -> Result<glow::Program> {
-    // SAFETY: the caller guarantees a current context.
-    unsafe { program::link(gl, "debug draw", ("debug.vert", builtin_gl("debug.vert")?), ("debug.frag", builtin_gl("debug.frag")?)) }
 }

@@ -25,6 +25,7 @@ mod scene;
 mod shadow;
 mod state;
 mod stream;
+mod streamed;
 mod target;
 mod text;
 mod texture;
@@ -348,8 +349,8 @@ impl Backend for GlGfx {
         // SAFETY: the context is current on this thread.
         unsafe {
             self.scene.borrow_mut().forget_programs(gl);
-            self.text.borrow_mut().relink(gl)?;
-            self.debug_draw.borrow_mut().relink(gl)
+            self.text.borrow_mut().program.relink(gl)?;
+            self.debug_draw.borrow_mut().program.relink(gl)
         }
     }
 
@@ -411,8 +412,8 @@ impl Drop for GlGfx {
                 timer.delete(gl);
             }
             self.scene.borrow().destroy(gl);
-            self.text.borrow().destroy(gl);
-            self.debug_draw.borrow().destroy(gl);
+            self.text.borrow().program.destroy(gl);
+            self.debug_draw.borrow().program.destroy(gl);
             self.push_constants.destroy(gl);
             if let Some(t) = self.target.take() {
                 t.destroy(gl);
