@@ -190,7 +190,11 @@ impl Gfx {
                 rebuilt += 1;
             }
         }
-        self.reloadable.0.borrow_mut().extend(live);
+        // Back in place without a new allocation each frame (none is registered meanwhile,
+        // but keep any that were).
+        let mut registry = self.reloadable.0.borrow_mut();
+        live.append(&mut registry);
+        *registry = live;
         rebuilt
     }
 
