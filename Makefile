@@ -2,7 +2,8 @@
 #   make demo   the showcase: a window if there is a display, else ./showcase.png (HEADLESS=1 forces it)
 #   make test   formatting, lints, every test (validation on) on Vulkan and again on OpenGL,
 #               sync validation, 20 back-to-back rounds of windowed examples, soak, dependent crate,
-#               shader hot reload (feature hot-reload), no GL crates without the opengl feature
+#               shader hot reload (feature hot-reload), the UI (feature ui), no GL crates without
+#               the opengl feature
 # Each installs the Debian packages it needs first (scripts/install-deps.sh).
 
 CARGO ?= cargo
@@ -11,7 +12,7 @@ SYNC_VALIDATION := VK_VALIDATION_FEATURE_ENABLE_SYNCHRONIZATION_VALIDATION_EXT
 # feature set. Set CARGO_INCREMENTAL=1 to keep them.
 export CARGO_INCREMENTAL ?= 0
 
-.PHONY: demo test deps toolchain fmt clippy doc unit gl hot-reload no-gl-deps sync windowed soak dependent bench pictures
+.PHONY: demo test deps toolchain fmt clippy doc unit gl hot-reload ui no-gl-deps sync windowed soak dependent bench pictures
 
 deps:
 	@bash scripts/install-deps.sh
@@ -27,7 +28,7 @@ demo: deps
 		$(CARGO) run --release --example showcase; \
 	fi
 
-test: deps toolchain fmt clippy doc unit gl hot-reload no-gl-deps sync windowed soak dependent
+test: deps toolchain fmt clippy doc unit gl hot-reload ui no-gl-deps sync windowed soak dependent
 	@echo "make test: all passed"
 
 fmt:
@@ -36,11 +37,11 @@ fmt:
 
 clippy:
 	$(CARGO) clippy --workspace --all-targets -- -D warnings
-	$(CARGO) clippy --workspace --all-targets --features opengl,hot-reload -- -D warnings
+	$(CARGO) clippy --workspace --all-targets --features opengl,hot-reload,ui -- -D warnings
 
 # API docs build without broken links.
 doc:
-	RUSTDOCFLAGS="-D warnings" $(CARGO) doc --no-deps -p lucerna -p lucerna-build --features lucerna/opengl,lucerna/hot-reload
+	RUSTDOCFLAGS="-D warnings" $(CARGO) doc --no-deps -p lucerna -p lucerna-build --features lucerna/opengl,lucerna/hot-reload,lucerna/ui
 
 # Every test with validation on, the windowed one under a private Xvfb when DISPLAY is unset.
 unit:
@@ -57,6 +58,11 @@ gl:
 hot-reload:
 	LUCERNA_VALIDATION=1 $(CARGO) test --features hot-reload --test hot_reload
 	LUCERNA_BACKEND=gl LUCERNA_VALIDATION=1 $(CARGO) test --features hot-reload,opengl --test hot_reload
+
+# The egui integration (feature ui): its unit tests, and the UI tests on both backends.
+ui:
+	LUCERNA_VALIDATION=1 $(CARGO) test --features ui --lib --test ui
+	LUCERNA_BACKEND=gl LUCERNA_VALIDATION=1 $(CARGO) test --features ui,opengl --test ui
 
 # Without the feature, not one GL crate is in the build.
 no-gl-deps:

@@ -40,6 +40,8 @@ pub mod render;
 pub mod scene;
 pub mod shaders;
 pub mod testing;
+#[cfg(feature = "ui")]
+pub mod ui;
 
 pub use app::{App, Context, Frame, Settings, run, run_headless, run_main, run_main_with};
 pub use backend::{

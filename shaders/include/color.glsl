@@ -9,4 +9,11 @@ vec3 srgb_to_linear(vec3 c) {
     return mix(high, low, lessThanEqual(c, vec3(0.04045)));
 }
 
+// Its inverse, per channel.
+vec3 linear_to_srgb(vec3 c) {
+    vec3 low = c * 12.92;
+    vec3 high = 1.055 * pow(c, vec3(1.0 / 2.4)) - 0.055;
+    return mix(high, low, lessThanEqual(c, vec3(0.0031308)));
+}
+
 #endif

@@ -26,6 +26,9 @@ pub struct Context {
     pub(crate) script: Option<InputScript>,
     /// The previous finished frame's statistics, and the run's totals.
     pub(crate) stats: (FrameStats, FrameStats),
+    /// egui's state (feature `ui`).
+    #[cfg(feature = "ui")]
+    pub(crate) ui: crate::ui::UiState,
 }
 
 impl Context {
@@ -44,6 +47,8 @@ impl Context {
             overlay: false,
             script: None,
             stats: Default::default(),
+            #[cfg(feature = "ui")]
+            ui: Default::default(),
         }
     }
 
@@ -121,6 +126,29 @@ impl Context {
     pub fn screenshot(&mut self, path: impl Into<PathBuf>) {
         self.screenshot = Some(path.into());
     }
+
+    /// Hands one input event to the frame: the UI first (feature `ui`), then, unless the UI
+    /// took it, [`Input`].
+    pub(crate) fn feed(&mut self, event: &crate::input::ScriptEvent) {
+        #[cfg(feature = "ui")]
+        if self.ui.script_event(event) {
+            return;
+        }
+        event.apply_to(&mut self.input);
+    }
+
+    /// The UI's state: whether it wants the keyboard or pointer, its egui context (feature `ui`).
+    #[cfg(feature = "ui")]
+    pub fn ui_state(&self) -> &crate::ui::UiState {
+        &self.ui
+    }
+
+    /// Pixels per UI point in headless runs (a window uses its own scale factor): 2.0 draws
+    /// the UI as on a hi-DPI screen, twice as large.
+    #[cfg(feature = "ui")]
+    pub fn set_ui_scale(&mut self, pixels_per_point: f32) {
+        self.ui.set_scale(pixels_per_point.max(0.25));
+    }
 }
 
 /// One displayed frame: draw calls (through [`Pass`], which it dereferences to) plus the context.
@@ -164,6 +192,17 @@ impl<'a> Frame<'a> {
     /// Writes this frame to `path` as PNG once the GPU has finished it.
     pub fn screenshot(&mut self, path: impl Into<PathBuf>) {
         self.ctx.screenshot(path);
+    }
+}
+
+#[cfg(feature = "ui")]
+impl Frame<'_> {
+    /// The frame's egui context (feature `ui`): build windows and panels with it; they are
+    /// drawn over the scene when `render` returns. Cheap to call more than once per frame.
+    pub fn ui(&mut self) -> egui::Context {
+        let size = self.pass.size();
+        let (window, time) = (self.ctx.window.clone(), self.ctx.time);
+        self.ctx.ui.begin(window.as_deref(), size, time)
     }
 }
 

@@ -82,6 +82,8 @@ pub fn run_headless<A: App>(settings: &Settings, init: impl FnOnce(&mut Gfx) -> 
     let frames = (ctx.frame_index as u32).max(1);
     let (last_stats, stats) = ctx.stats;
     drop(app);
+    // The context's GPU resources (UI textures) go before the device.
+    drop(ctx);
     drop(gfx);
     // Read after teardown, so messages from destruction (leaks) are counted too.
     let validation = counter.counts();

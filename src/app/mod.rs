@@ -135,8 +135,11 @@ pub(crate) fn step<A: App>(
     time: f64,
     capture: bool,
 ) -> Result<Option<image::RgbaImage>> {
-    if let Some(script) = &ctx.script {
-        script.apply(ctx.frame_index, &mut ctx.input);
+    if let Some(script) = ctx.script.take() {
+        for event in script.events_at(ctx.frame_index) {
+            ctx.feed(event);
+        }
+        ctx.script = Some(script);
     }
     clock.advance(time, |t, dt| app.tick(ctx, t, dt));
     ctx.time = time;
@@ -173,6 +176,13 @@ pub(crate) fn step<A: App>(
         }
         let mut frame = Frame { pass, ctx: &mut *ctx };
         let rendered = app.render(&mut frame);
+        // The UI built during `render` joins the frame's batches (after the app's draws).
+        #[cfg(feature = "ui")]
+        let rendered = {
+            let window = frame.ctx.window.clone();
+            let ui = frame.ctx.ui.end(window.as_deref(), &mut frame.pass);
+            rendered.and(ui)
+        };
         // Scene draws are recorded even after a render error, so the pass ends consistently.
         let finished = frame.pass.finish();
         rendered.and(finished)

@@ -36,10 +36,11 @@ pub fn run_windowed<A: App, F: FnOnce(&mut Gfx) -> Result<A>>(settings: Settings
 }
 
 struct Running<A> {
-    // Field order is drop order: the app's resources, then Gfx (surface), then the window.
+    // Field order is drop order: the app's resources, the context's (UI textures), then Gfx
+    // (surface), then the window.
     app: A,
-    gfx: Gfx,
     ctx: Context,
+    gfx: Gfx,
     clock: FixedStep,
     start: Instant,
     last_frame: f64,
@@ -139,6 +140,11 @@ impl<A: App, F: FnOnce(&mut Gfx) -> Result<A>> ApplicationHandler for Runner<A, 
     fn window_event(&mut self, event_loop: &ActiveEventLoop, _id: WindowId, event: WindowEvent) {
         let keys = Keys { quit: self.settings.quit_key, debug: self.settings.debug_key, screenshot: self.settings.screenshot_key };
         let Some(r) = self.running.as_mut() else { return };
+        // What the UI takes (a click on its window, typing into its field) the app does not see.
+        #[cfg(feature = "ui")]
+        if r.ctx.ui.window_event(&r.window, &event) {
+            return;
+        }
         match event {
             WindowEvent::CloseRequested => event_loop.exit(),
             WindowEvent::Resized(size) => r.gfx.resize(size.width, size.height),

@@ -212,6 +212,8 @@ pub enum Blend {
     Opaque,
     /// Colour `src·α + dst·(1−α)`, alpha `src + dst·(1−α)`.
     Alpha,
+    /// Colour already multiplied by its alpha: colour `src + dst·(1−α)`, alpha the same (UI).
+    Premultiplied,
 }
 
 /// The fixed-function state of a pipeline: what both backends set the same way, from the one

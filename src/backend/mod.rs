@@ -10,8 +10,8 @@
 //! # A frame through the boundary
 //! `begin_frame` (wait for a frame slot, acquire and clear the target) → any number of `draw`
 //! calls (user pipelines, recorded at once) → `draw_scene` (the scene batch: instanced lit
-//! draws, blended ones sorted) → `draw_debug` (debug lines and points) → `draw_text` (the text
-//! batch, over everything) → `end_frame` (submit, present, read back when asked). Resources
+//! draws, blended ones sorted) → `draw_debug` (debug lines and points) → `draw_ui` (the UI
+//! batch: egui's clipped triangles) → `draw_text` (the text batch, over everything) → `end_frame` (submit, present, read back when asked). Resources
 //! made in between are usable at once.
 
 pub mod batch;
@@ -36,7 +36,7 @@ pub use select::BackendKind;
 pub use validation::{ValidationCounter, ValidationCounts, ValidationMode};
 
 use crate::error::Result;
-use batch::{DebugBatch, MaterialBinding, SceneBatch, TextBatch, TextureHandle};
+use batch::{DebugBatch, MaterialBinding, SceneBatch, TextBatch, TextureHandle, UiBatch};
 use object::{GpuBinding, GpuBuffer, GpuPipeline, GpuTexture};
 
 /// Vertex buffers one user draw may bind (Vulkan's guaranteed minimum of bindings).
@@ -146,6 +146,10 @@ pub trait Backend {
     /// (`shaders::builtin` after a hot reload): the scene's at their next use, the text's and
     /// debug shapes' at once.
     fn rebuild_builtin_pipelines(&self) -> Result<()>;
+
+    /// Draws the frame's UI batch (after the debug shapes, before the text), each draw clipped
+    /// to its rectangle; returns the draw calls it took.
+    fn draw_ui(&self, batch: &UiBatch) -> Result<u32>;
 
     /// Draws the frame's text batch over everything; returns the draw calls it took.
     fn draw_text(&self, batch: &TextBatch) -> Result<u32>;

@@ -35,6 +35,19 @@ pub enum ScriptEvent {
     Wheel(f32, f32),
 }
 
+impl ScriptEvent {
+    /// Applies the event to `input`.
+    pub fn apply_to(&self, input: &mut Input) {
+        match *self {
+            ScriptEvent::Key(key, down) => input.key(key, down),
+            ScriptEvent::Button(button, down) => input.button(button, down),
+            ScriptEvent::MouseMove(dx, dy) => input.mouse_motion(dx, dy),
+            ScriptEvent::Cursor(x, y) => input.place_cursor(x, y),
+            ScriptEvent::Wheel(x, y) => input.scroll(x, y),
+        }
+    }
+}
+
 /// Events at frames; see the module docs.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct InputScript {
@@ -125,16 +138,15 @@ impl InputScript {
 
     /// Feeds frame `frame`'s events into `input`.
     pub fn apply(&self, frame: u64, input: &mut Input) {
-        let start = self.events.partition_point(|(f, _)| *f < frame);
-        for (_, event) in self.events[start..].iter().take_while(|(f, _)| *f == frame) {
-            match *event {
-                ScriptEvent::Key(key, down) => input.key(key, down),
-                ScriptEvent::Button(button, down) => input.button(button, down),
-                ScriptEvent::MouseMove(dx, dy) => input.mouse_motion(dx, dy),
-                ScriptEvent::Cursor(x, y) => input.place_cursor(x, y),
-                ScriptEvent::Wheel(x, y) => input.scroll(x, y),
-            }
+        for event in self.events_at(frame) {
+            event.apply_to(input);
         }
+    }
+
+    /// Frame `frame`'s events, in order.
+    pub fn events_at(&self, frame: u64) -> impl Iterator<Item = &ScriptEvent> {
+        let start = self.events.partition_point(|(f, _)| *f < frame);
+        self.events[start..].iter().take_while(move |(f, _)| *f == frame).map(|(_, e)| e)
     }
 
     /// Parses the text form (module docs); `name` names the script in errors, with the line.

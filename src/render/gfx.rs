@@ -18,10 +18,19 @@ use super::pass::Pass;
 use super::resources::{Buffer, Pipeline};
 use super::text::{ATLAS_OPTIONS, BUILTIN_LAYOUT, BUILTIN_REPLACEMENT, Font, GridLayout, builtin_atlas};
 use super::texture::{Texture, TextureAlpha, TextureOptions, check_rgba};
-use crate::backend::batch::{DebugBatch, MaterialBinding, SceneBatch, TextBatch};
+use crate::backend::batch::{DebugBatch, MaterialBinding, SceneBatch, TextBatch, UiBatch};
 use crate::backend::select::{self, BackendKind};
 use crate::backend::{Backend, BufferUsage, GfxDesc, Msaa, PipelineDesc, ValidationCounter, ValidationCounts};
 use crate::error::{Error, Result};
+
+/// The CPU batches one pass fills, reused frame after frame.
+#[derive(Default)]
+pub(crate) struct FrameBatches {
+    pub scene: SceneBatch,
+    pub text: TextBatch,
+    pub debug: DebugBatch,
+    pub ui: UiBatch,
+}
 
 type Cache = RefCell<HashMap<String, Weak<dyn std::any::Any + Send + Sync>>>;
 
@@ -32,6 +41,7 @@ pub struct Gfx {
     spare_scene: RefCell<SceneBatch>,
     spare_text: RefCell<TextBatch>,
     spare_debug: RefCell<DebugBatch>,
+    spare_ui: RefCell<UiBatch>,
     /// Pipelines made from shader files, rebuilt when they change (`render::hot_reload`).
     #[cfg(feature = "hot-reload")]
     pub(crate) reloadable: super::hot_reload::Registry,
@@ -68,6 +78,7 @@ impl Gfx {
             spare_scene: Default::default(),
             spare_text: Default::default(),
             spare_debug: Default::default(),
+            spare_ui: Default::default(),
             #[cfg(feature = "hot-reload")]
             reloadable: Default::default(),
             white,
@@ -320,10 +331,11 @@ impl Gfx {
         self.backend.warm_scene(scene)
     }
 
-    /// Draws a finished pass's batches: the scene, the debug shapes, then the text over them;
-    /// counts them ([`Gfx::take_frame_stats`]), `culled` being the draws the app's culling
+    /// Draws a finished pass's batches: the scene, the debug shapes, the UI, then the text over
+    /// them; counts them ([`Gfx::take_frame_stats`]), `culled` being the draws the app's culling
     /// left out.
-    pub(crate) fn draw_batches(&self, scene: &mut SceneBatch, debug: &DebugBatch, text: &TextBatch, culled: u64) -> Result<()> {
+    pub(crate) fn draw_batches(&self, batches: &mut FrameBatches, culled: u64) -> Result<()> {
+        let FrameBatches { scene, text, debug, ui } = batches;
         let mut stats = scene.stats();
         let pipelines = self.backend.scene_pipeline_count();
         let drawn = self.backend.draw_scene(scene);
@@ -334,6 +346,12 @@ impl Gfx {
         stats.points += debug.point_count();
         stats.bytes_uploaded += debug.vertex_count() as u64 * crate::backend::batch::DEBUG_VERTEX_SIZE;
         let drawn = drawn.and(debug_draws.map(drop));
+        let ui_draws = self.backend.draw_ui(ui);
+        stats.ui_draws = u64::from(*ui_draws.as_ref().unwrap_or(&0));
+        stats.ui_triangles = ui.triangle_count();
+        stats.draw_calls += stats.ui_draws;
+        stats.bytes_uploaded += ui.vertices.len() as u64 * crate::backend::batch::UI_VERTEX_SIZE;
+        let drawn = drawn.and(ui_draws.map(drop));
         let draws = self.backend.draw_text(text);
         let text_draws = *draws.as_ref().unwrap_or(&0);
         self.text_draws.set(text_draws);
@@ -356,23 +374,27 @@ impl Gfx {
     /// The batches a pass fills (last frame's, emptied: their allocations are reused). A
     /// frame's pass (`drawn`) has its scene batch write instances straight into the frame's
     /// stream; a warm-up pass draws nothing and writes nowhere.
-    pub(crate) fn take_batches(&self, drawn: bool) -> (SceneBatch, TextBatch, DebugBatch) {
+    pub(crate) fn take_batches(&self, drawn: bool) -> FrameBatches {
         let mut scene = std::mem::take(&mut *self.spare_scene.borrow_mut());
         scene.set_arena(if drawn { self.backend.instance_arena() } else { None });
         let mut text = std::mem::take(&mut *self.spare_text.borrow_mut());
         text.boxes_atlas = self.builtin_font.binding;
         let debug = std::mem::take(&mut *self.spare_debug.borrow_mut());
-        (scene, text, debug)
+        let ui = std::mem::take(&mut *self.spare_ui.borrow_mut());
+        FrameBatches { scene, text, debug, ui }
     }
 
     /// Returns a pass's batches for the next frame, emptied.
-    pub(crate) fn recycle_batches(&self, mut scene: SceneBatch, mut text: TextBatch, mut debug: DebugBatch) {
+    pub(crate) fn recycle_batches(&self, batches: FrameBatches) {
+        let FrameBatches { mut scene, mut text, mut debug, mut ui } = batches;
         scene.clear();
         text.clear();
         debug.clear();
+        ui.clear();
         *self.spare_scene.borrow_mut() = scene;
         *self.spare_text.borrow_mut() = text;
         *self.spare_debug.borrow_mut() = debug;
+        *self.spare_ui.borrow_mut() = ui;
     }
 
     /// Tells the context the window's new physical size (the target follows on the next frame).

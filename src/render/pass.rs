@@ -48,6 +48,8 @@ pub struct Pass<'a> {
     culled: u64,
     /// The frame's debug lines and points (`render::debug_draw`).
     pub(crate) debug: DebugBatch,
+    /// The frame's UI triangles (feature `ui`: egui's meshes, added when the frame's UI ends).
+    pub(crate) ui: crate::backend::batch::UiBatch,
     /// Debug shapes added now are depth-tested.
     pub(crate) debug_depth_test: bool,
     /// Debug mode: every model's bounds and every light are drawn as debug shapes too.
@@ -57,7 +59,7 @@ pub struct Pass<'a> {
 impl<'a> Pass<'a> {
     /// A pass of the frame being recorded (`drawn`), or one that only warms pipelines.
     pub(crate) fn new(gfx: &'a Gfx, size: (u32, u32), drawn: bool) -> Self {
-        let (mut scene, text, debug) = gfx.take_batches(drawn);
+        let super::gfx::FrameBatches { mut scene, text, debug, ui } = gfx.take_batches(drawn);
         // No environment until one is set: the bindings hold the white texture (never read).
         let white = gfx.white_handle();
         scene.environment = ([white, white], 0.0);
@@ -76,6 +78,7 @@ impl<'a> Pass<'a> {
             environment: None,
             culled: 0,
             debug,
+            ui,
             debug_depth_test: true,
             debug_scene: false,
         }
@@ -313,8 +316,9 @@ impl<'a> Pass<'a> {
         self.scene.sky = self.sky.as_ref().map(|s| s.to_gpu(self.scene.view_projection));
         self.scene.sky_map = self.sky.as_ref().and_then(Sky::map_binding);
         self.debug.view_projection = self.scene.view_projection;
-        let drawn = self.gfx.draw_batches(&mut self.scene, &self.debug, &self.text, self.culled);
-        self.recycle();
+        let mut batches = self.take_all();
+        let drawn = self.gfx.draw_batches(&mut batches, self.culled);
+        self.gfx.recycle_batches(batches);
         match self.error.take() {
             Some(e) => drawn.and(Err(e)),
             None => drawn,
@@ -359,8 +363,18 @@ impl<'a> Pass<'a> {
         self.draw_text(&text, 6.0, y.max(0.0), &style);
     }
 
+    fn take_all(&mut self) -> super::gfx::FrameBatches {
+        super::gfx::FrameBatches {
+            scene: std::mem::take(&mut self.scene),
+            text: std::mem::take(&mut self.text),
+            debug: std::mem::take(&mut self.debug),
+            ui: std::mem::take(&mut self.ui),
+        }
+    }
+
     fn recycle(&mut self) {
-        self.gfx.recycle_batches(std::mem::take(&mut self.scene), std::mem::take(&mut self.text), std::mem::take(&mut self.debug));
+        let batches = self.take_all();
+        self.gfx.recycle_batches(batches);
     }
 
     /// The graphics context (create resources mid-frame).

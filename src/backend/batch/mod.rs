@@ -11,6 +11,7 @@ pub mod scene;
 pub mod shadow;
 pub mod stats;
 pub mod text;
+pub mod ui;
 
 pub use arena::InstanceArena;
 pub use debug_draw::{DEBUG_VERTEX_SIZE, DebugBatch, DebugDraw, DebugKind, DebugVertex};
@@ -25,6 +26,7 @@ pub use shadow::{
 };
 pub use stats::{FrameStats, GPU_MARKS, GpuMark, GpuPassTimes};
 pub use text::{TEXT_STATE, TEXT_VERTEX_SIZE, TextBatch, TextDraw, TextVertex};
+pub use ui::{ClipRect, UI_STATE, UI_VERTEX_SIZE, UiBatch, UiDraw, UiVertex};
 
 /// A sampled texture as raw handles: Vulkan's image view and sampler, or GL's texture and
 /// sampler names.

@@ -9,7 +9,7 @@ use std::time::Duration;
 pub struct FrameStats {
     /// Frames counted (1 for a frame's own figures; the run's length for totals).
     pub frames: u64,
-    /// Draw calls: scene draws (each instanced), the sky, debug shapes and text batches.
+    /// Draw calls: scene draws (each instanced), the sky, debug shapes, UI and text batches.
     pub draw_calls: u64,
     /// Scene draw calls alone.
     pub scene_draws: u64,
@@ -17,6 +17,10 @@ pub struct FrameStats {
     pub text_draws: u64,
     /// Debug-draw calls (one per kind in use: lines or points, depth-tested or on top).
     pub debug_draws: u64,
+    /// UI draw calls (one per texture and clip rectangle in a row, feature `ui`).
+    pub ui_draws: u64,
+    /// UI triangles drawn (not in `triangles`, which counts the scene's).
+    pub ui_triangles: u64,
     /// Instances drawn by the scene draws.
     pub instances: u64,
     /// Triangles drawn (all instances; strips count `n − 2` per strip).
@@ -112,6 +116,8 @@ impl FrameStats {
         self.scene_draws += other.scene_draws;
         self.text_draws += other.text_draws;
         self.debug_draws += other.debug_draws;
+        self.ui_draws += other.ui_draws;
+        self.ui_triangles += other.ui_triangles;
         self.instances += other.instances;
         self.triangles += other.triangles;
         self.lines += other.lines;

@@ -30,6 +30,7 @@ mod target;
 mod text;
 mod texture;
 mod timing;
+mod ui;
 
 use std::any::Any;
 use std::cell::RefCell;
@@ -42,7 +43,7 @@ use raw_window_handle::{HasDisplayHandle, HasWindowHandle};
 pub use pipeline::GlPipeline;
 pub use resources::{GlBuffer, GlTexture};
 
-use crate::backend::batch::{DebugBatch, GpuMark, GpuPassTimes, MaterialBinding, SceneBatch, TextBatch, TextureHandle};
+use crate::backend::batch::{DebugBatch, GpuMark, GpuPassTimes, MaterialBinding, SceneBatch, TextBatch, TextureHandle, UiBatch};
 use crate::backend::desc::{BufferUsage, GfxDesc, PipelineDesc, PresentMode, TextureOptions, check_size};
 use crate::backend::object::{GpuBinding, GpuBuffer, GpuPipeline, GpuTexture};
 use crate::backend::validation::ValidationCounter;
@@ -64,6 +65,7 @@ pub struct GlGfx {
     scene: RefCell<scene::GlScene>,
     text: RefCell<text::GlText>,
     debug_draw: RefCell<debug_draw::GlDebugDraw>,
+    ui: RefCell<ui::GlUi>,
     push_constants: stream::Stream,
     target: Option<Target>,
     window_size: (u32, u32),
@@ -131,6 +133,7 @@ impl GlGfx {
             let scene = scene::GlScene::new(gl)?;
             let text = text::GlText::new(gl)?;
             let debug_draw = debug_draw::GlDebugDraw::new(gl)?;
+            let ui = ui::GlUi::new(gl)?;
             let mut range = [1.0f32; 2];
             gl.get_parameter_f32_slice(glow::POINT_SIZE_RANGE, &mut range);
             let push_constants = stream::Stream::new(gl, "push constants", glow::UNIFORM_BUFFER)?;
@@ -139,6 +142,7 @@ impl GlGfx {
                 scene: RefCell::new(scene),
                 text: RefCell::new(text),
                 debug_draw: RefCell::new(debug_draw),
+                ui: RefCell::new(ui),
                 push_constants,
                 target: Some(target),
                 window_size: size,
@@ -350,8 +354,15 @@ impl Backend for GlGfx {
         unsafe {
             self.scene.borrow_mut().forget_programs(gl);
             self.text.borrow_mut().program.relink(gl)?;
+            self.ui.borrow_mut().program.relink(gl)?;
             self.debug_draw.borrow_mut().program.relink(gl)
         }
+    }
+
+    fn draw_ui(&self, batch: &UiBatch) -> Result<u32> {
+        let (w, h) = self.target_size();
+        // SAFETY: as draw_scene.
+        unsafe { self.ui.borrow_mut().record(self.gl(), w, h, batch) }
     }
 
     fn draw_text(&self, batch: &TextBatch) -> Result<u32> {
@@ -414,6 +425,7 @@ impl Drop for GlGfx {
             self.scene.borrow().destroy(gl);
             self.text.borrow().program.destroy(gl);
             self.debug_draw.borrow().program.destroy(gl);
+            self.ui.borrow().program.destroy(gl);
             self.push_constants.destroy(gl);
             if let Some(t) = self.target.take() {
                 t.destroy(gl);

@@ -48,6 +48,11 @@ pub(crate) unsafe fn apply(gl: &glow::Context, state: &RenderState) {
                 gl.blend_equation(glow::FUNC_ADD);
                 gl.blend_func_separate(glow::SRC_ALPHA, glow::ONE_MINUS_SRC_ALPHA, glow::ONE, glow::ONE_MINUS_SRC_ALPHA);
             }
+            Blend::Premultiplied => {
+                gl.enable(glow::BLEND);
+                gl.blend_equation(glow::FUNC_ADD);
+                gl.blend_func_separate(glow::ONE, glow::ONE_MINUS_SRC_ALPHA, glow::ONE, glow::ONE_MINUS_SRC_ALPHA);
+            }
             Blend::Opaque => gl.disable(glow::BLEND),
         }
     }

@@ -8,6 +8,7 @@ mod scene;
 mod shadow;
 mod stream;
 mod text;
+mod ui;
 
 use std::any::Any;
 use std::cell::{Cell, RefCell};
@@ -21,6 +22,7 @@ use debug_draw::DebugRenderer;
 pub use map::TargetFormat;
 use scene::SceneRenderer;
 use text::TextRenderer;
+use ui::UiRenderer;
 
 use super::barrier::{ImageState, image_barrier, transition};
 use super::target::begin_rendering;
@@ -28,7 +30,7 @@ use super::{
     Acquire, Attachments, COLOR_FORMAT, Device, FrameRing, FrameTarget, GraphicsPipelineDesc, Instance, InstanceDesc, OffscreenTarget,
     Owned, RawImage, RawPipeline, Readback, Surface, Swapchain,
 };
-use crate::backend::batch::{DebugBatch, InstanceArena, MaterialBinding, SceneBatch, TextBatch, TextureHandle};
+use crate::backend::batch::{DebugBatch, InstanceArena, MaterialBinding, SceneBatch, TextBatch, TextureHandle, UiBatch};
 use crate::backend::desc::{BufferUsage, GfxDesc, PipelineDesc, TextureOptions, check_size};
 use crate::backend::object::{GpuBinding, GpuBuffer, GpuPipeline, GpuTexture};
 use crate::backend::validation::ValidationCounter;
@@ -60,6 +62,7 @@ pub struct VulkanGfx {
     scene: RefCell<SceneRenderer>,
     text: RefCell<TextRenderer>,
     debug: RefCell<DebugRenderer>,
+    ui: RefCell<UiRenderer>,
     frames: FrameRing,
     target: Option<Target>,
     readback: Option<Readback>,
@@ -130,11 +133,13 @@ impl VulkanGfx {
         let scene = SceneRenderer::new(device.clone(), format)?;
         let text = TextRenderer::new(device.clone(), format)?;
         let debug = DebugRenderer::new(device.clone(), format)?;
+        let ui = UiRenderer::new(device.clone(), text.set_layout(), format)?;
         let frames = FrameRing::with_timing(&device, desc.gpu_timing)?;
         Ok(VulkanGfx {
             scene: RefCell::new(scene),
             text: RefCell::new(text),
             debug: RefCell::new(debug),
+            ui: RefCell::new(ui),
             frames,
             target: Some(target),
             readback: None,
@@ -400,7 +405,15 @@ impl Backend for VulkanGfx {
         self.bound.set(vk::Pipeline::null());
         self.scene.borrow_mut().forget_pipelines();
         self.text.borrow_mut().rebuild()?;
+        self.ui.borrow_mut().rebuild()?;
         self.debug.borrow_mut().rebuild()
+    }
+
+    fn draw_ui(&self, batch: &UiBatch) -> Result<u32> {
+        let cmd = self.cmd("ui")?;
+        let extent = self.recording.as_ref().map(|r| r.target.extent).unwrap_or_default();
+        self.bound.set(vk::Pipeline::null());
+        self.ui.borrow_mut().record(cmd, self.frames.index(), extent, batch)
     }
 
     fn draw_text(&self, batch: &TextBatch) -> Result<u32> {

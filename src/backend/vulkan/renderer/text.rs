@@ -72,6 +72,11 @@ impl TextRenderer {
         Ok(n)
     }
 
+    /// The layout of the sets [`Self::atlas_set`] makes (the UI renderer binds the same ones).
+    pub fn set_layout(&self) -> vk::DescriptorSetLayout {
+        self.set_layout
+    }
+
     /// The descriptor set an atlas is drawn with.
     pub fn atlas_set(&self, name: &str, atlas: &TextureHandle) -> Result<Owned<PooledSet>> {
         let set = Owned::new(&self.device, self.device.allocate_set(self.set_layout, name)?);
