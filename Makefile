@@ -59,10 +59,13 @@ hot-reload:
 	LUCERNA_VALIDATION=1 $(CARGO) test --features hot-reload --test hot_reload
 	LUCERNA_BACKEND=gl LUCERNA_VALIDATION=1 $(CARGO) test --features hot-reload,opengl --test hot_reload
 
-# The egui integration (feature ui): its unit tests, and the UI tests on both backends.
+# The egui integration (feature ui): its unit tests, the UI tests on both backends, and the
+# inspector in a window (egui-winit's input path) for 60 frames on each.
 ui:
 	LUCERNA_VALIDATION=1 $(CARGO) test --features ui --lib --test ui
+	LUCERNA_VALIDATION=1 LUCERNA_REQUIRE_DISPLAY=1 bash scripts/with-display.sh $(CARGO) run --features ui --example inspector -- --frames 60
 	LUCERNA_BACKEND=gl LUCERNA_VALIDATION=1 $(CARGO) test --features ui,opengl --test ui
+	LUCERNA_BACKEND=gl LUCERNA_VALIDATION=1 LUCERNA_REQUIRE_DISPLAY=1 bash scripts/with-display.sh $(CARGO) run --features ui,opengl --example inspector -- --frames 60
 
 # Without the feature, not one GL crate is in the build.
 no-gl-deps:
@@ -117,4 +120,5 @@ pictures: deps
 	$(CARGO) run --release --example shadows -- --headless --frames 60 --size 400x300 --out examples/pictures/shadows.png
 	printf 'frame 1 click left 200 150\n' > target/picking-click.txt && $(CARGO) run --release --example picking -- --headless --frames 3 --size 400x300 --input target/picking-click.txt --out examples/pictures/picking.png
 	$(CARGO) run --release --example debug_draw -- --headless --frames 2 --size 400x300 --out examples/pictures/debug_draw.png
+	$(CARGO) run --release --features ui --example inspector -- --headless --frames 30 --size 640x400 --out examples/pictures/inspector.png
 	for e in terrain voxels caves; do $(CARGO) run --release --example $$e -- --headless --size 400x300 --out examples/pictures/$$e.png; done

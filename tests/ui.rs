@@ -172,3 +172,53 @@ fn ui_draws_are_counted_in_the_frame_statistics() {
     assert!(s.ui_draws >= 1 && s.ui_triangles > 100, "{s:?}");
     assert_eq!(s.draw_calls, s.scene_draws + s.ui_draws + s.text_draws + s.debug_draws, "{s:?}");
 }
+
+#[allow(dead_code)]
+#[path = "../examples/inspector.rs"]
+mod inspector;
+
+fn inspector_settings(script: Option<InputScript>) -> Settings {
+    Settings { width: 480, height: 360, frames: 20, input: script, ..inspector::settings() }
+}
+
+#[test]
+fn the_inspector_example_matches_its_reference() {
+    // The inspector prints the previous frame's statistics, and Vulkan splits one draw group
+    // more than GL (its instance stream is written as draws arrive, and the turntable
+    // interleaves cubes and spheres): "draws 11 (scene 4" against "draws 10 (scene 3", about
+    // 200 pixels of glyphs. 0.5% (860 pixels) holds that and fails on a missing line of text.
+    assert_scene("inspector", &inspector_settings(None), inspector::Inspector::new, Tolerance { channel: 8, max_bad_fraction: 0.005 });
+}
+
+#[test]
+fn f2_closes_the_inspector() {
+    let open = render_scene(&inspector_settings(None), inspector::Inspector::new).unwrap_or_else(|e| panic!("{e}"));
+    assert!(open.last_stats.ui_draws > 0 && open.last_stats.ui_triangles > 500, "{:?}", open.last_stats);
+    let script = InputScript::new().at_frame(5).press(Key::F2).at_frame(6).release(Key::F2);
+    let closed = render_scene(&inspector_settings(Some(script)), inspector::Inspector::new).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!((closed.last_stats.ui_draws, closed.last_stats.ui_triangles), (0, 0));
+    assert_eq!((closed.validation.errors, closed.validation.warnings), (0, 0));
+}
+
+/// The left part of the picture (the scene, clear of the inspector) after a drag at `at`.
+fn after_drag(at: Option<(f64, f64)>) -> image::RgbaImage {
+    let script = at.map(|(x, y)| {
+        let mut s = InputScript::new().at_frame(3).cursor(x, y).at_frame(4).button_down(MouseButton::Left);
+        for frame in 5..10 {
+            s = s.at_frame(frame).mouse_move(0.0, 10.0);
+        }
+        s.at_frame(10).button_up(MouseButton::Left)
+    });
+    let report = render_scene(&inspector_settings(script), inspector::Inspector::new).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!((report.validation.errors, report.validation.warnings), (0, 0));
+    image::imageops::crop_imm(&report.image, 0, 0, 160, 360).to_image()
+}
+
+#[test]
+fn a_drag_over_the_inspector_does_not_orbit_the_camera() {
+    let still = after_drag(None);
+    // Over the inspector's window (x 180..460): the UI takes the press, the camera stays.
+    assert!(after_drag(Some((320.0, 200.0))) == still, "the camera moved under a drag on the inspector");
+    // Over the scene: the camera orbits and the picture changes.
+    assert!(after_drag(Some((60.0, 300.0))) != still, "a drag on the scene orbits the camera");
+}

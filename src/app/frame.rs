@@ -143,6 +143,12 @@ impl Context {
         &self.ui
     }
 
+    /// Opens or closes the scene inspector (`Frame::inspector`).
+    #[cfg(feature = "ui")]
+    pub fn set_inspector_open(&mut self, open: bool) {
+        self.ui.inspector.open = open;
+    }
+
     /// Pixels per UI point in headless runs (a window uses its own scale factor): 2.0 draws
     /// the UI as on a hi-DPI screen, twice as large.
     #[cfg(feature = "ui")]
@@ -203,6 +209,35 @@ impl Frame<'_> {
         let size = self.pass.size();
         let (window, time) = (self.ctx.window.clone(), self.ctx.time);
         self.ctx.ui.begin(window.as_deref(), size, time)
+    }
+
+    /// The scene inspector (feature `ui`), when open: frame statistics with a frame-time graph,
+    /// the debug views, the camera, `graph`'s node tree, and the selected node's transform,
+    /// tint, light and lens, editable. [`INSPECTOR_KEY`](crate::ui::INSPECTOR_KEY) (F2) opens
+    /// and closes it, as does [`Context::set_inspector_open`]. Call it once per frame, after
+    /// the camera is set; it costs a frame-time sample while closed.
+    pub fn inspector(&mut self, graph: Option<&mut crate::scene::SceneGraph>) {
+        if self.ctx.input.key_pressed(crate::ui::INSPECTOR_KEY) {
+            self.ctx.ui.inspector.open = !self.ctx.ui.inspector.open;
+        }
+        let frame_ms = (self.ctx.dt * 1000.0) as f32;
+        self.ctx.ui.inspector.record(frame_ms);
+        if !self.ctx.ui.inspector.open {
+            return;
+        }
+        let ui = self.ui();
+        let camera_position = self.pass.camera_position();
+        let fps = if self.ctx.is_headless() { 1.0 / super::headless::HEADLESS_DT } else { self.ctx.fps() };
+        let ctx = &mut *self.ctx;
+        let shown = crate::ui::inspector::Shown {
+            stats: ctx.stats.0,
+            frame_ms,
+            fps,
+            debug_mode: &mut ctx.debug_mode,
+            debug_view: &mut ctx.debug_view,
+            camera_position,
+        };
+        ctx.ui.inspector.show(&ui, graph, shown);
     }
 }
 

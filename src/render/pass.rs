@@ -377,6 +377,11 @@ impl<'a> Pass<'a> {
         self.gfx.recycle_batches(batches);
     }
 
+    /// The camera position set for this frame.
+    pub(crate) fn camera_position(&self) -> glam::Vec3 {
+        self.scene.camera_position
+    }
+
     /// The graphics context (create resources mid-frame).
     pub fn gfx(&self) -> &Gfx {
         self.gfx

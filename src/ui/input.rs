@@ -14,6 +14,9 @@ pub(crate) struct ScriptedInput {
     modifiers: Modifiers,
     /// Points per pixel used for the events gathered (the scale of the frame before).
     scale: f32,
+    /// The part of the screen no UI covered at the end of the frame before (the root UI's
+    /// remaining space: the screen less its panels), in points.
+    pub free: Option<Rect>,
 }
 
 impl ScriptedInput {
@@ -40,7 +43,17 @@ impl ScriptedInput {
     /// Records `event` for egui; returns whether egui takes it from the app, judged by what
     /// egui had on screen and in focus at the end of the frame before.
     pub fn offer(&mut self, ctx: &egui::Context, event: &ScriptEvent) -> bool {
-        let over_ui = |at: Option<Pos2>| at.is_some_and(|p| ctx.layer_id_at(p).is_some()) || ctx.egui_is_using_pointer();
+        // A window or area, or the background outside the space panels left free (as egui's
+        // own `is_pointer_over_egui` judges it, but at the scripted cursor rather than egui's).
+        let free = self.free;
+        let over_ui = |at: Option<Pos2>| {
+            let over = at.is_some_and(|p| match ctx.layer_id_at(p) {
+                Some(layer) if layer.order == egui::Order::Background => free.is_some_and(|f| !f.contains(p)),
+                Some(_) => true,
+                None => false,
+            });
+            over || ctx.egui_is_using_pointer()
+        };
         match *event {
             ScriptEvent::Cursor(x, y) => {
                 self.cursor = Some((x, y));

@@ -22,7 +22,10 @@
 //! Releases always reach it, so nothing stays held.
 
 mod input;
+pub(crate) mod inspector;
 mod paint;
+
+pub use inspector::INSPECTOR_KEY;
 
 pub use egui;
 
@@ -48,6 +51,7 @@ pub struct UiState {
     used: bool,
     /// Points per pixel headless (a window has its own scale factor).
     scale: f32,
+    pub(crate) inspector: inspector::InspectorState,
 }
 
 impl Default for UiState {
@@ -60,6 +64,7 @@ impl Default for UiState {
             in_pass: false,
             used: false,
             scale: 1.0,
+            inspector: Default::default(),
         }
     }
 }
@@ -98,6 +103,9 @@ impl UiState {
             return Ok(());
         }
         self.in_pass = false;
+        // The root UI's space left after the app's panels: where the pointer is the app's. (egui
+        // makes the root UI lazily; without one it counts the whole background as its own.)
+        self.scripted.free = Some(self.ctx.root_ui(|ui| ui.available_rect_before_wrap()));
         let mut output = self.ctx.end_pass();
         if let (Some(window), Some(state)) = (window, self.winit.as_mut()) {
             state.handle_platform_output(window, std::mem::take(&mut output.platform_output));
@@ -147,6 +155,11 @@ impl UiState {
     /// The egui context (outside a frame: for settings, fonts, styles).
     pub fn context(&self) -> &egui::Context {
         &self.ctx
+    }
+
+    /// Whether the inspector is open.
+    pub fn inspector_open(&self) -> bool {
+        self.inspector.open
     }
 
     /// Textures egui has on the GPU now.
