@@ -9,7 +9,7 @@ use std::sync::Arc;
 
 use bytemuck::{Pod, Zeroable};
 use lucerna::prelude::*;
-use lucerna::procedural::{TerrainDesc, terrain, thesis_heights};
+use lucerna::procedural::{Palette, TerrainDesc, terrain, thesis_heights};
 use lucerna::render::shaders::builtin;
 use lucerna::scene::ModelOptions;
 
@@ -60,7 +60,7 @@ impl Showcase {
             push_constant_size: 64,
             ..Default::default()
         })?;
-        let island = TerrainDesc { columns: 96, rows: 96, size: Vec2::splat(8.0), ..Default::default() };
+        let island = TerrainDesc { columns: 96, rows: 96, size: Vec2::splat(8.0), palette: Palette::Blended };
         let heights = thesis_heights(7, 2.0, 0.35);
         // An island: heights fall off towards the rim.
         let mesh = terrain(&island, |x, z| heights(x, z) + 0.2 - 0.03 * (x * x + z * z));

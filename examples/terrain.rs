@@ -8,7 +8,7 @@ use std::process::ExitCode;
 use std::sync::Arc;
 
 use lucerna::prelude::*;
-use lucerna::procedural::{TerrainDesc, terrain, thesis_heights};
+use lucerna::procedural::{Palette, TerrainDesc, terrain, thesis_heights};
 
 /// The sky's colour (sRGB): the clear colour, and the fog's, so the far terrain fades into it.
 const SKY: [f32; 4] = [0.55, 0.72, 0.9, 1.0];
@@ -27,7 +27,7 @@ pub struct Terrain {
 impl Terrain {
     /// Generates an `n × n` terrain (seed 2024).
     pub fn new(gfx: &mut Gfx, n: usize) -> lucerna::Result<Self> {
-        let desc = TerrainDesc { columns: n, rows: n, size: Vec2::splat(150.0), ..Default::default() };
+        let desc = TerrainDesc { columns: n, rows: n, size: Vec2::splat(150.0), palette: Palette::Blended };
         let mesh = terrain(&desc, thesis_heights(2024, 30.0, 3.0));
         let lit = Model::from_mesh(
             gfx,

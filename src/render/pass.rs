@@ -377,7 +377,8 @@ impl<'a> Pass<'a> {
         self.gfx.recycle_batches(batches);
     }
 
-    /// The camera position set for this frame.
+    /// The camera position set for this frame (the inspector shows it).
+    #[cfg(feature = "ui")]
     pub(crate) fn camera_position(&self) -> glam::Vec3 {
         self.scene.camera_position
     }
