@@ -2,8 +2,8 @@
 #   make demo   the showcase: a window if there is a display, else ./showcase.png (HEADLESS=1 forces it)
 #   make test   formatting, lints, every test (validation on) on Vulkan and again on OpenGL,
 #               sync validation, 20 back-to-back rounds of windowed examples, soak, dependent crate,
-#               shader hot reload (feature hot-reload), the UI (feature ui), no GL crates without
-#               the opengl feature
+#               shader hot reload (feature hot-reload), the UI (feature ui), physics (feature
+#               physics), no GL crates without the opengl feature
 # Each installs the Debian packages it needs first (scripts/install-deps.sh).
 
 CARGO ?= cargo
@@ -12,7 +12,7 @@ SYNC_VALIDATION := VK_VALIDATION_FEATURE_ENABLE_SYNCHRONIZATION_VALIDATION_EXT
 # feature set. Set CARGO_INCREMENTAL=1 to keep them.
 export CARGO_INCREMENTAL ?= 0
 
-.PHONY: demo test deps toolchain fmt clippy doc unit gl hot-reload ui no-gl-deps sync windowed soak dependent bench pictures
+.PHONY: demo test deps toolchain fmt clippy doc unit gl hot-reload ui physics no-gl-deps sync windowed soak dependent bench pictures
 
 deps:
 	@bash scripts/install-deps.sh
@@ -28,7 +28,7 @@ demo: deps
 		$(CARGO) run --release --example showcase; \
 	fi
 
-test: deps toolchain fmt clippy doc unit gl hot-reload ui no-gl-deps sync windowed soak dependent
+test: deps toolchain fmt clippy doc unit gl hot-reload ui physics no-gl-deps sync windowed soak dependent
 	@echo "make test: all passed"
 
 fmt:
@@ -37,11 +37,11 @@ fmt:
 
 clippy:
 	$(CARGO) clippy --workspace --all-targets -- -D warnings
-	$(CARGO) clippy --workspace --all-targets --features opengl,hot-reload,ui -- -D warnings
+	$(CARGO) clippy --workspace --all-targets --features opengl,hot-reload,ui,physics -- -D warnings
 
 # API docs build without broken links.
 doc:
-	RUSTDOCFLAGS="-D warnings" $(CARGO) doc --no-deps -p lucerna -p lucerna-build --features lucerna/opengl,lucerna/hot-reload,lucerna/ui
+	RUSTDOCFLAGS="-D warnings" $(CARGO) doc --no-deps -p lucerna -p lucerna-build --features lucerna/opengl,lucerna/hot-reload,lucerna/ui,lucerna/physics
 
 # Every test with validation on, the windowed one under a private Xvfb when DISPLAY is unset.
 unit:
@@ -66,6 +66,12 @@ ui:
 	LUCERNA_VALIDATION=1 LUCERNA_REQUIRE_DISPLAY=1 bash scripts/with-display.sh $(CARGO) run --features ui --example inspector -- --frames 60
 	LUCERNA_BACKEND=gl LUCERNA_VALIDATION=1 $(CARGO) test --features ui,opengl --test ui
 	LUCERNA_BACKEND=gl LUCERNA_VALIDATION=1 LUCERNA_REQUIRE_DISPLAY=1 bash scripts/with-display.sh $(CARGO) run --features ui,opengl --example inspector -- --frames 60
+
+# Rigid-body physics (feature physics): determinism, resting, colliders against their meshes, ray
+# casts, on both backends.
+physics:
+	LUCERNA_VALIDATION=1 $(CARGO) test --features physics --test physics
+	LUCERNA_BACKEND=gl LUCERNA_VALIDATION=1 $(CARGO) test --features physics,opengl --test physics
 
 # Without the feature, not one GL crate is in the build.
 no-gl-deps:
@@ -121,4 +127,5 @@ pictures: deps
 	printf 'frame 1 click left 200 150\n' > target/picking-click.txt && $(CARGO) run --release --example picking -- --headless --frames 3 --size 400x300 --input target/picking-click.txt --out examples/pictures/picking.png
 	$(CARGO) run --release --example debug_draw -- --headless --frames 2 --size 400x300 --out examples/pictures/debug_draw.png
 	$(CARGO) run --release --features ui --example inspector -- --headless --frames 30 --size 640x400 --out examples/pictures/inspector.png
+	$(CARGO) run --release --features physics --example physics -- --headless --frames 300 --size 400x300 --out examples/pictures/physics.png
 	for e in terrain voxels caves; do $(CARGO) run --release --example $$e -- --headless --size 400x300 --out examples/pictures/$$e.png; done

@@ -35,6 +35,8 @@ pub mod backend;
 pub mod color;
 pub mod error;
 pub mod input;
+#[cfg(feature = "physics")]
+pub mod physics;
 pub mod procedural;
 pub mod render;
 pub mod scene;
