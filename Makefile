@@ -12,7 +12,7 @@ SYNC_VALIDATION := VK_VALIDATION_FEATURE_ENABLE_SYNCHRONIZATION_VALIDATION_EXT
 # feature set. Set CARGO_INCREMENTAL=1 to keep them.
 export CARGO_INCREMENTAL ?= 0
 
-.PHONY: demo test deps toolchain fmt clippy doc unit gl hot-reload ui physics no-gl-deps sync windowed soak dependent bench pictures
+.PHONY: demo test deps toolchain fmt clippy doc unit gl hot-reload ui physics showcase no-gl-deps sync windowed soak dependent bench pictures
 
 deps:
 	@bash scripts/install-deps.sh
@@ -23,12 +23,12 @@ toolchain:
 
 demo: deps
 	@if [ -n "$(HEADLESS)" ] || [ -z "$$DISPLAY$$WAYLAND_DISPLAY" ]; then \
-		$(CARGO) run --release --example showcase -- --headless --frames 60 --out showcase.png; \
+		$(CARGO) run --release --features ui,physics --example showcase -- --headless --frames 60 --out showcase.png; \
 	else \
-		$(CARGO) run --release --example showcase; \
+		$(CARGO) run --release --features ui,physics --example showcase; \
 	fi
 
-test: deps toolchain fmt clippy doc unit gl hot-reload ui physics no-gl-deps sync windowed soak dependent
+test: deps toolchain fmt clippy doc unit gl hot-reload ui physics showcase no-gl-deps sync windowed soak dependent
 	@echo "make test: all passed"
 
 fmt:
@@ -73,6 +73,14 @@ physics:
 	LUCERNA_VALIDATION=1 $(CARGO) test --features physics --test physics
 	LUCERNA_BACKEND=gl LUCERNA_VALIDATION=1 $(CARGO) test --features physics,opengl --test physics
 
+# The showcase (features ui and physics): its reference, determinism and contents on both
+# backends, and 5 frames in a window on each.
+showcase:
+	LUCERNA_VALIDATION=1 $(CARGO) test --features ui,physics --test showcase
+	LUCERNA_VALIDATION=1 LUCERNA_REQUIRE_DISPLAY=1 bash scripts/with-display.sh $(CARGO) run --features ui,physics --example showcase -- --frames 5
+	LUCERNA_BACKEND=gl LUCERNA_VALIDATION=1 $(CARGO) test --features ui,physics,opengl --test showcase
+	LUCERNA_BACKEND=gl LUCERNA_VALIDATION=1 LUCERNA_REQUIRE_DISPLAY=1 bash scripts/with-display.sh $(CARGO) run --features ui,physics,opengl --example showcase -- --frames 5
+
 # Without the feature, not one GL crate is in the build.
 no-gl-deps:
 	@if $(CARGO) tree -p lucerna -e normal,build --prefix none | grep -E '^(glow|glutin|khronos-egl|glutin_[a-z]+) '; then \
@@ -103,7 +111,7 @@ dependent:
 bench: deps
 	$(CARGO) run --release --features opengl --example bench -- --scene triangle --frames 2000
 	$(CARGO) run --release --example bench -- --scene text-10k --frames 300
-	$(CARGO) run --release --example bench -- --scene showcase --frames 300
+	$(CARGO) run --release --features ui,physics --example bench -- --scene showcase --frames 300
 	$(CARGO) run --release --features opengl --example bench -- --scene cubes-1k --frames 120
 	$(CARGO) run --release --features opengl --example bench -- --scene cubes-10k --frames 60
 	$(CARGO) run --release --example bench -- --scene model --frames 300
@@ -119,7 +127,7 @@ pictures: deps
 	$(CARGO) run --release --example cube -- --headless --frames 30 --size 400x300 --out examples/pictures/cube.png
 	$(CARGO) run --release --example triangle -- --headless --size 400x300 --out examples/pictures/triangle.png
 	$(CARGO) run --release --example triangle_raw -- --size 400x300 --out examples/pictures/triangle_raw.png
-	$(CARGO) run --release --example showcase -- --headless --frames 60 --size 800x450 --out examples/pictures/showcase.png
+	$(CARGO) run --release --features ui,physics --example showcase -- --headless --frames 60 --size 800x450 --out examples/pictures/showcase.png
 	$(CARGO) run --release --example meshes -- --headless --frames 60 --size 400x300 --out examples/pictures/meshes.png
 	$(CARGO) run --release --example viewer -- tests/data/obj/spot/spot_triangulated.obj --texture tests/data/obj/spot/spot_texture.png --headless --size 400x300 --out examples/pictures/viewer.png
 	$(CARGO) run --release --example text -- --headless --size 480x200 --out examples/pictures/text.png

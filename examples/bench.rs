@@ -31,6 +31,8 @@ mod triangle;
 #[path = "triangle_raw.rs"]
 mod triangle_raw;
 
+// The showcase needs the ui and physics features (`make bench` builds them for its scene).
+#[cfg(all(feature = "ui", feature = "physics"))]
 #[allow(dead_code)]
 #[path = "showcase.rs"]
 mod showcase;
@@ -183,11 +185,17 @@ fn run() -> lucerna::Result<()> {
                 println!("scene={scene} process_start_to_first_frame_ms={:.1}", process_start_to_first_frame(None)?.as_secs_f64() * 1000.0);
             }
         }
+        #[cfg(all(feature = "ui", feature = "physics"))]
         "showcase" => {
+            // The inspector closed: the figure is the scene's (the target: 30 fps at 800x600).
             let settings = Settings { clear_color: showcase::settings().clear_color, msaa: showcase::settings().msaa, ..base };
-            let first = engine(&settings, showcase::Showcase::new)?;
-            let second = engine(&settings, showcase::Showcase::new)?;
+            let first = engine(&settings, |gfx| showcase::Showcase::with_inspector(gfx, Some(false)))?;
+            let second = engine(&settings, |gfx| showcase::Showcase::with_inspector(gfx, Some(false)))?;
             println!("{}", best(Some(first), second).line(&scene, "engine"));
+        }
+        #[cfg(not(all(feature = "ui", feature = "physics")))]
+        "showcase" => {
+            return Err(lucerna::Error::InvalidArgument("--scene showcase needs --features ui,physics".into()));
         }
         _ if anchor => match args.extra("path") {
             Some(_) => anchor_path(&scene, args.choice("path", &["engine", "raw"])?, frames)?,

@@ -60,7 +60,7 @@ impl PhysicsDemo {
                 6.0 + layer as f32 * 2.0 + hash01(i, 2) * 1.5,
                 (row as f32 - 4.5) * 2.2 + (hash01(i, 3) - 0.5),
             );
-            let turn = Quat::from_euler(lucerna::glam::EulerRot::XYZ, hash01(i, 4) * 3.0, hash01(i, 5) * 3.0, 0.0);
+            let turn = Quat::from_euler(EulerRot::XYZ, hash01(i, 4) * 3.0, hash01(i, 5) * 3.0, 0.0);
             let is_box = i % 2 == 0;
             let shape = if is_box { Shape::Cuboid(Vec3::splat(HALF)) } else { Shape::Ball(HALF) };
             let body = physics.add(&BodyDesc::dynamic(shape).at(at).rotated(turn).named(format!("body {i}")))?;

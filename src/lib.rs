@@ -67,5 +67,5 @@ pub mod prelude {
         ShadowSettings, Sky, Texture, TextureOptions, Tonemap,
     };
     pub use crate::scene::{Camera, Entity, FpsCamera, GltfScene, LocalTransform, Model, NodeId, OrbitCamera, SceneGraph, Transform};
-    pub use glam::{Mat4, Quat, Vec2, Vec3, Vec4};
+    pub use glam::{EulerRot, Mat4, Quat, Vec2, Vec3, Vec4};
 }

@@ -149,14 +149,14 @@ fn examples_run_windowed_and_close_after_their_frames() {
     let data = |rel: &str| format!("{}/tests/data/obj/{rel}", env!("CARGO_MANIFEST_DIR"));
     let spot = data("spot/spot_triangulated.obj");
     let texture = data("spot/spot_texture.png");
-    let runs: [(&str, Vec<&str>); 9] = [
+    // (The showcase needs the ui and physics features: `make showcase` runs it in a window.)
+    let runs: [(&str, Vec<&str>); 8] = [
         ("cube", vec!["--frames", "5"]),
         ("triangle", vec!["--frames", "5"]),
         ("text", vec!["--frames", "5"]),
         ("terrain", vec!["--frames", "5"]),
         ("voxels", vec!["--frames", "5"]),
         ("caves", vec!["--frames", "5"]),
-        ("showcase", vec!["--frames", "5"]),
         ("meshes", vec!["--frames", "5"]),
         ("viewer", vec![&spot, "--texture", &texture, "--frames", "5"]),
     ];

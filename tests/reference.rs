@@ -10,10 +10,6 @@ mod triangle;
 #[path = "../examples/triangle_raw.rs"]
 mod triangle_raw;
 
-#[allow(dead_code)]
-#[path = "../examples/showcase.rs"]
-mod showcase;
-
 use lucerna::ValidationMode;
 use lucerna::testing::{Tolerance, assert_reference, assert_scene, compare, render_scene};
 use lucerna::{Msaa, Settings};
@@ -58,23 +54,6 @@ fn triangle_with_4x_msaa_matches_its_reference() {
     let plain = render_scene(&small(triangle::settings(), 1), triangle::Triangle::new).map(|r| r.image);
     let differs = plain.map(|p| compare(&image, &p, Tolerance::EXACT).map(|c| c.bad_pixels));
     assert!(matches!(differs, Ok(Ok(n)) if n > 20), "MSAA must change edge pixels: {differs:?}");
-}
-
-#[test]
-fn showcase_frame_30_matches_its_reference() {
-    assert_scene("showcase", &small(showcase::settings(), 30), showcase::Showcase::new, Tolerance::default());
-}
-
-#[test]
-fn headless_frames_are_deterministic() {
-    let settings = small(showcase::settings(), 12);
-    let first = render_scene(&settings, showcase::Showcase::new).map(|r| r.image.into_raw()).ok();
-    let second = render_scene(&settings, showcase::Showcase::new).map(|r| r.image.into_raw()).ok();
-    assert!(first.is_some(), "render failed");
-    assert!(first == second, "frame 12 differs between two runs");
-    // And the animation moves: a different frame is a different image.
-    let other = render_scene(&small(showcase::settings(), 13), showcase::Showcase::new).map(|r| r.image.into_raw()).ok();
-    assert!(other.is_some() && other != first, "frame 13 should differ from frame 12");
 }
 
 /// The escape hatch: the triangle recorded with raw Vulkan calls from inside `render`.
