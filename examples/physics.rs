@@ -11,6 +11,10 @@ use lucerna::physics::{Body, BodyDesc, Physics, Shape};
 use lucerna::prelude::*;
 use lucerna::procedural::{Palette, TerrainDesc, shapes, terrain, thesis_heights};
 
+#[path = "support/hash.rs"]
+mod hash;
+use hash::hash01;
+
 /// Bodies dropped.
 pub const BODIES: usize = 300;
 /// Half the size of a box, and a ball's radius.
@@ -26,17 +30,6 @@ pub struct PhysicsDemo {
     bodies: Vec<(Body, bool, Vec4)>,
     picked: Option<Body>,
     camera: Camera,
-}
-
-/// A repeatable pseudo-random number in 0..1 for `i` and `salt` (an integer hash).
-fn hash01(i: usize, salt: u32) -> f32 {
-    let mut x = (i as u32).wrapping_mul(0x9E37_79B9) ^ salt.wrapping_mul(0x85EB_CA6B);
-    x ^= x >> 16;
-    x = x.wrapping_mul(0x7FEB_352D);
-    x ^= x >> 15;
-    x = x.wrapping_mul(0x846C_A68B);
-    x ^= x >> 16;
-    (x >> 8) as f32 / (1u32 << 24) as f32
 }
 
 impl PhysicsDemo {

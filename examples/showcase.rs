@@ -17,6 +17,10 @@ use lucerna::prelude::*;
 use lucerna::procedural::{Palette, TerrainDesc, shapes, terrain, thesis_heights};
 use lucerna::render::Environment;
 
+#[path = "support/hash.rs"]
+mod hash;
+use hash::hash01;
+
 /// Crates in the pile.
 pub const CRATES: usize = 30;
 /// Rocks and bushes scattered over the island (two instanced draws).
@@ -38,17 +42,6 @@ fn island_height() -> impl Fn(f32, f32) -> f32 + Sync {
         let r = (x * x + z * z).sqrt() / (ISLAND * 0.5);
         hills(x, z) + 1.2 - 4.0 * r * r
     }
-}
-
-/// A repeatable pseudo-random number in 0..1 for `i` and `salt` (an integer hash).
-fn hash01(i: usize, salt: u32) -> f32 {
-    let mut x = (i as u32).wrapping_mul(0x9E37_79B9) ^ salt.wrapping_mul(0x85EB_CA6B);
-    x ^= x >> 16;
-    x = x.wrapping_mul(0x7FEB_352D);
-    x ^= x >> 15;
-    x = x.wrapping_mul(0x846C_A68B);
-    x ^= x >> 16;
-    (x >> 8) as f32 / (1u32 << 24) as f32
 }
 
 /// The showcase scene: a scene graph (island, cow, crates, lights) the inspector shows, the

@@ -5,7 +5,7 @@ use std::sync::Arc;
 
 use ash::vk;
 
-use crate::backend::vulkan::{BufferDesc, Device, FRAMES_IN_FLIGHT, MemoryIntent, Owned, RawBuffer};
+use crate::backend::vulkan::{BufferDesc, Device, FRAMES_IN_FLIGHT, MemoryIntent, Owned, RawBuffer, RawPipeline};
 use crate::error::{Error, Result};
 
 pub(crate) struct VertexStream {
@@ -38,6 +38,34 @@ impl VertexStream {
         let (handle, name) = (buffer.handle, buffer.name.clone());
         let mapped = buffer.mapped_mut().ok_or_else(|| Error::InvalidArgument(format!("{name}: not host-visible")))?;
         Ok((handle, mapped))
+    }
+}
+
+/// Binds a screen-space pipeline (text, UI), pushes the target size as its push constant and
+/// binds `vertices` at binding 0: what both batches do before their draws.
+///
+/// # Safety
+/// `cmd` is recording inside rendering; the pipeline and buffer outlive the frame.
+pub(crate) unsafe fn bind_screen_pipeline(
+    device: &Device,
+    cmd: vk::CommandBuffer,
+    pipeline: &RawPipeline,
+    extent: vk::Extent2D,
+    vertices: vk::Buffer,
+) {
+    let raw = &device.raw;
+    let viewport = [extent.width as f32, extent.height as f32];
+    // SAFETY: the caller guarantees a recording command buffer and live objects.
+    unsafe {
+        raw.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, pipeline.handle);
+        raw.cmd_push_constants(
+            cmd,
+            pipeline.layout,
+            vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::FRAGMENT,
+            0,
+            bytemuck::cast_slice(&viewport),
+        );
+        raw.cmd_bind_vertex_buffers(cmd, 0, &[vertices], &[0]);
     }
 }
 

@@ -7,7 +7,7 @@ use ash::vk;
 use ash::vk::Handle;
 
 use super::map::TargetFormat;
-use super::stream::VertexStream;
+use super::stream::{VertexStream, bind_screen_pipeline};
 use crate::backend::batch::{TEXT_VERTEX_SIZE, TextBatch, TextDraw, TextureHandle};
 use crate::backend::desc::{VertexFormat, VertexLayout};
 use crate::backend::vulkan::descriptor::PooledSet;
@@ -49,18 +49,9 @@ impl TextRenderer {
         let mut draws = std::mem::take(&mut self.draws);
         batch.pack(mapped, &mut draws);
         let raw = &self.device.raw;
-        let viewport = [extent.width as f32, extent.height as f32];
         // SAFETY: cmd is recording inside rendering; buffers and sets outlive the frame.
         unsafe {
-            raw.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, self.pipeline.handle);
-            raw.cmd_push_constants(
-                cmd,
-                self.pipeline.layout,
-                vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::FRAGMENT,
-                0,
-                bytemuck::cast_slice(&viewport),
-            );
-            raw.cmd_bind_vertex_buffers(cmd, 0, &[handle], &[0]);
+            bind_screen_pipeline(&self.device, cmd, &self.pipeline, extent, handle);
             for (binding, first, count) in &draws {
                 let set = vk::DescriptorSet::from_raw(binding.set);
                 raw.cmd_bind_descriptor_sets(cmd, vk::PipelineBindPoint::GRAPHICS, self.pipeline.layout, 0, &[set], &[]);

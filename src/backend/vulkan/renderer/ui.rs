@@ -8,7 +8,7 @@ use ash::vk;
 use ash::vk::Handle;
 
 use super::map::TargetFormat;
-use super::stream::VertexStream;
+use super::stream::{VertexStream, bind_screen_pipeline};
 use crate::backend::batch::{UI_STATE, UI_VERTEX_SIZE, UiBatch};
 use crate::backend::desc::{VertexFormat, VertexLayout};
 use crate::backend::vulkan::{Device, GraphicsPipelineDesc, Owned, RawPipeline};
@@ -47,18 +47,9 @@ impl UiRenderer {
         let (handle, mapped) = self.vertices.map(slot, batch.vertices.len() as u64)?;
         batch.pack(mapped);
         let raw = &self.device.raw;
-        let viewport = [extent.width as f32, extent.height as f32];
         // SAFETY: cmd is recording inside rendering; buffers and sets outlive the frame.
         unsafe {
-            raw.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, self.pipeline.handle);
-            raw.cmd_push_constants(
-                cmd,
-                self.pipeline.layout,
-                vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::FRAGMENT,
-                0,
-                bytemuck::cast_slice(&viewport),
-            );
-            raw.cmd_bind_vertex_buffers(cmd, 0, &[handle], &[0]);
+            bind_screen_pipeline(&self.device, cmd, &self.pipeline, extent, handle);
             for draw in &batch.draws {
                 let [x, y, w, h] = draw.clip;
                 // Clips are inside the target already (`clip_to_target`); the target may have
