@@ -41,19 +41,20 @@ pub(crate) unsafe fn apply(gl: &glow::Context, state: &RenderState) {
         } else {
             gl.disable(glow::DEPTH_TEST);
         }
-        match state.blend {
-            // As the Vulkan pipelines blend: colour `src·α + dst·(1−α)`, alpha `src + dst·(1−α)`.
-            Blend::Alpha => {
+        // As the Vulkan pipelines blend: colour `src·α + dst·(1−α)` (premultiplied: `src +
+        // dst·(1−α)`), alpha `src + dst·(1−α)`.
+        let src_color = match state.blend {
+            Blend::Alpha => Some(glow::SRC_ALPHA),
+            Blend::Premultiplied => Some(glow::ONE),
+            Blend::Opaque => None,
+        };
+        match src_color {
+            Some(src_color) => {
                 gl.enable(glow::BLEND);
                 gl.blend_equation(glow::FUNC_ADD);
-                gl.blend_func_separate(glow::SRC_ALPHA, glow::ONE_MINUS_SRC_ALPHA, glow::ONE, glow::ONE_MINUS_SRC_ALPHA);
+                gl.blend_func_separate(src_color, glow::ONE_MINUS_SRC_ALPHA, glow::ONE, glow::ONE_MINUS_SRC_ALPHA);
             }
-            Blend::Premultiplied => {
-                gl.enable(glow::BLEND);
-                gl.blend_equation(glow::FUNC_ADD);
-                gl.blend_func_separate(glow::ONE, glow::ONE_MINUS_SRC_ALPHA, glow::ONE, glow::ONE_MINUS_SRC_ALPHA);
-            }
-            Blend::Opaque => gl.disable(glow::BLEND),
+            None => gl.disable(glow::BLEND),
         }
     }
 }
