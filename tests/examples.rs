@@ -30,9 +30,25 @@ fn high_level_examples_name_no_vulkan_type() {
     for name in ["cube", "triangle", "text", "showcase", "meshes", "viewer", "terrain", "voxels", "caves", "anchor"] {
         let source = example(name);
         for (i, line) in source.lines().enumerate() {
-            assert!(!line.contains("vk::") && !line.contains("ash::"), "examples/{name}.rs:{}: {line}", i + 1);
+            assert!(!names_path(line, "vk") && !names_path(line, "ash"), "examples/{name}.rs:{}: {line}", i + 1);
         }
     }
+}
+
+/// Whether `line` names a path starting at the crate or module `root` (`vk::Format`, `ash::Device`),
+/// as a whole identifier: `hash::hash01` does not name `ash`.
+fn names_path(line: &str, root: &str) -> bool {
+    let needle = format!("{root}::");
+    line.match_indices(&needle).any(|(at, _)| !line[..at].chars().next_back().is_some_and(|c| c.is_alphanumeric() || c == '_'))
+}
+
+#[test]
+fn a_path_counts_only_as_a_whole_identifier() {
+    assert!(names_path("let f = vk::Format::R8;", "vk"));
+    assert!(names_path("use ash::Device;", "ash"));
+    assert!(names_path("(ash::vk::Format)", "ash"));
+    assert!(!names_path("use hash::hash01;", "ash"));
+    assert!(!names_path("let x = my_vk::thing;", "vk"));
 }
 
 #[test]
