@@ -54,6 +54,8 @@ pub struct Showcase {
     /// (is a bush, transform, sRGB tint).
     scattered: Vec<(bool, Mat4, Vec4)>,
     environment: Arc<Environment>,
+    /// The box the sun's shadow map covers.
+    sun_region: Bounds,
     crates: Vec<Body>,
     camera: OrbitCamera,
     /// Where the camera orbits around.
@@ -161,9 +163,13 @@ impl Showcase {
             let body = body.at(start).rotated(turn).bound_to(node);
             bodies.push(physics.add(&body.named(format!("crate {i}")))?);
         }
-        // Six seconds of physics before the first frame: the heap is at rest when shown.
+        // Six seconds of physics before the first frame, then to sleep: the heap is at rest
+        // when shown (not jittering on its contacts), so its shadows stay drawn.
         for _ in 0..600 {
             physics.step(0.01);
+        }
+        for &body in &bodies {
+            physics.sleep(body);
         }
         physics.sync(&mut graph);
 
@@ -212,6 +218,10 @@ impl Showcase {
         graph.get_mut(spot_light)?.light =
             Some(Light::spot(lamp, (centre - lamp).normalize()).with_color(Vec3::new(1.0, 0.75, 0.5)).with_intensity(6.0));
         let environment = Arc::new(sky_environment(gfx, &sky())?);
+        // The sun's one shadow map covers the island and what stands on it: it does not follow
+        // the orbiting camera, so it is drawn once (as is the still spot light's).
+        let half = ISLAND * 0.5;
+        let sun_region = Bounds { min: Vec3::new(-half, low - 0.5, -half), max: Vec3::new(half, high + 2.0, half) };
         let camera =
             OrbitCamera { target: centre + Vec3::new(-1.2, 0.5, 0.0), distance: 17.0, yaw: 35.0, pitch: 27.0, ..Default::default() };
         Ok(Showcase {
@@ -221,6 +231,7 @@ impl Showcase {
             bushes,
             scattered,
             environment,
+            sun_region,
             crates: bodies,
             camera,
             centre,
@@ -274,13 +285,13 @@ fn sky_environment(gfx: &Gfx, sky: &Sky) -> lucerna::Result<Environment> {
     gfx.create_environment("sky", &faces, 32)
 }
 
-/// The sun and the spot cast shadows; other lights light without.
-fn add_lights(frame: &mut Frame<'_>, lights: Vec<Light>) {
+/// The sun (over `sun_region`) and the spot cast shadows; other lights light without.
+fn add_lights(frame: &mut Frame<'_>, lights: Vec<Light>, sun_region: Bounds) {
     for light in lights {
         match light {
             Light::Directional { .. } => frame.add_shadowed_light(
                 light,
-                ShadowSettings { resolution: Some(1024), distance: 45.0, cascades: 3, ..ShadowSettings::default() },
+                ShadowSettings { resolution: Some(2048), region: Some(sun_region), ..ShadowSettings::default() },
             ),
             Light::Spot { .. } => frame.add_shadowed_light(light, ShadowSettings { resolution: Some(1024), ..ShadowSettings::default() }),
             Light::Point { .. } => frame.add_light(light),
@@ -312,7 +323,7 @@ impl App for Showcase {
         frame.set_ambient(Vec3::ZERO);
         self.physics.sync(&mut self.graph);
         self.graph.update();
-        add_lights(frame, self.graph.lights());
+        add_lights(frame, self.graph.lights(), self.sun_region);
         let (w, h) = frame.size();
         self.graph.draw(frame, camera.view_projection(w as f32 / h.max(1) as f32));
         for (bush, transform, tint) in &self.scattered {

@@ -63,8 +63,8 @@ pub mod prelude {
     pub use crate::backend::{Blend, Cull, Msaa, PipelineDesc, PresentMode, Topology, VertexFormat, VertexLayout};
     pub use crate::input::{Input, InputScript, Key, MouseButton};
     pub use crate::render::{
-        AlphaMode, Buffer, Fog, Gfx, Light, Material, MaterialDesc, Mesh, MeshData, MetallicRoughness, Pass, Pipeline, ShadowFilter,
-        ShadowSettings, Sky, Texture, TextureOptions, Tonemap,
+        AlphaMode, Bounds, Buffer, Fog, Gfx, Light, Material, MaterialDesc, Mesh, MeshData, MetallicRoughness, Pass, Pipeline,
+        ShadowFilter, ShadowSettings, Sky, Texture, TextureOptions, Tonemap,
     };
     pub use crate::scene::{Camera, Entity, FpsCamera, GltfScene, LocalTransform, Model, NodeId, OrbitCamera, SceneGraph, Transform};
     pub use glam::{EulerRot, Mat4, Quat, Vec2, Vec3, Vec4};

@@ -46,6 +46,35 @@ fn a_box_dropped_on_a_flat_heightfield_comes_to_rest_on_it() {
 }
 
 #[test]
+fn a_body_put_to_sleep_stays_exactly_where_it_was_until_woken() {
+    let mut physics = Physics::new();
+    let ground = physics.add(&BodyDesc::fixed(Shape::Cuboid(Vec3::new(10.0, 0.5, 10.0))).at(Vec3::NEG_Y * 0.5)).unwrap();
+    let box_ = physics.add(&BodyDesc::dynamic(Shape::Cuboid(Vec3::splat(0.5))).at(Vec3::new(0.0, 1.5, 0.0))).unwrap();
+    for _ in 0..50 {
+        physics.step(0.01);
+    }
+    // Still falling: put to sleep mid-air, it hangs there, bit for bit, step after step.
+    assert!(!physics.is_sleeping(box_));
+    assert!(physics.sleep(box_) && physics.is_sleeping(box_));
+    let before = physics.transform(box_).expect("the body exists");
+    for _ in 0..100 {
+        physics.step(1.0 / 60.0);
+    }
+    assert_eq!(physics.transform(box_), Some(before), "a sleeping body does not move");
+    assert_eq!(physics.velocity(box_), Some(Vec3::ZERO));
+    // Moving it wakes it: it falls the rest of the way to the ground.
+    physics.set_transform(box_, before.translation, Quat::IDENTITY).unwrap();
+    for _ in 0..200 {
+        physics.step(0.01);
+    }
+    let after = physics.transform(box_).expect("the body exists");
+    assert!(!physics.is_sleeping(box_) || after.translation.y < before.translation.y, "woken: {after:?}");
+    assert!((after.translation.y - 0.5).abs() < 0.01, "landed at y = {}", after.translation.y);
+    // Only dynamic bodies sleep.
+    assert!(!physics.sleep(ground));
+}
+
+#[test]
 fn colliders_match_the_meshes_they_are_made_from() {
     let check = |name: &str, shape: &Shape, mesh: &MeshData| {
         let (a, b) = (shape.bounds(name).unwrap_or_else(|e| panic!("{e}")), mesh.bounds().expect("a mesh with positions"));

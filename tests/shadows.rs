@@ -46,6 +46,8 @@ enum Lit {
     /// The light with its shadow filtered so (and, with `coarse`, maps of 64² texels, a few
     /// pixels each, so that the filter's edge shows).
     Filtered(ShadowFilter, bool),
+    /// The light with one shadow map over a world box (ShadowSettings::region).
+    Region(Bounds),
 }
 
 struct Scene {
@@ -78,6 +80,9 @@ impl App for Scene {
             Lit::Filtered(filter, coarse) => {
                 let settings = ShadowSettings { filter, ..ShadowSettings::default() };
                 frame.add_shadowed_light(self.light, if coarse { settings.with_resolution(64) } else { settings });
+            }
+            Lit::Region(region) => {
+                frame.add_shadowed_light(self.light, ShadowSettings { region: Some(region), ..ShadowSettings::default() })
             }
             Lit::ShadowedInLargerLayers => {
                 let black_sun = Light::directional(Vec3::NEG_Y).with_intensity(0.0);
@@ -253,6 +258,31 @@ fn penumbra(off: &RgbaImage, unshadowed: &RgbaImage, shadowed: &RgbaImage) -> us
             u - o > 20 && s < u - TOLERANCE && s > o + TOLERANCE
         })
         .count()
+}
+
+#[test]
+fn a_region_map_shadows_what_it_covers_and_lights_everything_beyond_it() {
+    let camera = camera();
+    let (_, sun) = lights()[0];
+    let (inside, outside) = regions(&sun, &camera, 0.25);
+    let off = render(sun, Lit::Off, camera);
+    let unshadowed = render(sun, Lit::Unshadowed, camera);
+    // Over the cube and its shadow: the same shadow as the cascades'.
+    let covering = render(sun, Lit::Region(Bounds { min: Vec3::new(-4.0, -0.5, -4.0), max: Vec3::new(4.0, 2.0, 4.0) }), camera);
+    for &p in &inside {
+        let (o, u, s) = (rgb(&off, p), rgb(&unshadowed, p), rgb(&covering, p));
+        assert!((0..3).all(|c| u[c] - s[c] >= u[c] - o[c] - TOLERANCE), "{p:?} in shadow is {s:?}, lit {u:?}, unlit {o:?}");
+    }
+    // Beyond the box (here a corner of the ground, away from the cube), everything is lit: the
+    // cube casts nothing, and ground outside the map is not shaded by its edge texels.
+    let elsewhere = render(sun, Lit::Region(Bounds { min: Vec3::new(5.0, -0.5, 5.0), max: Vec3::new(8.0, 0.5, 8.0) }), camera);
+    for (name, image) in [("covering", &covering), ("elsewhere", &elsewhere)] {
+        let points = if name == "covering" { outside.clone() } else { [inside.clone(), outside.clone()].concat() };
+        for p in points {
+            let (u, s) = (rgb(&unshadowed, p), rgb(image, p));
+            assert!((0..3).all(|c| (u[c] - s[c]).abs() <= TOLERANCE), "{name}: {p:?} is {s:?}, unshadowed {u:?}");
+        }
+    }
 }
 
 #[test]

@@ -43,16 +43,26 @@ fn the_crates_are_at_rest_and_everything_is_drawn_in_a_few_draws() {
         Ok(scene)
     })
     .unwrap_or_else(|e| panic!("{e}"));
-    // A heap settles by millimetres for a while after it stops (rapier wakes a stack's bodies
-    // together): the typical crate is still, none moves faster than a slow creep.
+    // The heap settled while loading, then was put to sleep: no crate jitters on its contacts.
     let (median, max) = fastest.expect("measured");
-    assert!(median < 0.02 && max < 0.2, "crate speeds: median {median} m/s, fastest {max} m/s");
+    assert!(median == 0.0 && max == 0.0, "crate speeds: median {median} m/s, fastest {max} m/s");
     let s = report.last_stats;
     // Island, sea, cow, crates, rocks and bushes (instanced; a group may split in two), and the sky.
     assert!(s.instances >= (showcase::SCATTERED + showcase::CRATES + 3) as u64 - 50, "{s:?}");
     assert!(s.scene_draws <= 10, "thousands of instances in a few draws: {s:?}");
     assert_eq!(s.ui_draws, 0, "the inspector is closed headless");
-    assert!(s.shadow_views >= 4, "sun cascades and the spot light cast shadows: {s:?}");
+    assert!(s.shadow_views >= 2, "the sun and the spot light cast shadows: {s:?}");
+}
+
+#[test]
+fn the_shadow_maps_are_drawn_once_while_the_camera_orbits() {
+    // The sun's map covers the island (a region, not cascades that follow the camera), the spot
+    // light stands still and the crates sleep: every frame after the first reuses the maps.
+    let settings = Settings { gpu_timing: true, ..small(8) };
+    let report = render_scene(&settings, showcase::Showcase::new).unwrap_or_else(|e| panic!("{e}"));
+    let passes = report.last_stats.gpu_passes.expect("the frame's GPU time is measured");
+    // Vulkan: no shadow commands at all; GL: its timer marks around nothing (tens of ns).
+    assert!(passes.scene > std::time::Duration::ZERO && passes.shadows * 100 < passes.scene, "{:?}", report.last_stats);
 }
 
 #[test]

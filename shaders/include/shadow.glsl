@@ -131,9 +131,13 @@ float directional_visibility(Light light, uint d, vec3 world, vec3 n) {
     int at = first + max(chosen, 0);
     vec4 params = shadow_views[at].params;
     vec3 coords = (shadow_views[at].lookup * vec4(world + n * params.w, 1.0)).xyz;
+    // Outside the view altogether, beside it or before or past its depth range: beyond a
+    // region's box (ShadowSettings::region), lit. (A cascade's slice lies inside its view by
+    // construction.)
+    bool outside = any(lessThan(coords, vec3(0.0))) || any(greaterThan(coords, vec3(params.y, params.y, 1.0)));
     coords.xy = inside_view(params, coords.xy);
     float lit = filters_tent(d) ? params_visibility(params, coords) : params_visibility_bilinear(params, coords);
-    return chosen < 0 ? 1.0 : lit;
+    return chosen < 0 || outside ? 1.0 : lit;
 }
 
 // The debug view's tint of cascade `i`: red, green, blue, yellow; white beyond them.

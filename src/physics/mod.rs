@@ -235,6 +235,20 @@ impl Physics {
         self.world.bodies.get(body.0).is_some_and(|b| b.is_sleeping())
     }
 
+    /// Puts a dynamic body to sleep where it is: the solver leaves it still (no jitter from
+    /// resting contacts) until a contact with an awake body, a new transform or velocity wakes
+    /// it. A heap settled while loading, put to sleep, keeps its shadows unchanged frame to frame
+    /// (so the renderer reuses them). False when there is no such dynamic body.
+    pub fn sleep(&mut self, body: Body) -> bool {
+        match self.world.bodies.get_mut(body.0) {
+            Some(b) if b.is_dynamic() => {
+                b.sleep();
+                true
+            }
+            _ => false,
+        }
+    }
+
     /// Bodies in the world.
     pub fn body_count(&self) -> usize {
         self.world.bodies.len()

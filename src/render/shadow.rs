@@ -19,6 +19,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use glam::{Mat4, Vec2, Vec3, Vec4};
 
 use super::light::{Attenuation, Light};
+use super::mesh_data::Bounds;
 use crate::backend::batch::shadow::box_in_view;
 use crate::backend::batch::shadow::{drawn_views, shadow_map_size, view_slots};
 use crate::backend::batch::{CASCADE_SLOTS, MAX_SHADOWED_LIGHTS, SceneBatch, ShadowInset, ShadowView};
@@ -94,6 +95,12 @@ pub struct ShadowSettings {
     /// How the map's depth comparisons are filtered into a soft edge (default
     /// [`ShadowFilter::Bilinear`]).
     pub filter: ShadowFilter,
+    /// Directional lights: one map over this world box instead of cascades that follow the
+    /// camera (default `None`: cascades). For a bounded scene (an island, a room) the map then
+    /// does not change as the camera moves, so a still scene draws it once and reuses it every
+    /// frame after; the box's receivers get the map's texel size everywhere. Outside the box
+    /// (seen from the light) surfaces are lit.
+    pub region: Option<Bounds>,
 }
 
 /// How a shadow lookup filters the map's depth comparisons, in the shader (the same on every
@@ -122,6 +129,7 @@ impl Default for ShadowSettings {
             distance: 60.0,
             near: 0.05,
             filter: ShadowFilter::Bilinear,
+            region: None,
         }
     }
 }
@@ -162,6 +170,11 @@ impl ShadowSettings {
         }
         if !self.near.is_finite() || self.near <= 0.0 {
             return bad(format!("near {} must be finite and positive", self.near));
+        }
+        if let Some(Bounds { min, max }) = self.region
+            && !(min.is_finite() && max.is_finite() && min.cmplt(max).all())
+        {
+            return bad(format!("region {min}..{max} must be finite and span a volume"));
         }
         Ok(())
     }
@@ -242,6 +255,12 @@ pub fn light_views(light: &Light, settings: &ShadowSettings, camera: &CameraFrus
         cascade: Vec4::ZERO,
     };
     match *light {
+        Light::Directional { direction, .. } if let Some(region) = settings.region => {
+            let (m, texel) = region_view(direction, region, resolution);
+            // Ends at the largest float: every receiver uses this one view. The axis is the
+            // camera-independent Y, so the view (and the frame's shadow signature) stays put.
+            vec![ShadowView { cascade: Vec3::Y.extend(f32::MAX), ..view(m, texel * settings.normal_offset) }]
+        }
         Light::Directional { direction, .. } => cascades(direction, settings, resolution, camera)
             .into_iter()
             .map(|(m, texel, end)| ShadowView { cascade: camera.axis.extend(end), ..view(m, texel * settings.normal_offset) })
@@ -356,6 +375,24 @@ pub fn cascade_splits(near: f32, distance: f32, cascades: u32) -> Vec<f32> {
 
 /// Each cascade's view-projection, the world size of one of its texels and the distance along
 /// the camera's axis where it ends.
+/// A directional light's one view over the world box `region` (ShadowSettings::region): the
+/// box's corners fitted in the light's frame, depth from the corner nearest the light to the
+/// farthest; and its texel size in world units (the larger side's).
+fn region_view(direction: Vec3, region: Bounds, resolution: u32) -> (Mat4, f32) {
+    let light_view = look_to(Vec3::ZERO, direction);
+    let (mut low, mut high) = (Vec3::splat(f32::MAX), Vec3::splat(f32::MIN));
+    for i in 0..8 {
+        let pick = |bit: usize, a: f32, b: f32| if i & bit == 0 { a } else { b };
+        let corner =
+            Vec3::new(pick(1, region.min.x, region.max.x), pick(2, region.min.y, region.max.y), pick(4, region.min.z, region.max.z));
+        let c = light_view.transform_point3(corner);
+        (low, high) = (low.min(c), high.max(c));
+    }
+    let texel = (high.x - low.x).max(high.y - low.y) / resolution as f32;
+    // The view looks along −Z: the near plane is at −high.z, the far one at −low.z.
+    (Mat4::orthographic_rh(low.x, high.x, low.y, high.y, -high.z, -low.z) * light_view, texel)
+}
+
 fn cascades(direction: Vec3, settings: &ShadowSettings, resolution: u32, camera: &CameraFrustum) -> Vec<(Mat4, f32, f32)> {
     let light_view = look_to(Vec3::ZERO, direction);
     let splits = cascade_splits(camera.near, settings.distance.min(camera.far), settings.cascades);
@@ -437,6 +474,31 @@ mod tests {
             let d = texels(ma) - texels(mb);
             assert!((d - d.round()).abs().max_element() < 1e-2, "moved by {d} texels (texel {ta})");
         }
+    }
+
+    #[test]
+    fn a_region_gets_one_view_that_holds_it_whatever_the_camera() {
+        let region = Bounds { min: Vec3::new(-20.0, -3.0, -20.0), max: Vec3::new(20.0, 8.0, 20.0) };
+        let settings = ShadowSettings { region: Some(region), ..ShadowSettings::default() };
+        let sun = Light::directional(Vec3::new(-0.45, -0.75, -0.5));
+        let other = Camera::look_at(Vec3::new(30.0, 2.0, -4.0), Vec3::new(0.0, 1.0, 5.0));
+        let views = light_views(&sun, &settings, &camera());
+        let moved = light_views(&sun, &settings, &CameraFrustum::of(other.view_projection(1.0), other.position));
+        assert_eq!(views.len(), 1);
+        assert_eq!(views, moved, "the camera does not move a region's view");
+        assert_eq!(views[0].cascade.w, f32::MAX, "every receiver uses it");
+        for i in 0..8 {
+            let pick = |bit: usize, a: f32, b: f32| if i & bit == 0 { a } else { b };
+            let corner =
+                Vec3::new(pick(1, region.min.x, region.max.x), pick(2, region.min.y, region.max.y), pick(4, region.min.z, region.max.z));
+            let p = views[0].view_projection.project_point3(corner);
+            assert!(p.x.abs() <= 1.0 + 1e-5 && p.y.abs() <= 1.0 + 1e-5 && (-1e-5..=1.0 + 1e-5).contains(&p.z), "corner {corner}: {p}");
+        }
+        // Its normal offset is in the region's texels: 1.5 × (a side of 40 to 65 units) / 2048.
+        assert!((0.029..0.048).contains(&views[0].normal_offset), "{}", views[0].normal_offset);
+        let flat = ShadowSettings { region: Some(Bounds { min: Vec3::ZERO, max: Vec3::new(1.0, 0.0, 1.0) }), ..settings };
+        let message = flat.check().expect_err("a flat region").to_string();
+        assert!(message.contains("region") && message.contains("span a volume"), "{message}");
     }
 
     #[test]
