@@ -1,8 +1,9 @@
 //! The scene inspector: `cargo run --release --features ui --example inspector`. A small scene
 //! graph (a floor, a turntable of cubes and spheres, a sun and a coloured point light) with the
 //! inspector open: click a node to select it, then drag its position, rotation and scale, change
-//! its tint, or its light's colour and intensity. F2 closes and opens the inspector, F3 is debug
-//! mode; drag outside the inspector to orbit the camera, wheel to zoom.
+//! its tint, or its light's colour and intensity and whether it casts shadows. F2 closes and
+//! opens the inspector, F3 is debug mode; drag outside the inspector to orbit the camera, wheel
+//! to zoom.
 
 use std::process::ExitCode;
 
@@ -72,9 +73,8 @@ impl App for Inspector {
         camera.apply(frame);
         frame.set_ambient(Vec3::splat(0.12));
         self.graph.update();
-        for light in self.graph.lights() {
-            frame.add_light(light);
-        }
+        // With shadows where the inspector's "casts shadows" box is ticked.
+        self.graph.add_lights(frame);
         let (w, h) = frame.size();
         self.graph.draw(frame, camera.view_projection(w as f32 / h.max(1) as f32));
         frame.inspector(Some(&mut self.graph));

@@ -54,8 +54,6 @@ pub struct Showcase {
     /// (is a bush, transform, sRGB tint).
     scattered: Vec<(bool, Mat4, Vec4)>,
     environment: Arc<Environment>,
-    /// The box the sun's shadow map covers.
-    sun_region: Bounds,
     crates: Vec<Body>,
     camera: OrbitCamera,
     /// Where the camera orbits around.
@@ -207,21 +205,24 @@ impl Showcase {
             i += 1;
         }
 
-        // The lights: the sun (shadowed) and a spot on the cow (shadowed), as graph nodes the
-        // inspector edits; image-based light from the sky itself.
+        // The lights: the sun and a spot on the cow, both casting shadows, as graph nodes the
+        // inspector edits (shadows too); image-based light from the sky itself.
         let lights = graph.add(None, "lights", at(Vec3::ZERO, Quat::IDENTITY, 1.0))?;
         let sun = graph.add(Some(lights), "sun", at(Vec3::ZERO, Quat::IDENTITY, 1.0))?;
-        graph.get_mut(sun)?.light =
-            Some(Light::directional(Vec3::new(-0.45, -0.75, -0.5)).with_color(Vec3::new(1.0, 0.94, 0.85)).with_intensity(2.2));
-        let spot_light = graph.add(Some(lights), "spot light", at(Vec3::ZERO, Quat::IDENTITY, 1.0))?;
-        let lamp = centre + Vec3::new(2.5, 5.0, 3.0);
-        graph.get_mut(spot_light)?.light =
-            Some(Light::spot(lamp, (centre - lamp).normalize()).with_color(Vec3::new(1.0, 0.75, 0.5)).with_intensity(6.0));
-        let environment = Arc::new(sky_environment(gfx, &sky())?);
+        let sun = graph.get_mut(sun)?;
+        sun.light = Some(Light::directional(Vec3::new(-0.45, -0.75, -0.5)).with_color(Vec3::new(1.0, 0.94, 0.85)).with_intensity(2.2));
         // The sun's one shadow map covers the island and what stands on it: it does not follow
         // the orbiting camera, so it is drawn once (as is the still spot light's).
         let half = ISLAND * 0.5;
-        let sun_region = Bounds { min: Vec3::new(-half, low - 0.5, -half), max: Vec3::new(half, high + 2.0, half) };
+        let region = Bounds { min: Vec3::new(-half, low - 0.5, -half), max: Vec3::new(half, high + 2.0, half) };
+        (sun.casts_shadows, sun.shadow) =
+            (true, ShadowSettings { resolution: Some(2048), region: Some(region), ..ShadowSettings::default() });
+        let spot_light = graph.add(Some(lights), "spot light", at(Vec3::ZERO, Quat::IDENTITY, 1.0))?;
+        let spot_light = graph.get_mut(spot_light)?;
+        let lamp = centre + Vec3::new(2.5, 5.0, 3.0);
+        spot_light.light = Some(Light::spot(lamp, (centre - lamp).normalize()).with_color(Vec3::new(1.0, 0.75, 0.5)).with_intensity(6.0));
+        (spot_light.casts_shadows, spot_light.shadow) = (true, ShadowSettings { resolution: Some(1024), ..ShadowSettings::default() });
+        let environment = Arc::new(sky_environment(gfx, &sky())?);
         let camera =
             OrbitCamera { target: centre + Vec3::new(-1.2, 0.5, 0.0), distance: 17.0, yaw: 35.0, pitch: 27.0, ..Default::default() };
         Ok(Showcase {
@@ -231,7 +232,6 @@ impl Showcase {
             bushes,
             scattered,
             environment,
-            sun_region,
             crates: bodies,
             camera,
             centre,
@@ -285,20 +285,6 @@ fn sky_environment(gfx: &Gfx, sky: &Sky) -> lucerna::Result<Environment> {
     gfx.create_environment("sky", &faces, 32)
 }
 
-/// The sun (over `sun_region`) and the spot cast shadows; other lights light without.
-fn add_lights(frame: &mut Frame<'_>, lights: Vec<Light>, sun_region: Bounds) {
-    for light in lights {
-        match light {
-            Light::Directional { .. } => frame.add_shadowed_light(
-                light,
-                ShadowSettings { resolution: Some(2048), region: Some(sun_region), ..ShadowSettings::default() },
-            ),
-            Light::Spot { .. } => frame.add_shadowed_light(light, ShadowSettings { resolution: Some(1024), ..ShadowSettings::default() }),
-            Light::Point { .. } => frame.add_light(light),
-        }
-    }
-}
-
 impl App for Showcase {
     fn tick(&mut self, _ctx: &mut Context, _time: f64, dt: f64) {
         self.physics.step(dt);
@@ -323,7 +309,7 @@ impl App for Showcase {
         frame.set_ambient(Vec3::ZERO);
         self.physics.sync(&mut self.graph);
         self.graph.update();
-        add_lights(frame, self.graph.lights(), self.sun_region);
+        self.graph.add_lights(frame);
         let (w, h) = frame.size();
         self.graph.draw(frame, camera.view_projection(w as f32 / h.max(1) as f32));
         for (bush, transform, tint) in &self.scattered {

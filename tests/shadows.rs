@@ -285,6 +285,42 @@ fn a_region_map_shadows_what_it_covers_and_lights_everything_beyond_it() {
     }
 }
 
+/// The scene lit by a scene graph's light node instead (`SceneGraph::add_lights`).
+struct GraphLit {
+    scene: Scene,
+    graph: SceneGraph,
+}
+
+impl App for GraphLit {
+    fn render(&mut self, frame: &mut Frame<'_>) -> lucerna::Result<()> {
+        self.graph.update();
+        self.graph.add_lights(frame);
+        self.scene.render(frame)
+    }
+}
+
+#[test]
+fn a_graph_light_casts_shadows_when_its_node_says_so() {
+    // The inspector's "casts shadows" box is Node::casts_shadows: on, the graph's light
+    // draws exactly the shadowed picture; off, exactly the unshadowed one.
+    let camera = camera();
+    for (name, light) in lights() {
+        let graph_lit = |casts: bool| {
+            let report = render_scene(&settings(), |gfx| {
+                let scene = init(light, Lit::Off, camera)(gfx)?;
+                let mut graph = SceneGraph::new();
+                let node = graph.add(None, "light", LocalTransform::Matrix(Mat4::IDENTITY))?;
+                let node = graph.get_mut(node)?;
+                (node.light, node.casts_shadows) = (Some(light), casts);
+                Ok(GraphLit { scene, graph })
+            });
+            report.expect("renders").image
+        };
+        assert!(graph_lit(true) == render(light, Lit::Shadowed, camera), "{name}: casting");
+        assert!(graph_lit(false) == render(light, Lit::Unshadowed, camera), "{name}: not casting");
+    }
+}
+
 #[test]
 fn the_tent_filter_softens_shadow_edges_over_more_pixels_than_the_bilinear_one() {
     let camera = camera();

@@ -11,7 +11,7 @@ use super::frustum::Frustum;
 use super::model::Model;
 use super::transform::Transform;
 use crate::error::{Error, Result};
-use crate::render::{Bounds, Light, Pass};
+use crate::render::{Bounds, Light, Pass, ShadowSettings};
 
 /// A node's handle. Stale handles (of removed nodes) are refused, never aliased to new nodes.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -80,6 +80,10 @@ pub struct Node {
     /// A light placed by this node: positions and directions are in the node's space
     /// (a directional light's direction turns with the node).
     pub light: Option<Light>,
+    /// Whether that light casts shadows, made as `shadow` says ([`SceneGraph::add_lights`]).
+    pub casts_shadows: bool,
+    /// How the light's shadows are made, when it casts them.
+    pub shadow: ShadowSettings,
     /// A camera lens at this node.
     pub lens: Option<Lens>,
 }
@@ -162,6 +166,8 @@ impl SceneGraph {
             dirty: true,
             model: None,
             light: None,
+            casts_shadows: false,
+            shadow: ShadowSettings::default(),
             lens: None,
         };
         let id = match self.free.pop() {
@@ -416,6 +422,12 @@ impl SceneGraph {
 
     /// The lights attached to visible nodes, placed in the world.
     pub fn lights(&self) -> Vec<Light> {
+        self.lights_with_shadows().into_iter().map(|(light, _)| light).collect()
+    }
+
+    /// The lights attached to visible nodes, placed in the world, each with its shadow settings
+    /// when its node casts shadows ([`Node::casts_shadows`]).
+    pub fn lights_with_shadows(&self) -> Vec<(Light, Option<ShadowSettings>)> {
         let mut out = Vec::new();
         let mut stack: Vec<NodeId> = self.roots.clone();
         while let Some(id) = stack.pop() {
@@ -425,10 +437,21 @@ impl SceneGraph {
             }
             stack.extend(node.children.iter());
             if let Some(light) = node.light {
-                out.push(place_light(light, node.world));
+                out.push((place_light(light, node.world), node.casts_shadows.then_some(node.shadow)));
             }
         }
         out
+    }
+
+    /// Adds the graph's lights to `pass`, with shadows where their nodes cast them (so the
+    /// inspector's "casts shadows" box turns them on and off).
+    pub fn add_lights(&self, pass: &mut Pass<'_>) {
+        for (light, shadow) in self.lights_with_shadows() {
+            match shadow {
+                Some(settings) => pass.add_shadowed_light(light, settings),
+                None => pass.add_light(light),
+            }
+        }
     }
 }
 

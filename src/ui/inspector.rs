@@ -216,6 +216,7 @@ fn node_section(ui: &mut Ui, graph: &mut SceneGraph, id: NodeId) {
         if let Some(light) = &mut node.light {
             ui.separator();
             light_edit(ui, light);
+            ui.checkbox(&mut node.casts_shadows, "casts shadows");
         }
         if let Some(lens) = &mut node.lens {
             ui.separator();
