@@ -373,26 +373,19 @@ pub fn cascade_splits(near: f32, distance: f32, cascades: u32) -> Vec<f32> {
         .collect()
 }
 
-/// Each cascade's view-projection, the world size of one of its texels and the distance along
-/// the camera's axis where it ends.
 /// A directional light's one view over the world box `region` (ShadowSettings::region): the
-/// box's corners fitted in the light's frame, depth from the corner nearest the light to the
-/// farthest; and its texel size in world units (the larger side's).
+/// box as seen in the light's frame, depth from its face nearest the light to the farthest; and
+/// its texel size in world units (the larger side's).
 fn region_view(direction: Vec3, region: Bounds, resolution: u32) -> (Mat4, f32) {
     let light_view = look_to(Vec3::ZERO, direction);
-    let (mut low, mut high) = (Vec3::splat(f32::MAX), Vec3::splat(f32::MIN));
-    for i in 0..8 {
-        let pick = |bit: usize, a: f32, b: f32| if i & bit == 0 { a } else { b };
-        let corner =
-            Vec3::new(pick(1, region.min.x, region.max.x), pick(2, region.min.y, region.max.y), pick(4, region.min.z, region.max.z));
-        let c = light_view.transform_point3(corner);
-        (low, high) = (low.min(c), high.max(c));
-    }
+    let Bounds { min: low, max: high } = region.transformed(light_view);
     let texel = (high.x - low.x).max(high.y - low.y) / resolution as f32;
     // The view looks along −Z: the near plane is at −high.z, the far one at −low.z.
     (Mat4::orthographic_rh(low.x, high.x, low.y, high.y, -high.z, -low.z) * light_view, texel)
 }
 
+/// Each cascade's view-projection, the world size of one of its texels and the distance along
+/// the camera's axis where it ends.
 fn cascades(direction: Vec3, settings: &ShadowSettings, resolution: u32, camera: &CameraFrustum) -> Vec<(Mat4, f32, f32)> {
     let light_view = look_to(Vec3::ZERO, direction);
     let splits = cascade_splits(camera.near, settings.distance.min(camera.far), settings.cascades);
