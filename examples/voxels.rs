@@ -73,7 +73,7 @@ impl Voxels {
         let texture = Arc::new(gfx.create_texture(
             "voxel atlas",
             &atlas_image(),
-            TextureOptions { mipmaps: false, linear: false, wrap: Wrap::Clamp, srgb: true },
+            TextureOptions { mipmaps: false, linear: false, wrap: Wrap::Clamp, srgb: true, anisotropy: 1 },
         )?);
         let material = MaterialDesc {
             diffuse: Vec4::ONE,

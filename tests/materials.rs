@@ -99,7 +99,7 @@ fn two_texels(
     desc: impl Fn(Arc<lucerna::render::Texture>) -> MaterialDesc,
 ) -> ([u8; 4], [u8; 4]) {
     let report = render_scene(&settings(), |gfx| {
-        let options = TextureOptions { srgb, mipmaps: false, linear: false, wrap: Wrap::Clamp };
+        let options = TextureOptions { srgb, mipmaps: false, linear: false, wrap: Wrap::Clamp, anisotropy: 1 };
         let texels = [left, right].concat();
         let map = Arc::new(gfx.create_texture_rgba("two texels", 2, 1, &texels, options)?);
         let mut data = quad();
@@ -155,7 +155,7 @@ fn cut_out_discards_transparent_texels() {
             2,
             1,
             &[255, 0, 0, 255, 0, 255, 0, 0],
-            TextureOptions { mipmaps: false, linear: false, wrap: Wrap::Clamp, srgb: true },
+            TextureOptions { mipmaps: false, linear: false, wrap: Wrap::Clamp, srgb: true, anisotropy: 1 },
         )?;
         let material = gfx.create_material(
             "cutout",
@@ -248,4 +248,79 @@ fn tinted_copies_of_one_model_show_their_own_colours() {
     assert_eq!(px(8, 24), [0, 0, 255, 255], "bottom left blue");
     let grey = px(24, 24);
     assert!((127..=128).contains(&grey[0]) && grey[0] == grey[1] && grey[1] == grey[2], "an sRGB 0.5 tint stays 0.5: {grey:?}");
+}
+
+/// A floor of one-texel stripes across the view, seen at a grazing angle (unlit), its texture
+/// sampled with `anisotropy`.
+struct StripedFloor {
+    mesh: Mesh,
+    material: Material,
+}
+
+impl App for StripedFloor {
+    fn render(&mut self, frame: &mut Frame<'_>) -> lucerna::Result<()> {
+        let eye = Vec3::new(0.0, 0.25, 1.2);
+        let view = Mat4::look_at_rh(eye, Vec3::new(0.0, 0.0, -4.0), Vec3::Y);
+        frame.set_camera(Mat4::perspective_rh(0.9, 1.0, 0.05, 50.0) * view, eye);
+        // The quad lies in z = 0: turned flat, 10 units deep, the texture repeating 8 times.
+        let floor = Mat4::from_translation(Vec3::new(0.0, 0.0, -4.0))
+            * Mat4::from_rotation_x(-std::f32::consts::FRAC_PI_2)
+            * Mat4::from_scale(Vec3::new(2.0, 5.0, 1.0));
+        frame.draw_mesh(&self.mesh, &self.material, floor);
+        Ok(())
+    }
+}
+
+/// The mean absolute difference between neighbouring rows' luma in the image's rows `rows`:
+/// how much of the stripes survives filtering.
+fn row_contrast(image: &image::RgbaImage, rows: std::ops::Range<u32>) -> f64 {
+    let luma = |x: u32, y: u32| image.get_pixel(x, y).0[..3].iter().map(|&c| f64::from(c)).sum::<f64>() / 3.0;
+    let (w, mut sum, mut n) = (image.width(), 0.0, 0u32);
+    for y in rows {
+        for x in w / 4..w * 3 / 4 {
+            sum += (luma(x, y) - luma(x, y + 1)).abs();
+            n += 1;
+        }
+    }
+    sum / f64::from(n.max(1))
+}
+
+#[test]
+fn anisotropy_keeps_stripes_at_a_grazing_angle_and_is_off_by_default() {
+    assert_eq!(TextureOptions::default().anisotropy, 1);
+    let render = |anisotropy: u8| {
+        render_scene(&Settings { width: 64, height: 64, clear_color: [0.0, 0.0, 0.0, 1.0], ..Default::default() }, |gfx| {
+            // 4 texels wide, 64 high: bands of 4 white and 4 black rows, repeating along the floor's depth.
+            let pixels: Vec<u8> = (0..64).flat_map(|row| [if row % 8 < 4 { 255u8 } else { 0 }; 16]).collect();
+            let options = TextureOptions { anisotropy, ..Default::default() };
+            let stripes = Arc::new(gfx.create_texture_rgba("stripes", 4, 64, &pixels, options)?);
+            let material = gfx.create_material("floor", &MaterialDesc { diffuse_map: Some(stripes), lit: false, ..Default::default() })?;
+            let mut floor = quad();
+            floor.uvs = Some(vec![Vec2::new(0.0, 8.0), Vec2::new(1.0, 8.0), Vec2::new(1.0, 0.0), Vec2::new(0.0, 0.0)]);
+            Ok(StripedFloor { mesh: gfx.create_mesh("floor", &floor)?, material })
+        })
+    };
+    let (off, on) = (render(1), render(16));
+    let (off, on) = match (off, on) {
+        (Ok(off), Ok(on)) => (off, on),
+        (off, on) => panic!("rendering failed: {:?} {:?}", off.err(), on.err()),
+    };
+    assert_eq!(off.validation.errors + off.validation.warnings + on.validation.errors + on.validation.warnings, 0);
+    // Far down the floor (just below the horizon) trilinear filtering has averaged the stripes
+    // to grey; 16 samples along the footprint's long axis still resolve some of them.
+    // (On lavapipe: 0.0 against 1.2, on both backends; nearer rows resolve the stripes either way.)
+    let band = 31..39;
+    let (plain, sharp) = (row_contrast(&off.image, band.clone()), row_contrast(&on.image, band));
+    assert!(sharp > plain * 2.0 + 0.5, "anisotropy 16 gives row contrast {sharp:.2}, 1 gives {plain:.2}");
+
+    for bad in [0u8, 17] {
+        let message = render_scene(&settings(), |gfx| {
+            gfx.create_texture_rgba("grazing", 1, 1, &[255; 4], TextureOptions { anisotropy: bad, ..Default::default() })?;
+            Ok(Layers { mesh: gfx.create_mesh("quad", &quad())?, layers: Vec::new() })
+        })
+        .err()
+        .map(|e| e.to_string())
+        .unwrap_or_default();
+        assert!(message.contains("grazing") && message.contains(&format!("anisotropy {bad}")), "{message}");
+    }
 }

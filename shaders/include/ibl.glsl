@@ -21,11 +21,12 @@ vec2 equirectangular(vec3 d) {
 }
 
 // A block's texel at `uv`, kept half a texel inside its rows (the texture repeats, and the
-// blocks are stacked vertically); longitude wraps through the sampler's repeat.
+// blocks are stacked vertically); longitude wraps through the sampler's repeat. Level 0 by
+// name: the atlas has no mips, and a lookup without derivatives is the cheapest there is.
 vec3 atlas_block(float block, vec2 uv) {
     float rows = float(textureSize(environment_atlas, 0).y) / (SPECULAR_LEVELS + 1.0);
     float v = clamp(uv.y, 0.5 / rows, 1.0 - 0.5 / rows);
-    return texture(environment_atlas, vec2(uv.x, (block + v) / (SPECULAR_LEVELS + 1.0))).rgb;
+    return textureLod(environment_atlas, vec2(uv.x, (block + v) / (SPECULAR_LEVELS + 1.0)), 0.0).rgb;
 }
 
 vec3 environment_irradiance(vec3 n) {
@@ -43,7 +44,7 @@ vec3 environment_radiance(vec3 r, float roughness) {
 
 // f0's scale and bias from the split-sum table.
 vec2 environment_brdf(float n_v, float roughness) {
-    return texture(brdf_table, vec2(n_v, roughness)).rg;
+    return textureLod(brdf_table, vec2(n_v, roughness), 0.0).rg;
 }
 
 #endif

@@ -336,19 +336,28 @@ pub enum BufferUsage {
 pub struct TextureOptions {
     /// Colour map (sRGB, decoded to linear when sampled) or data map (linear, e.g. specular).
     pub srgb: bool,
-    /// Build mipmaps and filter trilinearly (with anisotropy where the device has it).
+    /// Build mipmaps and filter trilinearly.
     pub mipmaps: bool,
     /// Linear filtering; `false` for nearest (pixel art, lookup tables).
     pub linear: bool,
     /// What happens outside 0..1.
     pub wrap: Wrap,
+    /// Anisotropic filtering of a linear texture: at most this many samples along the steepest
+    /// axis of a pixel's footprint, 1..=16 (capped at the device's limit). 1, the default, is
+    /// off. More keeps a texture seen at a grazing angle sharp; on lavapipe it is the costliest
+    /// thing a lookup can do (at 16, the showcase's textured crates and cow took half its frame:
+    /// 63 against 32 ms at 800×600), so it is asked for per texture, as in three.js and bevy.
+    pub anisotropy: u8,
 }
 
 impl Default for TextureOptions {
     fn default() -> Self {
-        TextureOptions { srgb: true, mipmaps: true, linear: true, wrap: Wrap::Repeat }
+        TextureOptions { srgb: true, mipmaps: true, linear: true, wrap: Wrap::Repeat, anisotropy: 1 }
     }
 }
+
+/// The most samples [`TextureOptions::anisotropy`] may ask for.
+pub const MAX_ANISOTROPY: u8 = 16;
 
 /// Texture coordinate wrapping.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]

@@ -48,13 +48,13 @@ impl Gfx {
         }
         let atlas = prefilter_atlas(faces, block_height);
         // Repeat: longitude wraps across the seam (the shader keeps latitude inside a block).
-        let options = TextureOptions { srgb: true, mipmaps: false, linear: true, wrap: Wrap::Repeat };
+        let options = TextureOptions { srgb: true, mipmaps: false, linear: true, wrap: Wrap::Repeat, anisotropy: 1 };
         let atlas = self.create_texture(&format!("{name}.environment atlas"), &atlas, options)?;
         let table = self.cached("ibl:split-sum table", || {
             self.create_texture(
                 "split-sum BRDF table",
                 &brdf_table(),
-                TextureOptions { srgb: false, mipmaps: false, linear: true, wrap: Wrap::Clamp },
+                TextureOptions { srgb: false, mipmaps: false, linear: true, wrap: Wrap::Clamp, anisotropy: 1 },
             )
         })?;
         Ok(Environment { atlas, table })

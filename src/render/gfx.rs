@@ -426,8 +426,21 @@ impl Gfx {
 
 fn texture(backend: &dyn Backend, name: &str, width: u32, height: u32, rgba: &[u8], options: TextureOptions) -> Result<Texture> {
     check_rgba(name, width, height, rgba)?;
+    check_options(name, &options)?;
     let gpu = backend.create_texture(name, width, height, rgba, options)?;
     Ok(Texture { alpha: TextureAlpha::of(rgba), gpu })
+}
+
+/// Sampling options the backends can honour: anisotropy 1 (off) ..= 16.
+fn check_options(name: &str, options: &TextureOptions) -> Result<()> {
+    if !(1..=crate::backend::desc::MAX_ANISOTROPY).contains(&options.anisotropy) {
+        return Err(Error::InvalidArgument(format!(
+            "texture {name}: anisotropy {} must be 1 (off) ..= {}",
+            options.anisotropy,
+            crate::backend::desc::MAX_ANISOTROPY
+        )));
+    }
+    Ok(())
 }
 
 /// A path made absolute with links resolved, when it exists (cache keys).

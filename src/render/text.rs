@@ -218,7 +218,8 @@ fn quad(out: &mut Vec<TextVertex>, min: Vec2, max: Vec2, uv: (Vec2, Vec2), color
 }
 
 /// How font atlases are sampled: crisp (nearest), no mips, clamped.
-pub(crate) const ATLAS_OPTIONS: TextureOptions = TextureOptions { srgb: true, mipmaps: false, linear: false, wrap: Wrap::Clamp };
+pub(crate) const ATLAS_OPTIONS: TextureOptions =
+    TextureOptions { srgb: true, mipmaps: false, linear: false, wrap: Wrap::Clamp, anisotropy: 1 };
 
 #[cfg(test)]
 mod tests {

@@ -205,7 +205,7 @@ impl Textures<'_> {
         let image = self.data.images.get(texture.image).ok_or_else(|| bad("its image does not exist"))?;
         let s = texture.sampler;
         // lucerna samplers have one wrap mode and one filter: u's, and linear if either is.
-        let options = TextureOptions { srgb, mipmaps: s.mipmaps, linear: s.mag_linear || s.min_linear, wrap: s.wrap_s };
+        let options = TextureOptions { srgb, mipmaps: s.mipmaps, linear: s.mag_linear || s.min_linear, wrap: s.wrap_s, anisotropy: 1 };
         let made = Arc::new(self.gfx.create_texture(&format!("{}.textures[{}]", self.name, r.texture), image, options)?);
         self.made.insert((r.texture, srgb), made.clone());
         Ok(Some(made))

@@ -70,7 +70,7 @@ fn lucerna_options(options: &egui::TextureOptions) -> TextureOptions {
         egui::TextureWrapMode::Repeat => Wrap::Repeat,
         egui::TextureWrapMode::MirroredRepeat => Wrap::Mirror,
     };
-    TextureOptions { srgb: true, mipmaps: false, linear: options.magnification == egui::TextureFilter::Linear, wrap }
+    TextureOptions { srgb: true, mipmaps: false, linear: options.magnification == egui::TextureFilter::Linear, wrap, anisotropy: 1 }
 }
 
 /// Adds egui's tessellated meshes to the pass's UI batch, in pixels. A mesh naming a texture

@@ -122,8 +122,8 @@ impl TextureMaker {
             gl.sampler_parameter_i32(sampler, glow::TEXTURE_WRAP_S, wrap);
             gl.sampler_parameter_i32(sampler, glow::TEXTURE_WRAP_T, wrap);
             gl.sampler_parameter_i32(sampler, glow::TEXTURE_WRAP_R, wrap);
-            if let (true, Some(max)) = (options.linear, self.max_anisotropy) {
-                gl.sampler_parameter_f32(sampler, glow::TEXTURE_MAX_ANISOTROPY_EXT, max.min(16.0));
+            if let (true, true, Some(max)) = (options.linear, options.anisotropy > 1, self.max_anisotropy) {
+                gl.sampler_parameter_f32(sampler, glow::TEXTURE_MAX_ANISOTROPY_EXT, max.min(f32::from(options.anisotropy)));
             }
             let handle = TextureHandle { image: u64::from(texture.0.get()), sampler: u64::from(sampler.0.get()) };
             let object = GlTexture { texture, sampler, garbage: self.garbage.clone() };

@@ -144,9 +144,10 @@ impl Device {
         }
     }
 
-    /// Creates a sampler: `linear` (with trilinear mips and anisotropy where the device has it)
-    /// or nearest filtering, and the given wrap mode.
-    pub fn create_sampler(&self, name: &str, linear: bool, wrap: vk::SamplerAddressMode) -> Result<vk::Sampler> {
+    /// Creates a sampler: `linear` (trilinear mips, and up to `anisotropy` samples where it is
+    /// above 1 and the device filters anisotropically) or nearest filtering, and the given wrap
+    /// mode.
+    pub fn create_sampler(&self, name: &str, linear: bool, wrap: vk::SamplerAddressMode, anisotropy: u8) -> Result<vk::Sampler> {
         let filter = if linear { vk::Filter::LINEAR } else { vk::Filter::NEAREST };
         let mip = if linear { vk::SamplerMipmapMode::LINEAR } else { vk::SamplerMipmapMode::NEAREST };
         let mut info = vk::SamplerCreateInfo::default()
@@ -157,8 +158,8 @@ impl Device {
             .address_mode_v(wrap)
             .address_mode_w(wrap)
             .max_lod(vk::LOD_CLAMP_NONE);
-        if let (true, Some(max)) = (linear, self.features.max_anisotropy) {
-            info = info.anisotropy_enable(true).max_anisotropy(max.min(16.0));
+        if let (true, true, Some(max)) = (linear, anisotropy > 1, self.features.max_anisotropy) {
+            info = info.anisotropy_enable(true).max_anisotropy(max.min(f32::from(anisotropy)));
         }
         // SAFETY: valid create info; anisotropy only when the feature is enabled.
         let sampler = unsafe { self.raw.create_sampler(&info, None) }.vk("vkCreateSampler", name)?;

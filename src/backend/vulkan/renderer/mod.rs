@@ -218,8 +218,10 @@ impl Backend for VulkanGfx {
     fn create_texture(&self, name: &str, width: u32, height: u32, rgba: &[u8], options: TextureOptions) -> Result<GpuTexture> {
         let image: Owned<RawImage> =
             Owned::new(&self.device, self.device.create_texture(name, width, height, rgba, options.srgb, options.mipmaps)?);
-        let sampler =
-            Owned::new(&self.device, self.device.create_sampler(&format!("{name}.sampler"), options.linear, map::wrap(options.wrap))?);
+        let sampler = Owned::new(
+            &self.device,
+            self.device.create_sampler(&format!("{name}.sampler"), options.linear, map::wrap(options.wrap), options.anisotropy)?,
+        );
         let handle = TextureHandle { image: image.view.as_raw(), sampler: sampler.as_raw() };
         let mip_levels = image.mip_levels;
         Ok(GpuTexture { handle, width, height, mip_levels, object: Box::new((image, sampler)) })
@@ -228,8 +230,10 @@ impl Backend for VulkanGfx {
     fn create_cube_texture(&self, name: &str, size: u32, faces: &[u8], options: TextureOptions) -> Result<GpuTexture> {
         let image: Owned<RawImage> =
             Owned::new(&self.device, self.device.create_cube_texture(name, size, faces, options.srgb, options.mipmaps)?);
-        let sampler =
-            Owned::new(&self.device, self.device.create_sampler(&format!("{name}.sampler"), options.linear, map::wrap(options.wrap))?);
+        let sampler = Owned::new(
+            &self.device,
+            self.device.create_sampler(&format!("{name}.sampler"), options.linear, map::wrap(options.wrap), options.anisotropy)?,
+        );
         let handle = TextureHandle { image: image.view.as_raw(), sampler: sampler.as_raw() };
         let mip_levels = image.mip_levels;
         Ok(GpuTexture { handle, width: size, height: size, mip_levels, object: Box::new((image, sampler)) })

@@ -119,7 +119,7 @@ impl SceneRenderer {
         let sky_map_layout = device.create_set_layout("sky.map layout", &[(0, vk::DescriptorType::COMBINED_IMAGE_SAMPLER, f)])?;
         let fallback = (
             Owned::new(&device, device.create_texture("scene.fallback texture", 1, 1, &[255; 4], false, false)?),
-            Owned::new(&device, device.create_sampler("scene.fallback sampler", true, vk::SamplerAddressMode::CLAMP_TO_EDGE)?),
+            Owned::new(&device, device.create_sampler("scene.fallback sampler", true, vk::SamplerAddressMode::CLAMP_TO_EDGE, 1)?),
         );
         let mut renderer = SceneRenderer {
             fallback,
@@ -418,7 +418,7 @@ impl SceneRenderer {
                 ..Default::default()
             })?;
             let pipeline = Owned::new(&self.device, pipeline);
-            let sampler = self.device.create_sampler("shadow insets.sampler", false, vk::SamplerAddressMode::CLAMP_TO_EDGE)?;
+            let sampler = self.device.create_sampler("shadow insets.sampler", false, vk::SamplerAddressMode::CLAMP_TO_EDGE, 1)?;
             self.insets = Some((pipeline, Owned::new(&self.device, sampler)));
         }
         let Some((pipeline, sampler)) = &self.insets else { return Ok(()) };
