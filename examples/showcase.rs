@@ -212,16 +212,21 @@ impl Showcase {
         let sun = graph.get_mut(sun)?;
         sun.light = Some(Light::directional(Vec3::new(-0.45, -0.75, -0.5)).with_color(Vec3::new(1.0, 0.94, 0.85)).with_intensity(2.2));
         // The sun's one shadow map covers the island and what stands on it: it does not follow
-        // the orbiting camera, so it is drawn once (as is the still spot light's).
+        // the orbiting camera, so it is drawn once (as is the still spot light's). Both take the
+        // nearest texel's comparison: their texels are about a pixel wide at 800×600, so edges
+        // look as filtered ones do, and a lookup costs one texel read instead of four.
         let half = ISLAND * 0.5;
         let region = Bounds { min: Vec3::new(-half, low - 0.5, -half), max: Vec3::new(half, high + 2.0, half) };
-        (sun.casts_shadows, sun.shadow) =
-            (true, ShadowSettings { resolution: Some(2048), region: Some(region), ..ShadowSettings::default() });
+        (sun.casts_shadows, sun.shadow) = (
+            true,
+            ShadowSettings { resolution: Some(2048), region: Some(region), filter: ShadowFilter::Nearest, ..ShadowSettings::default() },
+        );
         let spot_light = graph.add(Some(lights), "spot light", at(Vec3::ZERO, Quat::IDENTITY, 1.0))?;
         let spot_light = graph.get_mut(spot_light)?;
         let lamp = centre + Vec3::new(2.5, 5.0, 3.0);
         spot_light.light = Some(Light::spot(lamp, (centre - lamp).normalize()).with_color(Vec3::new(1.0, 0.75, 0.5)).with_intensity(6.0));
-        (spot_light.casts_shadows, spot_light.shadow) = (true, ShadowSettings { resolution: Some(1024), ..ShadowSettings::default() });
+        (spot_light.casts_shadows, spot_light.shadow) =
+            (true, ShadowSettings { resolution: Some(1024), filter: ShadowFilter::Nearest, ..ShadowSettings::default() });
         let environment = Arc::new(sky_environment(gfx, &sky())?);
         let camera =
             OrbitCamera { target: centre + Vec3::new(-1.2, 0.5, 0.0), distance: 17.0, yaw: 35.0, pitch: 27.0, ..Default::default() };

@@ -334,6 +334,34 @@ fn the_tent_filter_softens_shadow_edges_over_more_pixels_than_the_bilinear_one()
     }
 }
 
+#[test]
+fn the_nearest_filter_casts_the_same_shadow_with_hard_edges() {
+    let camera = camera();
+    for (name, light) in lights() {
+        let (off, unshadowed) = (render(light, Lit::Off, camera), render(light, Lit::Unshadowed, camera));
+        let bilinear = render(light, Lit::Filtered(ShadowFilter::Bilinear, true), camera);
+        let nearest = render(light, Lit::Filtered(ShadowFilter::Nearest, true), camera);
+        // How much light the shadow takes, summed over the pixels the light reaches (1 a pixel
+        // fully shadowed): bilinear filtering spreads an edge, it keeps the amount.
+        let taken = |image: &RgbaImage| {
+            off.enumerate_pixels()
+                .map(|(x, y, _)| {
+                    let (o, u, s) = (rgb(&off, (x, y))[1], rgb(&unshadowed, (x, y))[1], rgb(image, (x, y))[1]);
+                    if u - o > 20 { ((u - s) as f32 / (u - o) as f32).clamp(0.0, 1.0) } else { 0.0 }
+                })
+                .sum::<f32>()
+        };
+        let (soft, hard) = (taken(&bilinear), taken(&nearest));
+        assert!(soft > 40.0, "{name}: a shadow to compare ({soft} pixels' worth)");
+        // (Spot and point: within 5%; the sun's 64² cascade has texels several pixels wide, and
+        // whole texels add up to a third more.)
+        assert!((hard - soft).abs() < 0.4 * soft, "{name}: light taken: nearest {hard:.0} pixels' worth, bilinear {soft:.0}");
+        // Hard edges: no pixel between lit and shadowed (bilinear's edge has hundreds).
+        let (edge, soft_edge) = (penumbra(&off, &unshadowed, &nearest), penumbra(&off, &unshadowed, &bilinear));
+        assert!(edge * 20 <= soft_edge && soft_edge > 20, "{name}: penumbra pixels: nearest {edge}, bilinear {soft_edge}");
+    }
+}
+
 /// A ground under a sun straight above, and a cut-out quad hovering over it whose texture is
 /// transparent on its left half (u < 0.5) and opaque on its right.
 struct Leaf {

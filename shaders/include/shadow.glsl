@@ -35,9 +35,15 @@ layout(constant_id = 15) const bool DEBUG_CASCADES = false;
 // for the d-th directional light, 4 + p for the p-th point light, 8 + s for the s-th spot light
 // (backend::batch::LightLayout::tent).
 layout(constant_id = 17) const uint SHADOW_TENT = 0u;
+// Which take the nearest texel's comparison alone (ShadowFilter::Nearest), bits as above.
+layout(constant_id = 21) const uint SHADOW_NEAREST = 0u;
 
 bool filters_tent(uint bit) {
     return ((SHADOW_TENT >> bit) & 1u) != 0u;
+}
+
+bool filters_nearest(uint bit) {
+    return ((SHADOW_NEAREST >> bit) & 1u) != 0u;
 }
 
 // Layer coordinates `xy` of the view with `params` kept two of its texels inside it (the map
@@ -101,10 +107,25 @@ float params_visibility_bilinear(vec4 params, vec3 coords) {
     return layer < 0.0 ? 1.0 : weigh_gather(lit, f);
 }
 
-// The view at `index`, filtered with the tent or bilinearly.
-float view_visibility(int index, vec3 coords, bool tent) {
-    vec4 params = shadow_views[index].params;
-    return tent ? params_visibility(params, coords) : params_visibility_bilinear(params, coords);
+// ShadowFilter::Nearest: the comparison of the texel `coords` falls in, by the sampler (nearest
+// filtering): one texel read, the cheapest lookup.
+float params_visibility_nearest(vec4 params, vec3 coords) {
+    float lit = texture(shadow_maps, vec4(coords.xy, params.x, coords.z));
+    return params.x < 0.0 ? 1.0 : lit;
+}
+
+// The view with `params` filtered as light bit `bit` asks (SHADOW_NEAREST, SHADOW_TENT, else
+// bilinear).
+float filtered_visibility(vec4 params, vec3 coords, uint bit) {
+    if (filters_nearest(bit)) {
+        return params_visibility_nearest(params, coords);
+    }
+    return filters_tent(bit) ? params_visibility(params, coords) : params_visibility_bilinear(params, coords);
+}
+
+// The view at `index`, filtered as light bit `bit` asks.
+float view_visibility(int index, vec3 coords, uint bit) {
+    return filtered_visibility(shadow_views[index].params, coords, bit);
 }
 
 // A directional light's cascade for `world`: the first whose end along the camera's axis lies
@@ -136,7 +157,7 @@ float directional_visibility(Light light, uint d, vec3 world, vec3 n) {
     // construction.)
     bool outside = any(lessThan(coords, vec3(0.0))) || any(greaterThan(coords, vec3(params.y, params.y, 1.0)));
     coords.xy = inside_view(params, coords.xy);
-    float lit = filters_tent(d) ? params_visibility(params, coords) : params_visibility_bilinear(params, coords);
+    float lit = filtered_visibility(params, coords, d);
     return chosen < 0 || outside ? 1.0 : lit;
 }
 
@@ -150,7 +171,7 @@ vec3 cascade_tint(int i) {
 float spot_visibility(Light light, uint s, vec3 world, vec3 n) {
     int index = CASCADE_SLOTS * int(SHADOWED_DIRECTIONAL) + int(s);
     vec3 coords = view_coords(index, world, n, distance(light.position.xyz, world));
-    return view_visibility(index, coords, filters_tent(8u + s));
+    return view_visibility(index, coords, 8u + s);
 }
 
 // The `p`-th shadowed point light's cube face along the major axis from the light
@@ -168,7 +189,7 @@ float point_visibility(Light light, uint p, vec3 world, vec3 n) {
     }
     int index = CASCADE_SLOTS * int(SHADOWED_DIRECTIONAL) + int(SHADOWED_SPOT) + 6 * int(p) + face;
     vec3 coords = view_coords(index, world, n, length(d));
-    return view_visibility(index, coords, filters_tent(4u + p));
+    return view_visibility(index, coords, 4u + p);
 }
 
 #endif

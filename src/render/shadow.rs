@@ -116,6 +116,11 @@ pub enum ShadowFilter {
     /// `shadows` bench scene's shadows take 0.44 of its frame with it, 0.33 with
     /// [`ShadowFilter::Bilinear`].
     Tent,
+    /// The nearest texel's comparison alone: hard edges, stepped where a map texel covers
+    /// several pixels. One depth comparison per pixel, the cheapest lookup: on lavapipe it
+    /// takes a tenth off the showcase's frame against [`ShadowFilter::Bilinear`] (its maps'
+    /// texels are about a pixel wide there, so the edges look the same).
+    Nearest,
 }
 
 impl Default for ShadowSettings {
@@ -224,8 +229,13 @@ pub(crate) fn plan(batch: &mut SceneBatch, lights: &[ShadowedLight], bounds_know
             *slot = view;
         }
         if let Some(gpu) = batch.lights.get_mut(shadowed.index) {
-            let tent = shadowed.settings.filter == ShadowFilter::Tent;
-            gpu.shadow = Vec4::new(first as f32, count as f32, f32::from(u8::from(tent)), 0.0);
+            // backend::batch::GpuLight::shadow: z the filter (0 bilinear, 1 tent, 2 nearest).
+            let filter = match shadowed.settings.filter {
+                ShadowFilter::Bilinear => 0.0,
+                ShadowFilter::Tent => 1.0,
+                ShadowFilter::Nearest => 2.0,
+            };
+            gpu.shadow = Vec4::new(first as f32, count as f32, filter, 0.0);
         }
     }
     // Casters drawn before the first shadowed light were not tracked: draw the maps anew.

@@ -114,7 +114,8 @@ pub struct GpuLight {
     /// cos(inner), cos(outer), 1/range (> 0: a `(1 − d/range)²` window), 1/(cos(inner) −
     /// cos(outer)) (spot lights).
     pub cone: Vec4,
-    /// x its first shadow view (< 0: casts none), y how many (cascades; 6 cube faces; 1).
+    /// x its first shadow view (< 0: casts none), y how many (cascades; 6 cube faces; 1), z
+    /// its filter (0 bilinear, 1 tent, 2 nearest: `render::shadow::ShadowFilter`).
     pub shadow: Vec4,
 }
 
@@ -168,12 +169,15 @@ pub struct LightLayout {
     /// `d` for the `d`-th shadowed directional light, `4 + p` for the `p`-th point light,
     /// `8 + s` for the `s`-th spot light (`SHADOW_TENT` in `shaders/include/shadow.glsl`).
     pub tent: u32,
+    /// Which shadowed lights take the nearest texel's comparison alone
+    /// (`render::shadow::ShadowFilter::Nearest`), bits as [`Self::tent`]'s (`SHADOW_NEAREST`).
+    pub nearest: u32,
 }
 
 impl LightLayout {
     /// The lit shaders' light, fog, shadow, debug-view and tonemap specialization constants
-    /// and image-based light (ids 4–9, 11–15, 17, 19, 20).
-    pub fn specialization(&self) -> [(u32, u32); 14] {
+    /// and image-based light (ids 4–9, 11–15, 17, 19–21).
+    pub fn specialization(&self) -> [(u32, u32); 15] {
         let count = |n: u32| if n > MAX_FIXED_LIGHTS { LIGHTS_DYNAMIC } else { n };
         [
             (4, count(self.counts[0])),
@@ -190,17 +194,21 @@ impl LightLayout {
             (17, self.tent),
             (19, self.tonemap),
             (20, self.ibl as u32),
+            (21, self.nearest),
         ]
     }
 }
 
 /// A scene pipeline's specialization constants: `(constant_id, value)`.
-pub type SceneSpecialization = [(u32, u32); 21];
+pub type SceneSpecialization = [(u32, u32); 22];
 
 /// All specialization constants of a scene pipeline: the draw's and the frame's lights'.
 pub fn scene_specialization(key: &PipelineKey, lights: &LightLayout) -> SceneSpecialization {
     let (k, l) = (key.specialization(), lights.specialization());
-    [k[0], k[1], k[2], k[3], k[4], k[5], k[6], l[0], l[1], l[2], l[3], l[4], l[5], l[6], l[7], l[8], l[9], l[10], l[11], l[12], l[13]]
+    [
+        k[0], k[1], k[2], k[3], k[4], k[5], k[6], l[0], l[1], l[2], l[3], l[4], l[5], l[6], l[7], l[8], l[9], l[10], l[11], l[12], l[13],
+        l[14],
+    ]
 }
 
 /// A light's kind as `shaders/include/phong.glsl` numbers it: 0 directional, 1 point, 2 spot.
@@ -681,13 +689,14 @@ impl SceneBatch {
         [count(0), count(1), count(2)]
     }
 
-    /// [`LightLayout::tent`]: the shadowed lights of each kind come first, in order.
-    fn tent_filters(&self) -> u32 {
+    /// [`LightLayout::tent`] (`filter` 1) or [`LightLayout::nearest`] (2): the shadowed lights
+    /// of each kind come first, in order.
+    fn filter_bits(&self, filter: f32) -> u32 {
         let mut rank = [0u32; 3];
         let mut bits = 0;
         for l in self.lights.iter().filter(|l| casts(l)) {
             let kind = light_kind(l).min(2) as usize;
-            if l.shadow.z > 0.5 {
+            if (l.shadow.z - filter).abs() < 0.5 {
                 bits |= 1 << ([0, 4, 8][kind] + rank[kind]);
             }
             rank[kind] += 1;
@@ -735,7 +744,8 @@ impl SceneBatch {
             debug_cascades: self.debug_cascades,
             tonemap: self.tonemap.0,
             ibl: self.environment.1 > 0.0,
-            tent: self.tent_filters(),
+            tent: self.filter_bits(1.0),
+            nearest: self.filter_bits(2.0),
         }
     }
 }
@@ -785,11 +795,15 @@ mod tests {
             shadow: Vec4::new(0.0, 1.0, f32::from(u8::from(tent)), 0.0),
         };
         let mut batch = SceneBatch::default();
-        // Directional (bilinear), directional (tent), point (tent), spot (tent), unshadowed point.
+        // Directional (bilinear), directional (tent), point (tent), spot (tent), unshadowed
+        // point, then a nearest-filtered directional and spot.
         batch.lights.extend([light(0.0, false), light(0.0, true), light(1.0, true), light(2.0, true)]);
         batch.lights.push(GpuLight { shadow: GpuLight::NO_SHADOW, ..light(1.0, false) });
+        let nearest = |kind: f32| GpuLight { shadow: Vec4::new(0.0, 1.0, 2.0, 0.0), ..light(kind, false) };
+        batch.lights.extend([nearest(0.0), nearest(2.0)]);
         batch.prepare(&mut Vec::new());
         assert_eq!(batch.light_layout().tent, 1 << 1 | 1 << 4 | 1 << 8);
+        assert_eq!(batch.light_layout().nearest, 1 << 2 | 1 << 9, "the third directional light and the second spot");
     }
 
     #[test]
@@ -822,12 +836,11 @@ mod tests {
                 tonemap: 0,
                 ibl: false,
                 tent: 0,
+                nearest: 0,
             }
         );
-        assert_eq!(
-            layout.specialization(),
-            [(4, 1), (5, 2), (6, 1), (7, 0), (8, 0), (9, 0), (11, 0), (12, 0), (13, 0), (14, 0), (15, 0), (17, 0), (19, 0), (20, 0)]
-        );
+        let expected = [(4, 1), (5, 2), (6, 1), (7, 0), (8, 0), (9, 0), (11, 0), (12, 0), (13, 0), (14, 0), (15, 0), (17, 0), (19, 0)];
+        assert_eq!(layout.specialization(), [&expected[..], &[(20, 0), (21, 0)]].concat().as_slice());
         batch.lights = (0..200).map(|i| light(1.0, i as f32)).collect();
         let many = batch.light_layout();
         let expected = LightLayout {
@@ -841,6 +854,7 @@ mod tests {
             tonemap: 0,
             ibl: false,
             tent: 0,
+            nearest: 0,
         };
         assert_eq!(many, expected);
         assert_eq!(many.specialization()[1], (5, u32::MAX), "many point lights: the count is read at run time");
