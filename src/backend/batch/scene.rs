@@ -839,8 +839,10 @@ mod tests {
                 nearest: 0,
             }
         );
-        let expected = [(4, 1), (5, 2), (6, 1), (7, 0), (8, 0), (9, 0), (11, 0), (12, 0), (13, 0), (14, 0), (15, 0), (17, 0), (19, 0)];
-        assert_eq!(layout.specialization(), [&expected[..], &[(20, 0), (21, 0)]].concat().as_slice());
+        // The light counts fixed, every other constant off.
+        let specialization = layout.specialization();
+        assert_eq!(specialization[..3], [(4, 1), (5, 2), (6, 1)]);
+        assert_eq!(specialization[3..], [7, 8, 9, 11, 12, 13, 14, 15, 17, 19, 20, 21].map(|id| (id, 0)));
         batch.lights = (0..200).map(|i| light(1.0, i as f32)).collect();
         let many = batch.light_layout();
         let expected = LightLayout {
