@@ -1,7 +1,20 @@
 //! Polygon triangulation by ear clipping on the polygon's own plane, so concave faces (which a
 //! triangle fan gets wrong) become triangles that cover exactly the polygon's area.
+//!
+//! Small faces (the n-gons models are made of) are clipped here, an ear at a time: simple, and
+//! quadratic in the corners. A face of more than [`SMALL_FACE`] corners — a scanned outline, a
+//! hostile file's one face of 200,000 — is cut into monotone pieces by a sweep (`monotone.rs`):
+//! O(n log n) whatever its shape. (Ear clipping with a z-order hash, as mapbox's earcut does,
+//! is fast on most outlines but quadratic on a star, whose ears are long slivers: 9 s for
+//! 200,000 corners.)
+
+mod monotone;
+mod status;
 
 use glam::{Vec2, Vec3};
+
+/// Most corners a face may have to be clipped here rather than by `earcut`.
+pub const SMALL_FACE: usize = 64;
 
 /// Triangulates a simple polygon given by its corners in order. Returns index triples into
 /// `points`, with the polygon's own winding. Degenerate input (collinear, self-intersecting)
@@ -27,6 +40,10 @@ pub fn triangulate(points: &[Vec3]) -> Vec<[usize; 3]> {
     let u = normal.any_orthonormal_vector();
     let v = normal.cross(u);
     let flat: Vec<Vec2> = points.iter().map(|p| Vec2::new(p.dot(u), p.dot(v))).collect();
+    if n > SMALL_FACE {
+        let wide: Vec<glam::DVec2> = flat.iter().map(|p| p.as_dvec2()).collect();
+        return monotone::triangulate(&wide);
+    }
 
     let mut remaining: Vec<usize> = (0..n).collect();
     let mut triangles = Vec::with_capacity(n - 2);
@@ -138,6 +155,74 @@ mod tests {
             })
             .sum();
         assert!((total - 12.0).abs() < 1e-4, "16 minus the 4 of the hole: {total}");
+    }
+
+    /// Triangles of `points` (on z = 0) checked to keep the winding and to cover exactly the
+    /// polygon's area (so none overlaps another or lies outside), with n − 2 of them.
+    fn assert_exact_cover(points: &[Vec3], what: &str) {
+        let flat: Vec<Vec2> = points.iter().map(|p| p.truncate()).collect();
+        let tris = triangulate(points);
+        assert_eq!(tris.len(), points.len() - 2, "{what}: a simple polygon of n corners is n - 2 triangles");
+        let mut total = 0.0f64;
+        for t in &tris {
+            // Three corners on one line (an edge split by a corner) make a triangle of no area
+            // (or a rounding error's worth either way).
+            let a = area2(&t.map(|i| flat[i]));
+            assert!(a > -1e-6, "{what}: triangle {t:?} is not counter-clockwise ({a})");
+            total += f64::from(a);
+        }
+        let polygon = f64::from(area2(&flat));
+        assert!((total - polygon).abs() < 1e-4 * polygon, "{what}: triangles cover {total}, the polygon {polygon}");
+    }
+
+    #[test]
+    fn a_large_star_and_a_large_comb_are_covered_exactly() {
+        // A star of 20,000 corners alternating between radii 1 and 0.5: every other corner reflex.
+        let n = 20_000;
+        let star: Vec<Vec3> = (0..n)
+            .map(|i| {
+                let (s, c) = (std::f32::consts::TAU * i as f32 / n as f32).sin_cos();
+                let r = if i % 2 == 0 { 1.0 } else { 0.5 };
+                Vec3::new(r * c, r * s, 0.0)
+            })
+            .collect();
+        assert_exact_cover(&star, "star");
+        // A comb: a base from (teeth, 0) to (0, 0), then 2,000 teeth of height 10 one unit apart.
+        let teeth = 2_000;
+        let mut comb = vec![Vec3::new(2.0 * teeth as f32, 0.0, 0.0), Vec3::new(2.0 * teeth as f32, 1.0, 0.0)];
+        for k in (0..teeth).rev() {
+            let x = 2.0 * k as f32;
+            comb.extend([
+                Vec3::new(x + 1.5, 1.0, 0.0),
+                Vec3::new(x + 1.5, 10.0, 0.0),
+                Vec3::new(x + 0.5, 10.0, 0.0),
+                Vec3::new(x + 0.5, 1.0, 0.0),
+            ]);
+        }
+        comb.extend([Vec3::new(0.0, 1.0, 0.0), Vec3::new(0.0, 0.0, 0.0)]);
+        assert!(comb.len() > SMALL_FACE);
+        assert_exact_cover(&comb, "comb");
+        // The same comb seen from below (clockwise on z = 0) keeps its own winding.
+        let reversed: Vec<Vec3> = comb.iter().rev().copied().collect();
+        for [a, b, c] in triangulate(&reversed) {
+            assert!((reversed[b] - reversed[a]).cross(reversed[c] - reversed[a]).z <= 0.0, "winding flipped");
+        }
+    }
+
+    #[test]
+    fn large_and_small_faces_agree_on_the_area() {
+        // A concave 64-gon (the clipper here) and the same outline with its edges split (earcut).
+        let outline: Vec<Vec3> = (0..64)
+            .map(|i| {
+                let (s, c) = (std::f32::consts::TAU * i as f32 / 64.0).sin_cos();
+                let r = 1.0 + 0.4 * ((i % 4) as f32 - 1.5);
+                Vec3::new(r * c, r * s, 0.0)
+            })
+            .collect();
+        let split: Vec<Vec3> =
+            (0..128).map(|i| if i % 2 == 0 { outline[i / 2] } else { (outline[i / 2] + outline[(i / 2 + 1) % 64]) * 0.5 }).collect();
+        assert_exact_cover(&outline, "64-gon");
+        assert_exact_cover(&split, "128-gon");
     }
 
     #[test]
