@@ -1,13 +1,16 @@
-//! A model viewer: `cargo run --release --example viewer -- PATH.obj|PATH.gltf|PATH.glb [--texture PATH.png] [--normals flat]`.
+//! A model viewer: `cargo run --release --example viewer -- PATH.obj|PATH.gltf|PATH.glb [--texture PATH.png] [--normals flat]
+//! [--references anywhere]`.
 //! Loads an OBJ (materials and textures included) or a glTF file (its default scene as a node
 //! tree, playing its first animation), frames it with an orbit camera (drag to rotate, wheel to
 //! zoom) and lights it (with the file's own lights when it has some). `N` shows the node tree.
-//! `--headless --out x.png` renders it to a file.
+//! `--headless --out x.png` renders it to a file. The files a model names must lie inside its
+//! folder (`--references anywhere`, or a list of further folders, for models you trust).
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::sync::Arc;
 
+use lucerna::asset::{GltfOptions, ReferencePolicy};
 use lucerna::prelude::*;
 use lucerna::render::{Environment, TextStyle};
 use lucerna::scene::{GltfInstance, GltfScene, LocalTransform, ModelOptions, NodeId, SceneGraph};
@@ -28,7 +31,7 @@ impl Viewer {
         let is_gltf =
             path.extension().and_then(|e| e.to_str()).is_some_and(|e| e.eq_ignore_ascii_case("gltf") || e.eq_ignore_ascii_case("glb"));
         let gltf = if is_gltf {
-            let scene = GltfScene::load(gfx, path)?;
+            let scene = GltfScene::load_with(gfx, path, &GltfOptions { references: options.references.clone(), limits: options.limits })?;
             let instance = scene.instantiate(&mut graph, None, &path.display().to_string(), scene.data.default_scene)?;
             // Image-based light from a neutral studio: metals need something to reflect.
             Some((scene, instance, gfx.studio_environment()?))
@@ -132,12 +135,19 @@ pub fn settings() -> Settings {
 
 #[allow(dead_code)] // unused when tests include this file as a module
 fn main() -> ExitCode {
-    let usage = "PATH.obj|PATH.gltf|PATH.glb [--texture PATH.png] [--normals smooth|flat]";
-    let cli = lucerna::app::Cli { usage, options: &["texture", "normals"], positional: 1 };
+    let usage = "PATH.obj|PATH.gltf|PATH.glb [--texture PATH.png] [--normals smooth|flat] [--references confined|anywhere|DIR[:DIR..]]";
+    let cli = lucerna::app::Cli { usage, options: &["texture", "normals", "references"], positional: 1 };
     lucerna::run_main_with(settings(), cli, |args| {
         let path = args.positional.first().map(PathBuf::from).ok_or_else(|| lucerna::Error::InvalidArgument(format!("usage: {usage}")))?;
         let flat_normals = args.choice("normals", &["smooth", "flat"])? == "flat";
-        let options = ModelOptions { diffuse_map: args.extra("texture").map(PathBuf::from), flat_normals };
+        // Files a model names stay in its folder unless the user trusts it to reach further.
+        let references = match args.extra("references") {
+            None | Some("confined") => ReferencePolicy::Confined,
+            Some("anywhere") => ReferencePolicy::Anywhere,
+            Some(folders) => ReferencePolicy::Within(std::env::split_paths(folders).collect()),
+        };
+        let options =
+            ModelOptions { diffuse_map: args.extra("texture").map(PathBuf::from), flat_normals, references, ..Default::default() };
         Ok(move |gfx: &mut Gfx| Viewer::new(gfx, &path, &options))
     })
 }

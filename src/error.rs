@@ -101,6 +101,37 @@ pub enum Error {
         /// What is wrong.
         reason: String,
     },
+    /// A model names a file its [`ReferencePolicy`](crate::asset::ReferencePolicy) does not let
+    /// it read: an absolute path, a `..` or a symbolic link that leads outside its folder, a
+    /// `file://` URI. Nothing was read from it.
+    #[error("{}: {at}: `{reference}` {reason}", model.display())]
+    Reference {
+        /// The model file (or material library) that names it.
+        model: PathBuf,
+        /// Where it is named: a JSON path (`images[2].uri`) or a line (`line 3 (mtllib)`).
+        at: String,
+        /// The reference as the file writes it.
+        reference: String,
+        /// Why it is refused.
+        reason: String,
+    },
+    /// A load went past one of its [`LoadLimits`](crate::asset::LoadLimits): the file, where,
+    /// which limit and by how much. Nothing past the limit was read or allocated.
+    #[error("{}: {at}: {reason}", path.display())]
+    Limit {
+        /// The file being loaded.
+        path: PathBuf,
+        /// Where in it (a JSON path, a line, or the file itself).
+        at: String,
+        /// The `LoadLimits` field passed (`decoded_bytes`).
+        limit: &'static str,
+        /// What the load would have used with it.
+        value: u64,
+        /// The limit's value.
+        max: u64,
+        /// What asked for it, the value and the limit, in words.
+        reason: String,
+    },
     /// A shader module is malformed or does not match what the host expects.
     #[error("shader {name}: {reason}")]
     Shader {

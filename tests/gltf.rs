@@ -249,7 +249,7 @@ fn mutated_files_fail_cleanly() {
             let result = std::panic::catch_unwind(|| lucerna::asset::gltf::parse_gltf(&name, &mutated, &folder));
             match result {
                 Ok(Ok(_)) => ok += 1,
-                Ok(Err(lucerna::Error::Gltf { at, reason, .. })) => {
+                Ok(Err(lucerna::Error::Gltf { at, reason, .. } | lucerna::Error::Limit { at, reason, .. })) => {
                     assert!(!at.is_empty() && !reason.is_empty(), "{name}: empty location or reason");
                     failed += 1;
                 }

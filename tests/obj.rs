@@ -126,7 +126,8 @@ fn concave_faces_are_covered_exactly() {
 #[test]
 fn missing_normals_are_generated_smooth_or_flat() {
     let smooth = load("spot/spot_triangulated.obj");
-    let flat = load_obj(data("spot/spot_triangulated.obj"), &ObjOptions { flat_normals: true }).unwrap_or_else(|e| panic!("{e}"));
+    let flat = load_obj(data("spot/spot_triangulated.obj"), &ObjOptions { flat_normals: true, ..Default::default() })
+        .unwrap_or_else(|e| panic!("{e}"));
     assert_eq!(triangle_count(&smooth), 5856);
     assert_eq!(flat.meshes[0].data.positions.len(), 5856 * 3, "flat normals unshare vertices");
     assert!(smooth.meshes[0].data.positions.len() < flat.meshes[0].data.positions.len());

@@ -1,7 +1,170 @@
-//! MTL texture statements: `map_Kd -s 2 2 1 wood.png`. tobj hands over everything after the
-//! keyword; this splits the options (the MTL spec's, with their argument counts) from the
-//! file name, which may contain spaces, and keeps the one lucerna uses: `-bm`, the bump
-//! (normal map) multiplier.
+//! MTL material libraries: read for tobj as an OBJ names them (confined to the model's folder,
+//! bounded by the load's limits), and their materials turned into [`MaterialData`] with every
+//! texture path resolved under the same confinement. Texture statements (`map_Kd -s 2 2 1
+//! wood.png`) are split here into options (the MTL spec's, with their argument counts) and the
+//! file name, which may contain spaces; the option lucerna uses is `-bm`, the bump (normal map)
+//! multiplier.
+
+use std::path::{Path, PathBuf};
+
+use glam::Vec3;
+
+use super::file::{self, FileError};
+use super::limits::Budget;
+use super::obj::MaterialData;
+use super::obj_text::{census, decode, material_statement_line};
+use super::reference::Confinement;
+use crate::error::{Error, Result};
+
+/// Bytes one parsed material may take (tobj's `Material`, its strings and parameter map).
+const MATERIAL_BYTES: u64 = 512;
+
+/// The material libraries of one OBJ load, read as tobj asks for them.
+pub(crate) struct Libraries<'a> {
+    /// The OBJ file.
+    model: &'a Path,
+    confinement: &'a Confinement,
+    /// The line of each `mtllib` statement, in order (tobj asks in the same order).
+    lines: Vec<usize>,
+    /// How many tobj has asked for.
+    asked: usize,
+    /// Those read, in the order tobj appended their materials.
+    read: Vec<Library>,
+    /// The first failure that ends the load (tobj only hears that a library failed).
+    failure: Option<Error>,
+}
+
+/// One library read.
+struct Library {
+    /// Where it is (canonical).
+    path: PathBuf,
+    /// Its text, for the lines of statements.
+    text: String,
+    /// How many materials tobj made from it.
+    materials: usize,
+}
+
+impl<'a> Libraries<'a> {
+    /// The libraries of `model`, whose `mtllib` statements are on `lines`.
+    pub fn new(model: &'a Path, confinement: &'a Confinement, lines: Vec<usize>) -> Self {
+        Libraries { model, confinement, lines, asked: 0, read: Vec::new(), failure: None }
+    }
+
+    /// What tobj's material loader returns for the `mtllib` naming `reference`: the library
+    /// parsed, or a failure (a missing file is a warning, and the model loads with default
+    /// materials; anything else ends the load, as [`Libraries::materials`] reports).
+    pub fn load(&mut self, reference: &Path, budget: &mut Budget) -> tobj::MTLLoadResult {
+        let line = self.lines.get(self.asked).copied();
+        self.asked += 1;
+        let at = line.map_or_else(|| "mtllib".to_string(), |l| format!("line {l} (mtllib)"));
+        let raw = reference.to_string_lossy();
+        let fail = |this: &mut Self, e: Error| {
+            this.failure.get_or_insert(e);
+            Err(tobj::LoadError::OpenFileFailed)
+        };
+        let path = match self.confinement.resolve(self.confinement.folder(), &normalize_path(&raw)) {
+            Ok(path) => path,
+            Err(reason) => {
+                let refused = Error::Reference { model: self.model.to_path_buf(), at, reference: raw.into_owned(), reason };
+                return fail(self, refused);
+            }
+        };
+        let bytes = match file::read(&path, budget) {
+            Ok(bytes) => bytes,
+            Err(FileError::Io(e)) => {
+                log::warn!("{}: material library {}: {e}; using default materials", self.model.display(), path.display());
+                return Err(tobj::LoadError::OpenFileFailed);
+            }
+            Err(FileError::Limit(over)) => return fail(self, over.into_error(self.model, at)),
+            Err(other) => {
+                let e = Error::Model { path: self.model.to_path_buf(), line, reason: format!("mtllib {raw}: {}", other.reason(&path)) };
+                return fail(self, e);
+            }
+        };
+        let text = decode(&bytes).into_owned();
+        let materials = census(&text).materials;
+        let charged = budget
+            .objects(|| format!("{}'s {materials} materials", path.display()), materials)
+            .and_then(|()| budget.decoded(|| format!("{}'s {materials} materials, parsed", path.display()), materials * MATERIAL_BYTES));
+        if let Err(over) = charged {
+            return fail(self, over.into_error(self.model, at));
+        }
+        let result = tobj::load_mtl_buf(&mut text.as_bytes());
+        if let Ok((list, _)) = &result {
+            self.read.push(Library { path, text, materials: list.len() });
+        }
+        result
+    }
+
+    /// tobj's merged materials as [`MaterialData`], each texture path resolved against its own
+    /// library's folder and confined; or the failure that ended the load.
+    pub fn materials(self, merged: &[tobj::Material]) -> Result<Vec<MaterialData>> {
+        if let Some(failure) = self.failure {
+            return Err(failure);
+        }
+        let mut out = Vec::with_capacity(merged.len());
+        let mut materials = merged.iter();
+        for library in &self.read {
+            for m in materials.by_ref().take(library.materials) {
+                out.push(convert(m, library, self.model, self.confinement)?);
+            }
+        }
+        Ok(out)
+    }
+}
+
+/// A material of `library`; a malformed texture statement fails naming the library, the line
+/// and the statement, a refused texture path names the model and where it is named.
+fn convert(m: &tobj::Material, library: &Library, model: &Path, confinement: &Confinement) -> Result<MaterialData> {
+    let folder = library.path.parent().unwrap_or(Path::new(""));
+    let file_name = library.path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+    let line = |keywords: &[&str]| material_statement_line(&library.text, &m.name, keywords);
+    let statement = |keywords: &[&str], t: Option<&String>| -> Result<Option<(MapStatement, Option<usize>)>> {
+        match t.map(|s| s.trim()).filter(|s| !s.is_empty()) {
+            None => Ok(None),
+            Some(text) => parse_map_statement(text).map(|s| Some((s, line(keywords)))).map_err(|why| Error::Model {
+                path: library.path.clone(),
+                line: line(keywords),
+                reason: format!("material {}: {} {text}: {why}", m.name, keywords[0]),
+            }),
+        }
+    };
+    let resolve = |keyword: &str, found: Option<(MapStatement, Option<usize>)>| -> Result<Option<(PathBuf, f32)>> {
+        let Some((s, line)) = found else { return Ok(None) };
+        let at = line.map_or_else(|| format!("{file_name} ({keyword})"), |l| format!("{file_name} line {l} ({keyword})"));
+        match confinement.resolve(folder, &normalize_path(&s.file)) {
+            Ok(path) => Ok(Some((path, s.bump_multiplier))),
+            Err(reason) => Err(Error::Reference { model: model.to_path_buf(), at, reference: s.file, reason }),
+        }
+    };
+    let map = |keyword: &'static str, t: Option<&String>| -> Result<Option<PathBuf>> {
+        Ok(resolve(keyword, statement(&[keyword], t)?)?.map(|(p, _)| p))
+    };
+    // `norm` is the normal map's own keyword; exporters (Blender among them) write map_Bump.
+    let normal = match m.unknown_param.get("norm") {
+        Some(n) => resolve("norm", statement(&["norm"], Some(n))?)?,
+        None => resolve("map_Bump", statement(&["map_Bump", "map_bump", "bump"], m.normal_texture.as_ref())?)?,
+    };
+    let d = MaterialData::default();
+    Ok(MaterialData {
+        name: m.name.clone(),
+        diffuse: m.diffuse.map(Vec3::from).unwrap_or(d.diffuse),
+        specular: m.specular.map(Vec3::from).unwrap_or(d.specular),
+        shininess: m.shininess.filter(|s| s.is_finite() && *s > 0.0).unwrap_or(d.shininess),
+        alpha: m.dissolve.filter(|a| a.is_finite()).map(|a| a.clamp(0.0, 1.0)).unwrap_or(1.0),
+        diffuse_map: map("map_Kd", m.diffuse_texture.as_ref())?,
+        specular_map: map("map_Ks", m.specular_texture.as_ref())?,
+        normal_scale: normal.as_ref().map_or(1.0, |(_, scale)| *scale),
+        normal_map: normal.map(|(p, _)| p),
+        emissive: m.emissive.map(Vec3::from).filter(|e| e.is_finite()).unwrap_or(d.emissive),
+        emissive_map: map("map_Ke", m.unknown_param.get("map_Ke"))?,
+    })
+}
+
+/// Backslashes become slashes; surrounding whitespace goes.
+pub(crate) fn normalize_path(raw: &str) -> String {
+    raw.trim().replace('\\', "/")
+}
 
 /// A texture statement's file and options.
 #[derive(Debug, Clone, PartialEq)]

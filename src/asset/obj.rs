@@ -9,16 +9,23 @@ use std::path::{Path, PathBuf};
 
 use glam::{Vec2, Vec3, Vec4};
 
-use super::mtl::{MapStatement, parse_map_statement};
+use super::file::{self, FileError};
+use super::limits::{Budget, LoadLimits};
+use super::mtl::Libraries;
+use super::reference::{Confinement, ReferencePolicy};
 use super::triangulate::triangulate;
 use crate::error::{Error, Result};
 use crate::render::{MeshData, Topology};
 
 /// How to load an OBJ.
-#[derive(Debug, Clone, Copy, Default)]
+#[derive(Debug, Clone, Default, PartialEq, Eq, Hash)]
 pub struct ObjOptions {
     /// Generate flat (per-face) normals where the file has none; default smooth.
     pub flat_normals: bool,
+    /// Where its material libraries and textures may lie (default: inside its folder).
+    pub references: ReferencePolicy,
+    /// Bounds on the load (default [`LoadLimits::default`]).
+    pub limits: LoadLimits,
 }
 
 /// A material from an MTL file (colours sRGB, as written in the file).
@@ -93,35 +100,52 @@ impl ModelData {
     }
 }
 
-/// Loads an OBJ file (and its MTL libraries).
+/// Bytes one face corner may cost while tobj parses it and lucerna converts it: its index,
+/// tobj's vertex for it with the map entry that makes it unique, and the mesh vertex it
+/// becomes (position, normal, UV, colour, tangent).
+const CORNER_BYTES: u64 = 160;
+/// Bytes one `v`, `vt` or `vn` statement may cost once parsed (three floats, and a colour).
+const VERTEX_BYTES: u64 = 24;
+
+/// Loads an OBJ file (and its MTL libraries) as an untrusted file: every library and texture
+/// it names must lie where `options.references` allows, and the load stays within
+/// `options.limits`, its statements counted before any is parsed.
 pub fn load_obj(path: impl AsRef<Path>, options: &ObjOptions) -> Result<ModelData> {
     let path = path.as_ref();
-    let bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
+    let mut budget = Budget::new(&options.limits);
+    let bytes = file::read(path, &mut budget).map_err(|e| match e {
+        FileError::Io(source) => Error::io(path, source),
+        FileError::Limit(over) => over.into_error(path, "the file"),
+        other => model_error(path, None, &other.reason(path)),
+    })?;
     let text = super::obj_text::decode(&bytes);
+    let census = super::obj_text::census(&text);
+    let charged =
+        budget.objects(|| format!("its {} objects, groups and material switches", census.groups + 1), census.groups + 1).and_then(|()| {
+            let bytes = census.vertices * VERTEX_BYTES + census.corners * CORNER_BYTES;
+            budget.decoded(|| format!("its {} vertices and {} face corners, parsed", census.vertices, census.corners), bytes)
+        });
+    charged.map_err(|over| over.into_error(path, "the file"))?;
     let text = super::obj_text::points_for_bare_vertices(&text);
     let text = super::obj_text::complete_vertex_colours(&text);
     let text = expand_polylines_and_points(&text);
-    let folder = path.parent().map(Path::to_path_buf).unwrap_or_default();
+    let folder = path.parent().unwrap_or(Path::new(""));
+    let confinement = Confinement::new(folder, &options.references);
+    // tobj's loader is a `Fn`: the libraries and the budget it spends are borrowed per call.
+    let state = std::cell::RefCell::new((Libraries::new(path, &confinement, census.mtllibs), budget));
     let load_options = tobj::LoadOptions { single_index: true, triangulate: false, ignore_points: false, ignore_lines: false };
-    let mtl_paths: std::cell::RefCell<Vec<PathBuf>> = std::cell::RefCell::new(Vec::new());
     let mut reader = std::io::BufReader::new(text.as_bytes());
-    let (models, materials) = tobj::load_obj_buf(&mut reader, &load_options, |mtl_path| {
-        let full = folder.join(normalize_path(&mtl_path.to_string_lossy()));
-        mtl_paths.borrow_mut().push(full.clone());
-        match std::fs::read(&full) {
-            Ok(bytes) => tobj::load_mtl_buf(&mut std::io::BufReader::new(super::obj_text::decode(&bytes).as_bytes())),
-            Err(e) => {
-                log::warn!("{}: material library {}: {e}; using default materials", path.display(), full.display());
-                Err(tobj::LoadError::OpenFileFailed)
-            }
-        }
-    })
-    .map_err(|e| diagnose(path, &text, e))?;
-    let mtl_path = mtl_paths.into_inner().first().cloned().unwrap_or_else(|| path.to_path_buf());
+    let loaded = tobj::load_obj_buf(&mut reader, &load_options, |mtl| {
+        let (libraries, budget) = &mut *state.borrow_mut();
+        libraries.load(mtl, budget)
+    });
+    let (libraries, _) = state.into_inner();
+    let (models, materials) = loaded.map_err(|e| diagnose(path, &text, e))?;
     let materials = match materials {
-        Ok(list) => list.iter().map(|m| convert_material(m, &mtl_path)).collect::<Result<Vec<_>>>()?,
-        Err(tobj::LoadError::OpenFileFailed) => Vec::new(), // warned above, or no mtllib at all
+        Ok(list) => libraries.materials(&list)?,
+        Err(tobj::LoadError::OpenFileFailed) => libraries.materials(&[])?, // a failure, or warned: missing
         Err(e) => {
+            libraries.materials(&[])?;
             log::warn!("{}: material library: {e}; using default materials", path.display());
             Vec::new()
         }
@@ -144,11 +168,6 @@ pub fn load_obj(path: impl AsRef<Path>, options: &ObjOptions) -> Result<ModelDat
 
 fn model_error(path: &Path, line: Option<usize>, reason: &str) -> Error {
     Error::Model { path: path.to_path_buf(), line, reason: reason.to_string() }
-}
-
-/// Backslashes become slashes; surrounding whitespace goes.
-fn normalize_path(raw: &str) -> PathBuf {
-    PathBuf::from(raw.trim().replace('\\', "/"))
 }
 
 fn first_non_finite_vertex(text: &str) -> Option<(usize, &'static str)> {
@@ -253,42 +272,6 @@ fn corner_ok(corner: &str, v: i64, vt: i64, vn: i64) -> bool {
     let ok_vt = parts.next().is_none_or(|s| s.is_empty() || in_range(s, vt));
     let ok_vn = parts.next().is_none_or(|s| s.is_empty() || in_range(s, vn));
     ok_v && ok_vt && ok_vn
-}
-
-/// A material of the MTL file `mtl`; a malformed texture statement fails naming the file, the
-/// material and the statement.
-fn convert_material(m: &tobj::Material, mtl: &Path) -> Result<MaterialData> {
-    let folder = mtl.parent().map(Path::to_path_buf).unwrap_or_default();
-    let statement = |keyword: &str, t: Option<&String>| -> Result<Option<MapStatement>> {
-        match t.map(|s| s.trim()).filter(|s| !s.is_empty()) {
-            None => Ok(None),
-            Some(text) => parse_map_statement(text)
-                .map(Some)
-                .map_err(|why| model_error(mtl, None, &format!("material {}: {keyword} {text}: {why}", m.name))),
-        }
-    };
-    let map = |keyword: &str, t: Option<&String>| -> Result<Option<PathBuf>> {
-        Ok(statement(keyword, t)?.map(|s| folder.join(normalize_path(&s.file))))
-    };
-    // `norm` is the normal map's own keyword; exporters (Blender among them) write map_Bump.
-    let normal = match m.unknown_param.get("norm") {
-        Some(n) => statement("norm", Some(n))?,
-        None => statement("map_Bump", m.normal_texture.as_ref())?,
-    };
-    let d = MaterialData::default();
-    Ok(MaterialData {
-        name: m.name.clone(),
-        diffuse: m.diffuse.map(Vec3::from).unwrap_or(d.diffuse),
-        specular: m.specular.map(Vec3::from).unwrap_or(d.specular),
-        shininess: m.shininess.filter(|s| s.is_finite() && *s > 0.0).unwrap_or(d.shininess),
-        alpha: m.dissolve.filter(|a| a.is_finite()).map(|a| a.clamp(0.0, 1.0)).unwrap_or(1.0),
-        diffuse_map: map("map_Kd", m.diffuse_texture.as_ref())?,
-        specular_map: map("map_Ks", m.specular_texture.as_ref())?,
-        normal_scale: normal.as_ref().map_or(1.0, |s| s.bump_multiplier),
-        normal_map: normal.map(|s| folder.join(normalize_path(&s.file))),
-        emissive: m.emissive.map(Vec3::from).filter(|e| e.is_finite()).unwrap_or(d.emissive),
-        emissive_map: map("map_Ke", m.unknown_param.get("map_Ke"))?,
-    })
 }
 
 fn convert_mesh(path: &Path, model: &tobj::Model, options: &ObjOptions, out: &mut ModelData) -> Result<()> {

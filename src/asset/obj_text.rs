@@ -2,7 +2,8 @@
 //! (UTF-8, UTF-16 with a byte-order mark, and anything else lossily — Latin-1 names and
 //! comments are common), vertex colours completed where only some vertices have them, and a
 //! file of bare vertices read as the point cloud it is. Each pass returns the text unchanged
-//! (borrowed) when it has nothing to do.
+//! (borrowed) when it has nothing to do. A [`Census`] of the statements says, before tobj
+//! parses anything, how much the file will make.
 
 use std::borrow::Cow;
 
@@ -71,6 +72,53 @@ pub fn points_for_bare_vertices(text: &str) -> Cow<'_, str> {
     Cow::Owned(out)
 }
 
+/// How many of each statement an OBJ (or MTL) text holds, counted before it is parsed.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Census {
+    /// `v`, `vt` and `vn` statements.
+    pub vertices: u64,
+    /// Corners of `f`, `l` and `p` statements (each becomes a vertex and an index, or more).
+    pub corners: u64,
+    /// `o`, `g` and `usemtl` statements: each may start a mesh of its own.
+    pub groups: u64,
+    /// `newmtl` statements (in an MTL).
+    pub materials: u64,
+    /// The 1-based line of each `mtllib` statement, in order.
+    pub mtllibs: Vec<usize>,
+}
+
+/// Counts `text`'s statements.
+pub fn census(text: &str) -> Census {
+    let mut c = Census::default();
+    for (i, line) in text.lines().enumerate() {
+        let mut words = line.split_whitespace();
+        match words.next() {
+            Some("v" | "vt" | "vn") => c.vertices += 1,
+            Some("f" | "l" | "p") => c.corners += words.count() as u64,
+            Some("o" | "g" | "usemtl") => c.groups += 1,
+            Some("newmtl") => c.materials += 1,
+            Some("mtllib") => c.mtllibs.push(i + 1),
+            _ => {}
+        }
+    }
+    c
+}
+
+/// The 1-based line of the first statement `keyword` (any of them) in material `material`'s
+/// block of an MTL text.
+pub fn material_statement_line(text: &str, material: &str, keywords: &[&str]) -> Option<usize> {
+    let mut inside = false;
+    for (i, line) in text.lines().enumerate() {
+        let mut words = line.split_whitespace();
+        match words.next() {
+            Some("newmtl") => inside = line.trim_start()["newmtl".len()..].trim() == material,
+            Some(word) if inside && keywords.contains(&word) => return Some(i + 1),
+            _ => {}
+        }
+    }
+    None
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -89,6 +137,18 @@ mod tests {
     fn colours_are_completed_only_where_some_vertices_have_them() {
         assert_eq!(complete_vertex_colours("v 0 0 0 1 0 0\nv 1 0 0\n"), "v 0 0 0 1 0 0\nv 1 0 0 1 1 1\n");
         assert!(matches!(complete_vertex_colours("v 0 0 0\nv 1 0 0\n"), Cow::Borrowed(_)));
+    }
+
+    #[test]
+    fn a_census_counts_statements_and_finds_lines() {
+        let text = "mtllib a.mtl\nv 0 0 0\nvt 0 0\no x\nf 1 1 1 1\nl 1 1\nusemtl m\nmtllib b c.mtl\n";
+        let c = census(text);
+        assert_eq!((c.vertices, c.corners, c.groups, c.mtllibs), (2, 6, 2, vec![1, 8]));
+        let mtl = "newmtl a\nmap_Kd a.png\nnewmtl my wood\nKd 1 1 1\nbump -bm 2 n.png\n";
+        assert_eq!(census(mtl).materials, 2);
+        assert_eq!(material_statement_line(mtl, "my wood", &["map_Bump", "bump"]), Some(5));
+        assert_eq!(material_statement_line(mtl, "a", &["map_Kd"]), Some(2));
+        assert_eq!(material_statement_line(mtl, "a", &["bump"]), None, "not in another material's block");
     }
 
     #[test]

@@ -215,10 +215,20 @@ impl Gfx {
 
     /// [`Gfx::load_texture`] with sampling options (`srgb: false` for data maps).
     pub fn load_texture_with(&self, path: impl AsRef<Path>, options: TextureOptions) -> Result<Arc<Texture>> {
-        let path = path.as_ref();
+        self.load_texture_within(path.as_ref(), options, &mut crate::asset::Budget::new(&crate::asset::LoadLimits::default()))
+    }
+
+    /// [`Gfx::load_texture_with`] as part of a load that spends `budget` (a model's textures):
+    /// a texture already loaded spends nothing.
+    pub(crate) fn load_texture_within(
+        &self,
+        path: &Path,
+        options: TextureOptions,
+        budget: &mut crate::asset::Budget,
+    ) -> Result<Arc<Texture>> {
         let key = format!("texture:{}:{options:?}", canonical(path).display());
         self.cached(&key, || {
-            let image = crate::asset::load_image(path)?;
+            let image = crate::asset::image::load_budgeted(path, budget)?;
             self.create_texture(&path.display().to_string(), &image, options)
         })
     }

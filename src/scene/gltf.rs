@@ -18,7 +18,7 @@ use super::graph::{Lens, LocalTransform, NodeId, SceneGraph};
 use super::model::{Model, with_tangents};
 use super::transform::Transform;
 use crate::asset::gltf::{AnimationData, LightKind, NodeTransform, PbrMaterialData, Projection, Property, TextureRef};
-use crate::asset::{GltfData, load_gltf};
+use crate::asset::{GltfData, GltfOptions, load_gltf_with};
 use crate::color::linear_to_srgb;
 use crate::error::{Error, Result};
 use crate::render::gfx::canonical;
@@ -27,7 +27,8 @@ use crate::render::{Attenuation, Gfx, Light, MaterialDesc, MetallicRoughness, Te
 /// A glTF file on the GPU: one [`Model`] per glTF mesh, and the file's data for instancing
 /// and animation.
 pub struct GltfScene {
-    /// The file as loaded (nodes, cameras, lights, animations).
+    /// The file as loaded (nodes, cameras, lights, animations; its images are on the GPU, and
+    /// `images` is empty).
     pub data: GltfData,
     /// One model per glTF mesh (`None` for a mesh with nothing drawable).
     pub models: Vec<Option<Arc<Model>>>,
@@ -45,15 +46,22 @@ pub struct GltfInstance {
 }
 
 impl GltfScene {
-    /// Loads a `.gltf` or `.glb` file and uploads it, or returns the already loaded one.
+    /// Loads a `.gltf` or `.glb` file as an untrusted file (the default [`GltfOptions`]) and
+    /// uploads it, or returns the already loaded one.
     pub fn load(gfx: &Gfx, path: impl AsRef<Path>) -> Result<Arc<GltfScene>> {
-        let path = path.as_ref();
-        let key = format!("gltf:{}", canonical(path).display());
-        gfx.cached(&key, || GltfScene::from_data(gfx, &path.display().to_string(), load_gltf(path)?))
+        GltfScene::load_with(gfx, path, &GltfOptions::default())
     }
 
-    /// Uploads glTF data loaded earlier; `name` prefixes the GPU objects' names.
-    pub fn from_data(gfx: &Gfx, name: &str, data: GltfData) -> Result<GltfScene> {
+    /// [`GltfScene::load`] with options: where its files may lie, and the load's limits.
+    pub fn load_with(gfx: &Gfx, path: impl AsRef<Path>, options: &GltfOptions) -> Result<Arc<GltfScene>> {
+        let path = path.as_ref();
+        let key = format!("gltf:{}:{options:?}", canonical(path).display());
+        gfx.cached(&key, || GltfScene::from_data(gfx, &path.display().to_string(), load_gltf_with(path, options)?))
+    }
+
+    /// Uploads glTF data loaded earlier; `name` prefixes the GPU objects' names. The images
+    /// go to the GPU and leave the CPU: the scene's `data.images` is empty.
+    pub fn from_data(gfx: &Gfx, name: &str, mut data: GltfData) -> Result<GltfScene> {
         let mut textures = Textures { gfx, data: &data, name, made: HashMap::new() };
         let mut materials = Vec::new();
         for (i, m) in data.materials.iter().enumerate() {
@@ -87,6 +95,8 @@ impl GltfScene {
             models.push((!model.meshes.is_empty()).then(|| Arc::new(model)));
             primitives.push(made);
         }
+        drop(textures);
+        data.images = Vec::new();
         Ok(GltfScene { data, models, primitives })
     }
 

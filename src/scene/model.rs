@@ -9,7 +9,7 @@ use std::sync::Arc;
 use glam::{Mat4, Vec4};
 
 use super::transform::Transform;
-use crate::asset::{MaterialData, ModelData, ObjOptions, load_obj};
+use crate::asset::{Budget, LoadLimits, MaterialData, ModelData, ObjOptions, ReferencePolicy, load_obj};
 use crate::error::{Error, Result};
 use crate::render::gfx::canonical;
 use crate::render::texture::TextureAlpha;
@@ -20,8 +20,13 @@ use crate::render::{AlphaMode, Bounds, Gfx, Material, MaterialDesc, Mesh, MeshDa
 pub struct ModelOptions {
     /// Flat normals where the file has none (default smooth).
     pub flat_normals: bool,
-    /// A diffuse map for materials that have none (e.g. Spot ships a texture but no .mtl).
+    /// A diffuse map for materials that have none (e.g. Spot ships a texture but no .mtl):
+    /// the app's own choice, read wherever it is.
     pub diffuse_map: Option<PathBuf>,
+    /// Where the file's material libraries and textures may lie (default: inside its folder).
+    pub references: ReferencePolicy,
+    /// Bounds on the load, textures included (default [`LoadLimits::default`]).
+    pub limits: LoadLimits,
 }
 
 /// Meshes and the materials they use, on the GPU.
@@ -45,20 +50,23 @@ impl Model {
         let path = path.as_ref();
         let key = format!("model:{}:{options:?}", canonical(path).display());
         gfx.cached(&key, || {
-            let data = load_obj(path, &ObjOptions { flat_normals: options.flat_normals })?;
+            let obj = ObjOptions { flat_normals: options.flat_normals, references: options.references.clone(), limits: options.limits };
+            let data = load_obj(path, &obj)?;
             Model::from_data(gfx, &path.display().to_string(), &data, options)
         })
     }
 
-    /// Uploads model data loaded earlier.
+    /// Uploads model data loaded earlier, its textures read within `options.limits`.
     pub fn from_data(gfx: &Gfx, name: &str, data: &ModelData, options: &ModelOptions) -> Result<Model> {
+        let mut budget = Budget::new(&options.limits);
         let mut materials = Vec::new();
         for (i, m) in data.materials.iter().enumerate() {
-            materials.push(Arc::new(upload_material(gfx, &format!("{name}.material {i} ({})", m.name), m, options)?));
+            materials.push(Arc::new(upload_material(gfx, &format!("{name}.material {i} ({})", m.name), m, options, &mut budget)?));
         }
         let fallback = materials.len();
         if data.meshes.iter().any(|m| m.material.is_none()) {
-            materials.push(Arc::new(upload_material(gfx, &format!("{name}.default material"), &MaterialData::default(), options)?));
+            let default = MaterialData::default();
+            materials.push(Arc::new(upload_material(gfx, &format!("{name}.default material"), &default, options, &mut budget)?));
         }
         let mut meshes = Vec::new();
         for (i, mesh) in data.meshes.iter().enumerate() {
@@ -156,23 +164,26 @@ pub(crate) fn with_tangents<'a>(name: &str, data: &'a MeshData, normal_mapped: b
 }
 
 /// A texture file, shared with every other user of the same file; `None` (with a warning
-/// naming the file) when it cannot be loaded, so the model still loads.
-fn texture(gfx: &Gfx, path: &Path, srgb: bool) -> Option<Arc<Texture>> {
-    match gfx.load_texture_with(path, TextureOptions { srgb, ..Default::default() }) {
-        Ok(t) => Some(t),
+/// naming the file) when it cannot be read or decoded, so the model still loads. Passing a
+/// limit of the load is an error.
+fn texture(gfx: &Gfx, path: Option<&Path>, srgb: bool, budget: &mut Budget) -> Result<Option<Arc<Texture>>> {
+    let Some(path) = path else { return Ok(None) };
+    match gfx.load_texture_within(path, TextureOptions { srgb, ..Default::default() }, budget) {
+        Ok(t) => Ok(Some(t)),
+        Err(e @ Error::Limit { .. }) => Err(e),
         Err(e) => {
             log::warn!("texture {}: {e}; using a neutral texture", path.display());
-            None
+            Ok(None)
         }
     }
 }
 
-fn upload_material(gfx: &Gfx, name: &str, m: &MaterialData, options: &ModelOptions) -> Result<Material> {
+fn upload_material(gfx: &Gfx, name: &str, m: &MaterialData, options: &ModelOptions, budget: &mut Budget) -> Result<Material> {
     let diffuse_path = m.diffuse_map.clone().or_else(|| options.diffuse_map.clone());
-    let diffuse = diffuse_path.as_deref().and_then(|p| texture(gfx, p, true));
-    let specular = m.specular_map.as_deref().and_then(|p| texture(gfx, p, false));
-    let normal = m.normal_map.as_deref().and_then(|p| texture(gfx, p, false));
-    let emissive_map = m.emissive_map.as_deref().and_then(|p| texture(gfx, p, true));
+    let diffuse = texture(gfx, diffuse_path.as_deref(), true, budget)?;
+    let specular = texture(gfx, m.specular_map.as_deref(), false, budget)?;
+    let normal = texture(gfx, m.normal_map.as_deref(), false, budget)?;
+    let emissive_map = texture(gfx, m.emissive_map.as_deref(), true, budget)?;
     let alpha = match diffuse.as_ref().map(|t| t.alpha) {
         _ if m.alpha < 1.0 => AlphaMode::Blend,
         Some(TextureAlpha::Translucent) => AlphaMode::Blend,

@@ -3,11 +3,15 @@
 //! cameras, `KHR_lights_punctual` lights and animations.
 //!
 //! Parsing and JSON validation are the `gltf` crate's; lucerna resolves buffers and images
-//! itself and checks every view and accessor against the bytes behind it before reading
-//! (`check`), so malformed files fail with [`Error::Gltf`] naming the file and the JSON path
-//! instead of panicking or allocating what a count claims.
+//! itself (`source`: confined to the model's folder, read no further than declared), charges
+//! what the file will make to the load's limits before making it (`budget`), and checks every
+//! view and accessor against the bytes behind it before reading (`check`), so malformed files
+//! fail with [`Error::Gltf`] naming the file and the JSON path instead of panicking or
+//! allocating what a count claims; a refused reference is [`Error::Reference`] and a limit
+//! passed [`Error::Limit`].
 
 mod animation;
+mod budget;
 mod check;
 mod material;
 mod mesh;
@@ -24,6 +28,8 @@ pub use material::{PbrMaterialData, SamplerData, TextureData, TextureRef};
 pub use mesh::GltfMesh;
 pub use skin::{SkinData, Skinning, skin_mesh};
 
+use crate::asset::limits::{Budget, LoadLimits, Overrun};
+use crate::asset::reference::{Confinement, ReferencePolicy};
 use crate::error::{Error, Result};
 
 /// Extensions lucerna maps (others in `extensionsUsed` are ignored with one warning).
@@ -177,47 +183,99 @@ pub struct LightData {
     pub range: Option<f32>,
 }
 
-/// A failure inside a file: where (JSON path or GLB chunk) and why; [`located`] adds the file.
+/// A failure inside a file: where (JSON path or GLB chunk), why, and what kind of failure;
+/// [`located`] adds the file.
 #[derive(Debug, Clone, PartialEq)]
 pub(crate) struct Located {
     at: String,
     reason: String,
+    kind: Kind,
+}
+
+/// What a [`Located`] failure is.
+#[derive(Debug, Clone, PartialEq)]
+enum Kind {
+    /// The file is malformed or unsupported.
+    Malformed,
+    /// A reference the load's policy refuses (the reference as written).
+    Refused(String),
+    /// A limit passed.
+    Limit(Overrun),
 }
 
 impl Located {
     fn new(at: impl Into<String>, reason: impl Into<String>) -> Self {
-        Located { at: at.into(), reason: reason.into() }
+        Located { at: at.into(), reason: reason.into(), kind: Kind::Malformed }
+    }
+
+    fn refused(at: impl Into<String>, reference: impl Into<String>, reason: impl Into<String>) -> Self {
+        Located { at: at.into(), reason: reason.into(), kind: Kind::Refused(reference.into()) }
+    }
+
+    fn limit(at: impl Into<String>, over: Overrun) -> Self {
+        Located { at: at.into(), reason: over.to_string(), kind: Kind::Limit(over) }
     }
 }
 
 fn located(path: &Path) -> impl Fn(Located) -> Error + '_ {
-    move |l| Error::Gltf { path: path.to_path_buf(), at: l.at, reason: l.reason }
+    move |l| match l.kind {
+        Kind::Malformed => Error::Gltf { path: path.to_path_buf(), at: l.at, reason: l.reason },
+        Kind::Refused(reference) => Error::Reference { model: path.to_path_buf(), at: l.at, reference, reason: l.reason },
+        Kind::Limit(over) => over.into_error(path, l.at),
+    }
 }
 
-/// Loads a `.gltf` or `.glb` file, its buffers and its images.
+/// How to load a glTF file: which files it may name, and how much it may read and make.
+#[derive(Debug, Clone, Default, PartialEq, Eq, Hash)]
+pub struct GltfOptions {
+    /// Where its buffers and images may lie (default: inside its folder).
+    pub references: ReferencePolicy,
+    /// Bounds on the load (default [`LoadLimits::default`]).
+    pub limits: LoadLimits,
+}
+
+/// Loads a `.gltf` or `.glb` file, its buffers and its images, as an untrusted file (the
+/// default [`GltfOptions`]).
 pub fn load_gltf(path: impl AsRef<Path>) -> Result<GltfData> {
+    load_gltf_with(path, &GltfOptions::default())
+}
+
+/// [`load_gltf`] with options.
+pub fn load_gltf_with(path: impl AsRef<Path>, options: &GltfOptions) -> Result<GltfData> {
     let path = path.as_ref();
-    let bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
+    let mut budget = Budget::new(&options.limits);
+    let bytes = crate::asset::file::read(path, &mut budget).map_err(|e| match e {
+        crate::asset::file::FileError::Io(source) => Error::io(path, source),
+        crate::asset::file::FileError::Limit(over) => over.into_error(path, "the file"),
+        other => Error::Gltf { path: path.to_path_buf(), at: "the file".into(), reason: other.reason(path) },
+    })?;
     let folder = path.parent().unwrap_or(Path::new(""));
-    parse(&bytes, folder).map_err(located(path))
+    parse(bytes, &Confinement::new(folder, &options.references), &mut budget).map_err(located(path))
 }
 
-/// Parses glTF or GLB bytes; external files are looked up in `folder`.
+/// Parses glTF or GLB bytes (within the default [`GltfOptions`]); external files are looked
+/// up in `folder` and must lie inside it.
 pub fn parse_gltf(name: &str, bytes: &[u8], folder: &Path) -> Result<GltfData> {
-    parse(bytes, folder).map_err(located(Path::new(name)))
+    parse_gltf_with(name, bytes, folder, &GltfOptions::default())
 }
 
-fn parse(bytes: &[u8], folder: &Path) -> Result<GltfData, Located> {
-    let unchecked = gltf::Gltf::from_slice_without_validation(bytes).map_err(parse_error)?;
-    check::crate_preconditions(unchecked.document.as_json())?;
-    let document = &gltf::Document::from_json(unchecked.document.into_json()).map_err(parse_error)?;
-    let mut blob = unchecked.blob;
+/// [`parse_gltf`] with options.
+pub fn parse_gltf_with(name: &str, bytes: &[u8], folder: &Path, options: &GltfOptions) -> Result<GltfData> {
+    let mut budget = Budget::new(&options.limits);
+    parse(bytes.to_vec(), &Confinement::new(folder, &options.references), &mut budget).map_err(located(Path::new(name)))
+}
+
+fn parse(bytes: Vec<u8>, confinement: &Confinement, budget: &mut Budget) -> Result<GltfData, Located> {
+    let (root, mut blob) = split(bytes, budget)?;
+    check::crate_preconditions(&root)?;
+    let document = &gltf::Document::from_json(root).map_err(parse_error)?;
     warn_unsupported_optional(document);
-    let buffers = buffers(document, &mut blob, folder)?;
+    let buffers = source::buffers(document, &mut blob, confinement, budget)?;
     check::views(document, &buffers)?;
     check::accessors(document)?;
     check::node_forest(document)?;
-    let images = images(document, &buffers, folder)?;
+    budget::document(document, budget)?;
+    let images = source::images(document, &buffers, confinement, budget)?;
     let materials = document.materials().map(|m| material::material(&m)).collect::<Vec<_>>();
     let meshes = document.meshes().map(|m| mesh::mesh(&m, &buffers, &materials)).collect::<Result<Vec<_>, _>>()?;
     let animations = document.animations().map(|a| animation::animation(&a, &buffers)).collect::<Result<Vec<_>, _>>()?;
@@ -238,6 +296,29 @@ fn parse(bytes: &[u8], folder: &Path) -> Result<GltfData, Located> {
         animations,
         skins: document.skins().map(|s| skin::skin(&s, &buffers)).collect::<Result<_, _>>()?,
     })
+}
+
+/// The JSON of a `.gltf` or `.glb` (its parse charged to `budget` first), and a GLB's binary
+/// chunk: moved to the front of the file's own bytes, not copied.
+fn split(mut bytes: Vec<u8>, budget: &mut Budget) -> Result<(gltf::json::Root, Option<Vec<u8>>), Located> {
+    if !bytes.starts_with(b"glTF") {
+        budget::json(&bytes, budget)?;
+        let root = gltf::json::deserialize::from_slice(&bytes).map_err(|e| parse_error(e.into()))?;
+        return Ok((root, None));
+    }
+    let (root, bin) = {
+        let glb = gltf::binary::Glb::from_slice(&bytes).map_err(parse_error)?;
+        budget::json(&glb.json, budget)?;
+        let root: gltf::json::Root = gltf::json::deserialize::from_slice(&glb.json).map_err(|e| parse_error(e.into()))?;
+        let bin = glb.bin.as_deref().map(|b| (b.as_ptr() as usize - bytes.as_ptr() as usize, b.len()));
+        (root, bin)
+    };
+    let blob = bin.map(|(start, length)| {
+        bytes.truncate(start + length);
+        bytes.drain(..start);
+        bytes
+    });
+    Ok((root, blob))
 }
 
 impl GltfData {
@@ -288,45 +369,6 @@ fn warn_unsupported_optional(document: &gltf::Document) {
     if !ignored.is_empty() {
         log::warn!("glTF extensions not supported, ignored (they are optional in this file): {}", ignored.join(", "));
     }
-}
-
-/// Each buffer's bytes; the GLB chunk is moved, not copied (only the first buffer may use it).
-fn buffers(document: &gltf::Document, blob: &mut Option<Vec<u8>>, folder: &Path) -> Result<Vec<Vec<u8>>, Located> {
-    let mut out = Vec::new();
-    for buffer in document.buffers() {
-        let at = format!("buffers[{}]", buffer.index());
-        let bytes = match buffer.source() {
-            gltf::buffer::Source::Bin => blob
-                .take()
-                .ok_or_else(|| Located::new(&at, "refers to the GLB binary chunk, but the file has none (or another buffer took it)"))?,
-            gltf::buffer::Source::Uri(uri) => source::uri_bytes(folder, uri, &format!("{at}.uri"))?,
-        };
-        if bytes.len() < buffer.length() {
-            return Err(Located::new(
-                format!("{at}.byteLength"),
-                format!("declares {} bytes, but its data has {}", buffer.length(), bytes.len()),
-            ));
-        }
-        out.push(bytes);
-    }
-    Ok(out)
-}
-
-fn images(document: &gltf::Document, buffers: &[Vec<u8>], folder: &Path) -> Result<Vec<image::RgbaImage>, Located> {
-    let mut out = Vec::new();
-    for image in document.images() {
-        let at = format!("images[{}]", image.index());
-        let bytes = match image.source() {
-            gltf::image::Source::View { view, .. } => {
-                let buffer = &buffers[view.buffer().index()];
-                buffer[view.offset()..view.offset() + view.length()].to_vec()
-            }
-            gltf::image::Source::Uri { uri, .. } => source::uri_bytes(folder, uri, &format!("{at}.uri"))?,
-        };
-        let decoded = crate::asset::decode_image(&at, &bytes).map_err(|e| Located::new(&at, format!("cannot decode the image: {e}")))?;
-        out.push(decoded);
-    }
-    Ok(out)
 }
 
 fn node(node: &gltf::Node<'_>) -> NodeData {
