@@ -214,6 +214,11 @@ fn run() -> lucerna::Result<()> {
             write_grid_obj(&generated, 700)?;
             obj_load(&generated)?;
             let _ = std::fs::remove_file(&generated);
+            // One concave face of 200,000 corners (a star): triangulation at scale.
+            let star = std::env::temp_dir().join("lucerna-bench-star.obj");
+            write_star_obj(&star, 200_000)?;
+            obj_load(&star)?;
+            let _ = std::fs::remove_file(&star);
         }
         "gltf-load" => {
             let largest = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/gltf/TextureCoordinateTest.gltf");
@@ -222,6 +227,7 @@ fn run() -> lucerna::Result<()> {
             let png = scene_benches::write_grid_glb(&generated, 700, 1024)?;
             scene_benches::gltf_load(&generated, Some(&png))?;
             let _ = std::fs::remove_file(&generated);
+            scene_benches::large_png_decode()?;
         }
         "nodes-10k" => scene_benches::nodes_bench(&Settings { frames: args.frames.unwrap_or(300), ..base.clone() })?,
         "text-10k" => {
@@ -445,7 +451,8 @@ fn obj_load(path: &std::path::Path) -> lucerna::Result<()> {
     })?;
     let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
     println!(
-        "scene=obj-load file={name} size_mb={mb:.1} tobj_mb_per_s={:.1} lucerna_cpu_mb_per_s={:.1} model_load_mb_per_s={:.1} ratio_cpu={:.2} ratio_model={:.2}",
+        "scene=obj-load file={name} size_mb={mb:.1} lucerna_cpu_ms={:.0} tobj_mb_per_s={:.1} lucerna_cpu_mb_per_s={:.1} model_load_mb_per_s={:.1} ratio_cpu={:.2} ratio_model={:.2}",
+        cpu_s * 1e3,
         mb / tobj_s,
         mb / cpu_s,
         mb / upload_s,
@@ -486,6 +493,25 @@ fn write_grid_obj(path: &std::path::Path, n: usize) -> lucerna::Result<()> {
             writeln!(w, "f {a}/{a} {b}/{b} {c}/{c} {d}/{d}", a = i, b = i + n, c = i + n + 1, d = i + 1).map_err(io)?;
         }
     }
+    w.flush().map_err(io)
+}
+
+/// Writes an OBJ of one face: a star of `n` corners alternating between radii 1 and 0.6.
+fn write_star_obj(path: &std::path::Path, n: usize) -> lucerna::Result<()> {
+    use std::io::Write;
+    let file = std::fs::File::create(path).map_err(|e| lucerna::Error::io_error(path, e))?;
+    let mut w = std::io::BufWriter::new(file);
+    let io = |e| lucerna::Error::io_error(path, e);
+    for i in 0..n {
+        let (s, c) = (std::f64::consts::TAU * i as f64 / n as f64).sin_cos();
+        let r = if i % 2 == 0 { 1.0 } else { 0.6 };
+        writeln!(w, "v {:.7} {:.7} 0", r * c, r * s).map_err(io)?;
+    }
+    write!(w, "f").map_err(io)?;
+    for i in 1..=n {
+        write!(w, " {i}").map_err(io)?;
+    }
+    writeln!(w).map_err(io)?;
     w.flush().map_err(io)
 }
 

@@ -91,7 +91,56 @@ fn best_of(runs: usize, f: &mut dyn FnMut() -> lucerna::Result<()>) -> lucerna::
     Ok(best)
 }
 
-/// Loads `path` (and uploads it headless), best of three each, and prints the split.
+/// `f`'s result, the peak resident memory of the process while it ran and how far that peak
+/// rose above what was resident before, in MiB (Linux: writing 5 to `/proc/self/clear_refs`
+/// resets the peak; NaN where that is not possible).
+pub fn peak_rss<T>(f: impl FnOnce() -> T) -> (T, f64, f64) {
+    let status = |field: &str| -> Option<f64> {
+        let text = std::fs::read_to_string("/proc/self/status").ok()?;
+        let line = text.lines().find(|l| l.starts_with(field))?;
+        Some(line.split_whitespace().nth(1)?.parse::<f64>().ok()? / 1024.0)
+    };
+    let reset = std::fs::write("/proc/self/clear_refs", "5").is_ok();
+    let before = status("VmRSS:");
+    let result = f();
+    match (reset, before, status("VmHWM:")) {
+        (true, Some(before), Some(peak)) => (result, peak, peak - before),
+        _ => (result, f64::NAN, f64::NAN),
+    }
+}
+
+/// Peak memory decoding a 16384 × 16384 grey PNG to RGBA8 with the limits lifted: the pixels
+/// once (1024 MiB) plus the decoder's rows, where it once took three copies.
+pub fn large_png_decode() -> lucerna::Result<()> {
+    let side = lucerna::asset::MAX_IMAGE_SIDE;
+    let mut png = Vec::new();
+    {
+        let encoder = image::codecs::png::PngEncoder::new_with_quality(
+            &mut png,
+            image::codecs::png::CompressionType::Default,
+            image::codecs::png::FilterType::NoFilter,
+        );
+        let grey = vec![128u8; (side * side) as usize];
+        image::ImageEncoder::write_image(encoder, &grey, side, side, image::ExtendedColorType::L8)
+            .map_err(|source| lucerna::Error::Image { path: "generated.png".into(), source })?;
+    }
+    let limits = lucerna::asset::LoadLimits::unlimited();
+    let start = Instant::now();
+    let (decoded, peak, added) = peak_rss(|| lucerna::asset::decode_image_with("16k grey", &png, &limits));
+    let decode_s = start.elapsed().as_secs_f64();
+    let decoded = decoded?;
+    let rgba_mib = decoded.as_raw().len() as f64 / (1 << 20) as f64;
+    println!(
+        "scene=gltf-load image=png-16k-grey png_kb={} rgba_mib={rgba_mib:.0} decode_ms={:.0} decode_peak_rss_mib={peak:.0} decode_added_rss_mib={added:.0} copies={:.2}",
+        png.len() / 1024,
+        decode_s * 1e3,
+        added / rgba_mib
+    );
+    Ok(())
+}
+
+/// Loads `path` (and uploads it headless), best of three each, and prints the split and the
+/// peak resident memory of a load.
 pub fn gltf_load(path: &Path, png: Option<&[u8]>) -> lucerna::Result<()> {
     let bytes = std::fs::read(path).map_err(|e| lucerna::Error::io_error(path, e))?;
     let mb = bytes.len() as f64 / 1e6;
@@ -119,10 +168,12 @@ pub fn gltf_load(path: &Path, png: Option<&[u8]>) -> lucerna::Result<()> {
         Some(png) => best_of(3, &mut || lucerna::asset::decode_image("bench image", png).map(drop))?,
         None => 0.0,
     };
-    let data = lucerna::asset::load_gltf(path)?;
+    let (data, load_peak, load_added) = peak_rss(|| lucerna::asset::load_gltf(path));
+    let data = data?;
     let settings =
         lucerna::Settings { width: 64, height: 64, headless: true, validation: lucerna::ValidationMode::Off, ..Default::default() };
     let mut upload_s = f64::MAX;
+    let (mut scene_peak, mut scene_added) = (0.0, 0.0);
     lucerna::run_headless(&settings, |gfx| {
         for _ in 0..3 {
             let start = Instant::now();
@@ -131,11 +182,16 @@ pub fn gltf_load(path: &Path, png: Option<&[u8]>) -> lucerna::Result<()> {
             upload_s = upload_s.min(start.elapsed().as_secs_f64());
             drop(scene);
         }
+        gfx.wait_idle()?;
+        // A whole `GltfScene::load`: read, decode, upload.
+        let (scene, peak, added) = peak_rss(|| GltfScene::load(gfx, path));
+        (scene_peak, scene_added) = (peak, added);
+        drop(scene?);
         Ok(Nothing)
     })?;
     let vertices: usize = data.meshes.iter().flat_map(|m| &m.primitives).map(|p| p.data.positions.len()).sum();
     println!(
-        "scene=gltf-load file={name} mb={mb:.2} vertices={vertices} load_ms={:.1} mb_per_s={:.0} parse_ms={:.1} decode_images_ms={:.1} upload_ms={:.1} gltf_crate_read_ms={:.1} vs_gltf_crate={:.2}",
+        "scene=gltf-load file={name} mb={mb:.2} vertices={vertices} load_ms={:.1} mb_per_s={:.0} parse_ms={:.1} decode_images_ms={:.1} upload_ms={:.1} gltf_crate_read_ms={:.1} vs_gltf_crate={:.2} load_peak_rss_mib={load_peak:.0} load_added_rss_mib={load_added:.0} scene_load_peak_rss_mib={scene_peak:.0} scene_load_added_rss_mib={scene_added:.0}",
         cpu_s * 1e3,
         mb / cpu_s,
         (cpu_s - decode_s) * 1e3,
