@@ -164,6 +164,38 @@ def cases():
     def _(d):
         return write(d, "m.gltf", gltf(images=[{"uri": "../../../../../../../etc/hostname"}]))
 
+    @case("gltf-buffer-through-linked-folder", "error")
+    def _(d):
+        link(d, "sub", "/etc")
+        return write(d, "m.gltf", buffer_uri("sub/passwd"))
+
+    @case("gltf-buffer-lowercase-percent", "error")
+    def _(d):
+        return write(d, "m.gltf", buffer_uri("%2e%2e%2f%2e%2e%2f%2e%2e%2f%2e%2e%2f%2e%2e%2f%2e%2e%2fetc%2fpasswd"))
+
+    @case("gltf-buffer-proc-self", "error")
+    def _(d):
+        link(d, "env.bin", "/proc/self/environ")
+        return write(d, "m.gltf", buffer_uri("env.bin"))
+
+    @case("gltf-json-nested-100k-deep", "picture-or-error")
+    def _(d):
+        return write(d, "m.gltf", gltf()[:-1] + ', "unknown": ' + '{"a":' * 100000 + "[" * 100000 + "]" * 100000 + "}" * 100000 + "}")
+
+    @case("gltf-png-8k-16bit", "picture-or-error")
+    def _(d):
+        width = 8192
+        row = b"\0" + b"\x12\x34" * 4 * width
+        comp = zlib.compressobj(9)
+        data = b"".join(comp.compress(row) for _ in range(width)) + comp.flush()
+
+        def chunk(kind, body):
+            return struct.pack(">I", len(body)) + kind + body + struct.pack(">I", zlib.crc32(kind + body) & 0xFFFFFFFF)
+
+        ihdr = struct.pack(">IIBBBBB", width, width, 16, 6, 0, 0, 0)
+        write(d, "deep.png", b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", ihdr) + chunk(b"IDAT", data) + chunk(b"IEND", b""))
+        return write(d, "m.gltf", gltf(images=[{"uri": "deep.png"}]))
+
     @case("gltf-file-is-dev-zero", "error")
     def _(d):
         return link(d, "m.gltf", "/dev/zero")
@@ -289,6 +321,14 @@ def cases():
     def _(d):
         write(d, "m.mtl", "".join(f"newmtl m{i}\n" for i in range(1000000)))
         return write(d, "m.obj", "mtllib m.mtl\n" + OBJ_TRI + "usemtl m1\nf 1 2 3\n")
+
+    @case("obj-bare-vertices-point-cloud", "picture-or-error")
+    def _(d):
+        return write(d, "m.obj", "v 0 0 0\n" * 20000000)
+
+    @case("obj-one-point-list-of-2m", "picture-or-error")
+    def _(d):
+        return write(d, "m.obj", OBJ_TRI + "p " + "1 2 3 " * 700000 + "\n")
 
     @case("obj-file-is-fifo", "error")
     def _(d):

@@ -96,6 +96,13 @@ pub(crate) fn decode_budgeted(bytes: &[u8], budget: &mut Budget) -> Result<RgbaI
     let pixels = width as usize * height as usize;
     let color = decoder.color_type();
     let native = usize::try_from(decoder.total_bytes()).unwrap_or(usize::MAX);
+    // A 16-bit image decodes to more than its RGBA8 result before it is narrowed.
+    let extra = (native as u64).saturating_sub(pixels as u64 * 4);
+    if extra > 0 {
+        budget
+            .decoded(|| format!("a {width} × {height} 16-bit image, before it is narrowed to 8 bits"), extra)
+            .map_err(DecodeError::Limit)?;
+    }
     let Some(widen) = Widen::of(color) else {
         // Not from PNG or JPEG in practice (float formats): the library's conversion.
         let decoded = image::DynamicImage::from_decoder(decoder).map_err(DecodeError::Image)?;

@@ -100,10 +100,10 @@ impl ModelData {
     }
 }
 
-/// Bytes one face corner may cost while tobj parses it and lucerna converts it: its index,
-/// tobj's vertex for it with the map entry that makes it unique, and the mesh vertex it
-/// becomes (position, normal, UV, colour, tangent).
-const CORNER_BYTES: u64 = 160;
+/// Bytes one face corner may cost at the peak of a load: its index, tobj's vertex for it with
+/// the map entry that makes it unique, and the mesh vertex it becomes. Measured: 118 per corner
+/// for a soup of unshared triangles, 85 for a 700 × 700 grid of quads with UVs.
+const CORNER_BYTES: u64 = 128;
 /// Bytes one `v`, `vt` or `vn` statement may cost once parsed (three floats, and a colour).
 const VERTEX_BYTES: u64 = 24;
 
@@ -120,10 +120,12 @@ pub fn load_obj(path: impl AsRef<Path>, options: &ObjOptions) -> Result<ModelDat
     })?;
     let text = super::obj_text::decode(&bytes);
     let census = super::obj_text::census(&text);
+    // A file of bare vertices becomes a point per vertex.
+    let corners = if census.corners == 0 { census.positions } else { census.corners };
     let charged =
         budget.objects(|| format!("its {} objects, groups and material switches", census.groups + 1), census.groups + 1).and_then(|()| {
-            let bytes = census.vertices * VERTEX_BYTES + census.corners * CORNER_BYTES;
-            budget.decoded(|| format!("its {} vertices and {} face corners, parsed", census.vertices, census.corners), bytes)
+            let bytes = census.vertices * VERTEX_BYTES + corners * CORNER_BYTES;
+            budget.decoded(|| format!("its {} vertices and {corners} face corners, parsed", census.vertices), bytes)
         });
     charged.map_err(|over| over.into_error(path, "the file"))?;
     let text = super::obj_text::points_for_bare_vertices(&text);

@@ -77,6 +77,8 @@ pub fn points_for_bare_vertices(text: &str) -> Cow<'_, str> {
 pub struct Census {
     /// `v`, `vt` and `vn` statements.
     pub vertices: u64,
+    /// `v` statements alone (a file of nothing else is a point cloud of them).
+    pub positions: u64,
     /// Corners of `f`, `l` and `p` statements (each becomes a vertex and an index, or more).
     pub corners: u64,
     /// `o`, `g` and `usemtl` statements: each may start a mesh of its own.
@@ -93,7 +95,11 @@ pub fn census(text: &str) -> Census {
     for (i, line) in text.lines().enumerate() {
         let mut words = line.split_whitespace();
         match words.next() {
-            Some("v" | "vt" | "vn") => c.vertices += 1,
+            Some("v") => {
+                c.vertices += 1;
+                c.positions += 1;
+            }
+            Some("vt" | "vn") => c.vertices += 1,
             Some("f" | "l" | "p") => c.corners += words.count() as u64,
             Some("o" | "g" | "usemtl") => c.groups += 1,
             Some("newmtl") => c.materials += 1,
@@ -143,7 +149,7 @@ mod tests {
     fn a_census_counts_statements_and_finds_lines() {
         let text = "mtllib a.mtl\nv 0 0 0\nvt 0 0\no x\nf 1 1 1 1\nl 1 1\nusemtl m\nmtllib b c.mtl\n";
         let c = census(text);
-        assert_eq!((c.vertices, c.corners, c.groups, c.mtllibs), (2, 6, 2, vec![1, 8]));
+        assert_eq!((c.vertices, c.positions, c.corners, c.groups, c.mtllibs), (2, 1, 6, 2, vec![1, 8]));
         let mtl = "newmtl a\nmap_Kd a.png\nnewmtl my wood\nKd 1 1 1\nbump -bm 2 n.png\n";
         assert_eq!(census(mtl).materials, 2);
         assert_eq!(material_statement_line(mtl, "my wood", &["map_Bump", "bump"]), Some(5));
