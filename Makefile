@@ -12,7 +12,7 @@ SYNC_VALIDATION := VK_VALIDATION_FEATURE_ENABLE_SYNCHRONIZATION_VALIDATION_EXT
 # feature set. Set CARGO_INCREMENTAL=1 to keep them.
 export CARGO_INCREMENTAL ?= 0
 
-.PHONY: demo test deps toolchain fmt clippy doc unit gl hot-reload ui physics showcase no-gl-deps sync windowed soak dependent bench pictures
+.PHONY: demo test deps toolchain fmt clippy doc unit gl hot-reload ui physics showcase no-gl-deps sync windowed soak dependent bench pictures hostile fuzz
 
 deps:
 	@bash scripts/install-deps.sh
@@ -137,3 +137,27 @@ pictures: deps
 	$(CARGO) run --release --features ui --example inspector -- --headless --frames 30 --size 640x400 --out examples/pictures/inspector.png
 	$(CARGO) run --release --features physics --example physics -- --headless --frames 300 --size 400x300 --out examples/pictures/physics.png
 	for e in terrain voxels caves; do $(CARGO) run --release --example $$e -- --headless --size 400x300 --out examples/pictures/$$e.png; done
+
+# Untrusted model files, tried as a hostile user would (issue 29): 31 cases through the release
+# viewer, each within 10 s and 2 GiB with a picture or a named error. Not part of `make test`
+# (minutes, and 100 GiB sparse files on the disk while it runs).
+hostile: deps
+	$(CARGO) build --release --example viewer
+	python3 scripts/hostile_files.py
+
+# Coverage-guided fuzzing (nightly cargo-fuzz; not part of `make test`): FUZZ_SECONDS per target,
+# FUZZ_TARGETS to pick some. Seeds from tests/data and ../shared/testdata; the corpora grow in
+# target/fuzz/corpus, findings land in fuzz/artifacts/TARGET/ (each becomes a file under
+# tests/data/fuzz/ that tests/fuzz_regressions.rs replays in `make test`). -malloc_limit_mb is
+# four times the targets' decoded-byte budget: a larger allocation is a budget that did not hold.
+FUZZ_SECONDS ?= 60
+FUZZ_TARGETS ?= obj gltf image input_script font_layout
+fuzz: deps
+	@rustup toolchain list | grep -q '^nightly' || { echo "make fuzz needs the nightly toolchain: rustup toolchain install nightly" >&2; exit 1; }
+	@command -v cargo-fuzz >/dev/null || $(CARGO) install cargo-fuzz
+	bash scripts/fuzz-seeds.sh target/fuzz/seeds
+	for t in $(FUZZ_TARGETS); do \
+		mkdir -p target/fuzz/corpus/$$t && \
+		$(CARGO) +nightly fuzz run -O -a $$t target/fuzz/corpus/$$t target/fuzz/seeds/$$t -- \
+			-max_total_time=$(FUZZ_SECONDS) -rss_limit_mb=2048 -malloc_limit_mb=256 -timeout=10 -print_final_stats=1 || exit 1; \
+	done

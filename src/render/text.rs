@@ -87,15 +87,16 @@ impl Default for TextStyle {
     }
 }
 
-/// The size in pixels `text` takes with a font of `cell` pixels at `scale` (lines split at `\n`).
+/// The size in pixels `text` takes with a font of `cell` pixels at `scale` (lines split at `\n`;
+/// `u32::MAX` for sizes past it).
 pub fn measure(text: &str, cell: (u32, u32), scale: u32) -> (u32, u32) {
     let lines = text.split('\n');
-    let (mut width, mut count) = (0, 0);
+    let (mut width, mut count) = (0u32, 0u32);
     for line in lines {
-        width = width.max(line.chars().count() as u32);
-        count += 1;
+        width = width.max(u32::try_from(line.chars().count()).unwrap_or(u32::MAX));
+        count = count.saturating_add(1);
     }
-    (width * cell.0 * scale, count * cell.1 * scale)
+    (width.saturating_mul(cell.0).saturating_mul(scale), count.saturating_mul(cell.1).saturating_mul(scale))
 }
 
 /// The built-in font's atlas: 16 × 16 cells of 8 × 8 px for code points 0–255; cell 0x7F holds

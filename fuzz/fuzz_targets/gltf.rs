@@ -1,0 +1,7 @@
+//! Fuzz target `gltf`: see `harness::gltf`.
+#![no_main]
+
+#[path = "harness.rs"]
+mod harness;
+
+libfuzzer_sys::fuzz_target!(|data: &[u8]| harness::gltf(data));
