@@ -227,3 +227,41 @@ fn an_input_script_walks_the_terrain_camera_and_a_bad_one_names_its_line() {
     assert!(stderr.contains("bad.txt:2") && stderr.contains("hop"), "{stderr}");
     let _ = std::fs::remove_dir_all(dir);
 }
+
+#[test]
+fn the_viewer_refuses_a_reference_out_of_the_folder_unless_told_to_trust_it() {
+    // A copy of the triangle sample whose buffer lies in a sibling folder.
+    let dir = std::env::temp_dir().join(format!("lucerna-cli-references-{}", std::process::id()));
+    let (model, shared) = (dir.join("model"), dir.join("shared"));
+    std::fs::create_dir_all(&model).unwrap();
+    std::fs::create_dir_all(&shared).unwrap();
+    let sample = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/gltf/Triangle.gltf");
+    let text = std::fs::read_to_string(&sample).unwrap();
+    let uri = text.split("\"uri\"").nth(1).and_then(|rest| rest.split('"').nth(1)).unwrap_or_default().to_string();
+    assert!(uri.starts_with("data:"), "the sample embeds its buffer");
+    let bytes = base64_payload(&uri);
+    std::fs::write(shared.join("tri.bin"), bytes).unwrap();
+    let path = model.join("m.gltf");
+    std::fs::write(&path, text.replace(&uri, "../shared/tri.bin")).unwrap();
+    let out_png = dir.join("out.png");
+    let (path_arg, out_arg) = (path.to_str().unwrap_or_default(), out_png.to_str().unwrap_or_default());
+    let args = vec![path_arg, "--headless", "--size", "64x48", "--out", out_arg];
+    let refused = run("viewer", &args, &[]);
+    let stderr = String::from_utf8_lossy(&refused.stderr);
+    assert_eq!(refused.status.code(), Some(1), "{stderr}");
+    assert!(stderr.contains("buffers[0].uri: `../shared/tri.bin` leads outside the model's folder"), "{stderr}");
+    assert!(!out_png.exists(), "no picture for a refused model");
+    for trust in ["anywhere", shared.to_str().unwrap_or_default()] {
+        let trusted = run("viewer", &[args.as_slice(), &["--references", trust]].concat(), &[]);
+        assert_eq!(trusted.status.code(), Some(0), "--references {trust}: {}", String::from_utf8_lossy(&trusted.stderr));
+        assert!(out_png.exists());
+        let _ = std::fs::remove_file(&out_png);
+    }
+    let _ = std::fs::remove_dir_all(dir);
+}
+
+/// The bytes of a base64 `data:` URI.
+fn base64_payload(uri: &str) -> Vec<u8> {
+    use base64::Engine;
+    base64::engine::general_purpose::STANDARD.decode(uri.split(',').nth(1).unwrap_or_default()).unwrap()
+}
