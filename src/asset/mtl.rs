@@ -89,6 +89,10 @@ impl<'a> Libraries<'a> {
         if let Err(over) = charged {
             return fail(self, over.into_error(self.model, at));
         }
+        let text = match complete_colours(&text) {
+            Ok(completed) => completed.into_owned(),
+            Err((line, reason)) => return fail(self, Error::Model { path: path.clone(), line: Some(line), reason }),
+        };
         let result = tobj::load_mtl_buf(&mut text.as_bytes());
         if let Ok((list, _)) = &result {
             self.read.push(Library { path, text, materials: list.len() });
@@ -161,6 +165,33 @@ fn convert(m: &tobj::Material, library: &Library, model: &Path, confinement: &Co
     })
 }
 
+/// Colour statements (`Ka`, `Kd`, `Ks`, `Ke`) of one number written out as three, as the MTL
+/// spec reads them (`Kd 0.5` is grey); one of two numbers, or none, is an error naming its line
+/// (tobj 4.0.5 panics on either). Other forms (`Kd spectral f.rfl`) are tobj's to refuse.
+fn complete_colours(text: &str) -> Result<std::borrow::Cow<'_, str>, (usize, String)> {
+    fn short(line: &str) -> Option<(&str, Vec<&str>)> {
+        let mut words = line.split_whitespace();
+        let keyword = words.next().filter(|k| matches!(*k, "Ka" | "Kd" | "Ks" | "Ke"))?;
+        let numbers: Vec<&str> = words.take(3).collect();
+        (numbers.len() < 3 && numbers.iter().all(|w| w.parse::<f32>().is_ok())).then_some((keyword, numbers))
+    }
+    if !text.lines().any(|l| short(l).is_some()) {
+        return Ok(std::borrow::Cow::Borrowed(text));
+    }
+    let mut out = String::with_capacity(text.len() + 64);
+    for (i, line) in text.lines().enumerate() {
+        match short(line) {
+            Some((keyword, numbers)) if numbers.len() == 1 => out.push_str(&format!("{keyword} {0} {0} {0}", numbers[0])),
+            Some((keyword, numbers)) => {
+                return Err((i + 1, format!("`{}`: {keyword} is 1 number (grey) or 3 (r g b), not {}", line.trim(), numbers.len())));
+            }
+            None => out.push_str(line),
+        }
+        out.push('\n');
+    }
+    Ok(std::borrow::Cow::Owned(out))
+}
+
 /// Backslashes become slashes; surrounding whitespace goes.
 pub(crate) fn normalize_path(raw: &str) -> String {
     raw.trim().replace('\\', "/")
@@ -216,6 +247,17 @@ pub(crate) fn parse_map_statement(text: &str) -> Result<MapStatement, String> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn one_number_colours_are_grey_and_two_or_none_are_errors_naming_the_line() {
+        assert_eq!(complete_colours("newmtl a\nKd 0.5\nKs 1 0 0\n").unwrap(), "newmtl a\nKd 0.5 0.5 0.5\nKs 1 0 0\n");
+        assert!(matches!(complete_colours("Kd 1 0 0\nKe spectral x.rfl\n"), Ok(std::borrow::Cow::Borrowed(_))));
+        assert_eq!(
+            complete_colours("newmtl a\n\nKa 0.1 0.2\n"),
+            Err((3, "`Ka 0.1 0.2`: Ka is 1 number (grey) or 3 (r g b), not 2".into()))
+        );
+        assert_eq!(complete_colours("Ke\n").unwrap_err().0, 1);
+    }
 
     #[test]
     fn a_plain_file_name_has_no_options() {
