@@ -226,6 +226,31 @@ mod tests {
     }
 
     #[test]
+    fn a_large_hole_joined_by_a_bridge_edge_is_left_open() {
+        // As the small case, with 200 corners on each ring: the sweep meets the bridge's
+        // repeated points and must still leave the hole uncovered.
+        let ring = |r: f32, n: usize, clockwise: bool| -> Vec<Vec3> {
+            (0..n)
+                .map(|i| {
+                    let t = std::f32::consts::TAU * i as f32 / n as f32 * if clockwise { -1.0 } else { 1.0 };
+                    Vec3::new(r * t.cos(), r * t.sin(), 0.0)
+                })
+                .collect()
+        };
+        let (outer, hole) = (ring(4.0, 200, false), ring(1.0, 200, true));
+        let mut pts = outer.clone();
+        pts.push(outer[0]);
+        pts.extend_from_slice(&hole);
+        pts.push(hole[0]);
+        assert!(pts.len() > SMALL_FACE);
+        let flat: Vec<Vec2> = pts.iter().map(|p| p.truncate()).collect();
+        let covered: f32 = triangulate(&pts).iter().map(|t| area2(&t.map(|i| flat[i])).abs()).sum();
+        let expected = area2(&outer.iter().map(|p| p.truncate()).collect::<Vec<_>>())
+            - area2(&hole.iter().map(|p| p.truncate()).collect::<Vec<_>>()).abs();
+        assert!((covered - expected).abs() < 1e-3 * expected, "the ring's area {expected}, covered {covered}");
+    }
+
+    #[test]
     fn degenerate_polygons_do_not_hang() {
         let line = [Vec3::ZERO, Vec3::X, Vec3::X * 2.0, Vec3::X * 3.0];
         assert_eq!(triangulate(&line).len(), 2);
