@@ -56,6 +56,9 @@ impl<'a> Libraries<'a> {
     pub fn load(&mut self, reference: &Path, budget: &mut Budget) -> tobj::MTLLoadResult {
         let line = self.lines.get(self.asked).copied();
         self.asked += 1;
+        if self.failure.is_some() {
+            return Err(tobj::LoadError::OpenFileFailed); // the load has failed: read no more
+        }
         let at = line.map_or_else(|| "mtllib".to_string(), |l| format!("line {l} (mtllib)"));
         let raw = reference.to_string_lossy();
         let fail = |this: &mut Self, e: Error| {
