@@ -227,6 +227,17 @@ def cases():
         write(d, "rgba.png", png(1024, 1024, 6))
         return write(d, "m.gltf", gltf(images=[{"uri": "rgba.png"}] * 4096, extra=lambda doc: doc.update(textures=[{"source": i} for i in range(4096)])))
 
+    @case("gltf-one-image-4096-textures", "picture-or-error")
+    def _(d):
+        # One 1024² image decoded once, named by 4096 textures, each of its own material.
+        write(d, "rgba.png", png(1024, 1024, 6))
+
+        def textures(doc):
+            doc["textures"] = [{"source": 0} for _ in range(4096)]
+            doc["materials"] = [{"pbrMetallicRoughness": {"baseColorTexture": {"index": i}}} for i in range(4096)]
+
+        return write(d, "m.gltf", gltf(images=[{"uri": "rgba.png"}], extra=textures))
+
     @case("gltf-one-accessor-many-meshes", "picture-or-error")
     def _(d):
         # 16M positions with no buffer view (zeros but one sparse value), drawn by 4096 primitives.

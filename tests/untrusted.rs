@@ -330,3 +330,55 @@ fn a_face_of_twenty_thousand_corners_is_triangulated_exactly() {
     assert!((area - polygon).abs() < 1e-4 * polygon, "triangles cover {area}, the face {polygon}");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn textures_of_one_image_share_one_gpu_copy_and_copies_are_budgeted() {
+    use lucerna::prelude::*;
+    use lucerna::scene::GltfScene;
+    let dir = case("gltf-texture-copies");
+    let model = dir.join("model");
+    write(&model.join("tri.bin"), triangle_bytes());
+    write(&model.join("grey.png"), png(256, 256));
+    // 50 textures of the one image, each the map of a material of its own; 256 KiB per copy.
+    let textures = |sampler: &dyn Fn(usize) -> &'static str| -> String {
+        let textures: Vec<String> = (0..50).map(|i| format!(r#"{{"source": 0{}}}"#, sampler(i))).collect();
+        let materials: Vec<String> =
+            (0..50).map(|i| format!(r#"{{"pbrMetallicRoughness": {{"baseColorTexture": {{"index": {i}}}}}}}"#)).collect();
+        let primitives: Vec<String> =
+            (0..50).map(|i| format!(r#"{{"attributes": {{"POSITION": 0}}, "indices": 1, "material": {i}}}"#)).collect();
+        triangle_gltf("tri.bin", 44, Some("grey.png"))
+            .replace(
+                r#""textures": [{"source": 0}]"#,
+                &format!(r#""textures": [{}], "samplers": [{{"wrapS": 33071}}]"#, textures.join(",")),
+            )
+            .replace(
+                r#""materials": [{"pbrMetallicRoughness": {"baseColorTexture": {"index": 0}}}]"#,
+                &format!(r#""materials": [{}]"#, materials.join(",")),
+            )
+            .replace(r#"[{"attributes": {"POSITION": 0}, "indices": 1, "material": 0}]"#, &format!("[{}]", primitives.join(",")))
+    };
+    let shared = write(&model.join("shared.gltf"), textures(&|_| ""));
+    let two_ways = write(&model.join("two.gltf"), textures(&|i| if i == 7 { r#", "sampler": 0"# } else { "" }));
+    let options = GltfOptions { limits: LoadLimits { decoded_bytes: 480 << 10, ..Default::default() }, ..Default::default() };
+    let mut outcome = (String::new(), String::new());
+    let settings = Settings { width: 16, height: 16, frames: 1, ..Default::default() };
+    lucerna::testing::render_scene(&settings, |gfx| {
+        let scene = GltfScene::load_with(gfx, &shared, &options)?;
+        outcome.0 = format!("{} materials", scene.models[0].as_ref().map_or(0, |m| m.materials.len()));
+        outcome.1 = match GltfScene::load_with(gfx, &two_ways, &options) {
+            Ok(_) => "loaded".into(),
+            Err(e) => e.to_string(),
+        };
+        Ok(|_: &mut Frame<'_>| Ok(()))
+    })
+    .unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(outcome.0, "50 materials", "one copy of the image serves all 50");
+    assert!(
+        outcome.1.contains(
+            "textures[7]: a 256 × 256 texture of images[0] on the GPU takes the load to 524288 bytes, past LoadLimits::decoded_bytes"
+        ),
+        "a second way of sampling it is a second copy, and two pass the limit: {}",
+        outcome.1
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -18,7 +18,7 @@ use super::graph::{Lens, LocalTransform, NodeId, SceneGraph};
 use super::model::{Model, with_tangents};
 use super::transform::Transform;
 use crate::asset::gltf::{AnimationData, LightKind, NodeTransform, PbrMaterialData, Projection, Property, TextureRef};
-use crate::asset::{GltfData, GltfOptions, load_gltf_with};
+use crate::asset::{Budget, GltfData, GltfOptions, LoadLimits, load_gltf_with};
 use crate::color::linear_to_srgb;
 use crate::error::{Error, Result};
 use crate::render::gfx::canonical;
@@ -56,13 +56,21 @@ impl GltfScene {
     pub fn load_with(gfx: &Gfx, path: impl AsRef<Path>, options: &GltfOptions) -> Result<Arc<GltfScene>> {
         let path = path.as_ref();
         let key = format!("gltf:{}:{options:?}", canonical(path).display());
-        gfx.cached(&key, || GltfScene::from_data(gfx, &path.display().to_string(), load_gltf_with(path, options)?))
+        gfx.cached(&key, || GltfScene::from_data_within(gfx, &path.display().to_string(), load_gltf_with(path, options)?, &options.limits))
     }
 
     /// Uploads glTF data loaded earlier; `name` prefixes the GPU objects' names. The images
-    /// go to the GPU and leave the CPU: the scene's `data.images` is empty.
-    pub fn from_data(gfx: &Gfx, name: &str, mut data: GltfData) -> Result<GltfScene> {
-        let mut textures = Textures { gfx, data: &data, name, made: HashMap::new() };
+    /// go to the GPU and leave the CPU: the scene's `data.images` is empty. Textures naming
+    /// the same image with the same sampling share one GPU texture; those made stay within the
+    /// default [`LoadLimits::decoded_bytes`] (4 bytes a pixel).
+    pub fn from_data(gfx: &Gfx, name: &str, data: GltfData) -> Result<GltfScene> {
+        GltfScene::from_data_within(gfx, name, data, &LoadLimits::default())
+    }
+
+    /// [`GltfScene::from_data`] with the GPU textures it makes within `limits`: 4,096 textures
+    /// of one image would otherwise be 4,096 copies of it.
+    pub fn from_data_within(gfx: &Gfx, name: &str, mut data: GltfData, limits: &LoadLimits) -> Result<GltfScene> {
+        let mut textures = Textures { gfx, data: &data, name, made: HashMap::new(), budget: Budget::new(limits) };
         let mut materials = Vec::new();
         for (i, m) in data.materials.iter().enumerate() {
             let desc = material_desc(m, &mut textures)?;
@@ -196,28 +204,35 @@ impl GltfInstance {
     }
 }
 
-/// Textures made on first use, per (glTF texture, sRGB or data).
+/// GPU textures made on first use, one per (image, sampling): textures naming the same image
+/// the same way share it.
 struct Textures<'a> {
     gfx: &'a Gfx,
     data: &'a GltfData,
     name: &'a str,
-    made: HashMap<(usize, bool), Arc<Texture>>,
+    made: HashMap<(usize, TextureOptions), Arc<Texture>>,
+    /// What the GPU copies may take.
+    budget: Budget,
 }
 
 impl Textures<'_> {
     fn get(&mut self, reference: Option<TextureRef>, srgb: bool) -> Result<Option<Arc<Texture>>> {
         let Some(r) = reference else { return Ok(None) };
-        if let Some(t) = self.made.get(&(r.texture, srgb)) {
-            return Ok(Some(t.clone()));
-        }
         let bad = |what: &str| Error::InvalidArgument(format!("{}: textures[{}]: {what}", self.name, r.texture));
         let texture = self.data.textures.get(r.texture).ok_or_else(|| bad("does not exist"))?;
-        let image = self.data.images.get(texture.image).ok_or_else(|| bad("its image does not exist"))?;
         let s = texture.sampler;
         // lucerna samplers have one wrap mode and one filter: u's, and linear if either is.
         let options = TextureOptions { srgb, mipmaps: s.mipmaps, linear: s.mag_linear || s.min_linear, wrap: s.wrap_s, anisotropy: 1 };
+        if let Some(t) = self.made.get(&(texture.image, options)) {
+            return Ok(Some(t.clone()));
+        }
+        let image = self.data.images.get(texture.image).ok_or_else(|| bad("its image does not exist"))?;
+        let what = || format!("a {} × {} texture of images[{}] on the GPU", image.width(), image.height(), texture.image);
+        self.budget
+            .decoded(what, u64::from(image.width()) * u64::from(image.height()) * 4)
+            .map_err(|over| over.into_error(Path::new(self.name), format!("textures[{}]", r.texture)))?;
         let made = Arc::new(self.gfx.create_texture(&format!("{}.textures[{}]", self.name, r.texture), image, options)?);
-        self.made.insert((r.texture, srgb), made.clone());
+        self.made.insert((texture.image, options), made.clone());
         Ok(Some(made))
     }
 }
