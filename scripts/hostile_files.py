@@ -264,6 +264,18 @@ def cases():
         write(d, "b.bin", data)
         return write(d, "m.gltf", gltf(buffers=[{"uri": "b.bin", "byteLength": len(data)}], extra=bomb))
 
+    @case("gltf-32k-meshes-32k-materials", "picture-or-error")
+    def _(d):
+        # Just within the default objects limit: every primitive a mesh and material of its own.
+        def many(doc):
+            n = 32000
+            doc["meshes"] = [{"primitives": [{"attributes": {"POSITION": 0}, "indices": 1, "material": i}]} for i in range(n)]
+            doc["materials"] = [{"pbrMetallicRoughness": {"baseColorFactor": [i / n, 0.5, 0.5, 1]}} for i in range(n)]
+            doc["nodes"] = [{"mesh": i, "translation": [i % 200, i // 200, 0]} for i in range(n)]
+            doc["scenes"] = [{"nodes": list(range(n))}]
+
+        return write(d, "m.gltf", gltf(extra=many))
+
     @case("gltf-many-meshes", "picture-or-error")
     def _(d):
         def many(doc):
@@ -327,6 +339,17 @@ def cases():
     def _(d):
         write(d, "m.mtl", "".join(f"newmtl m{i}\nKd 1 0 0\n" for i in range(10000)))
         return write(d, "m.obj", "mtllib m.mtl\n" * 100000 + OBJ_TRI + "usemtl m1\nf 1 2 3\n")
+
+    @case("mtl-60k-materials-one-used", "picture-or-error")
+    def _(d):
+        write(d, "m.mtl", "".join(f"newmtl m{i}\nKd 1 0 0\nmap_Kd t.png\n" for i in range(60000)))
+        write(d, "t.png", png(64, 64, 6))
+        return write(d, "m.obj", "mtllib m.mtl\n" + OBJ_TRI + "usemtl m1\nf 1/1 2/2 3/3\n")
+
+    @case("obj-60k-objects-60k-materials", "picture-or-error")
+    def _(d):
+        write(d, "m.mtl", "".join(f"newmtl m{i}\nKd 1 0 0\n" for i in range(30000)))
+        return write(d, "m.obj", "mtllib m.mtl\n" + OBJ_TRI + "".join(f"o x{i}\nusemtl m{i}\nf 1 2 3\n" for i in range(30000)))
 
     @case("mtl-million-materials", "picture-or-error")
     def _(d):

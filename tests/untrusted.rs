@@ -281,16 +281,23 @@ fn obj_reads_are_regular_and_bounded() {
     fifo(&model.join("fifo.obj"));
     let message = load_obj(model.join("fifo.obj"), &ObjOptions::default()).unwrap_err().to_string();
     assert!(message.ends_with("fifo.obj is a FIFO (named pipe), not a regular file"), "{message}");
-    // A library named 1,000 times is read (and its materials made) until the budget ends it.
+    // A library named 1,000 times is read once; 300 libraries of 1,000 materials each are
+    // parsed until the budget ends the load.
     std::fs::remove_file(model.join("m.mtl")).unwrap();
     let library: String = (0..1000).map(|i| format!("newmtl m{i}\nKd 1 0 0\n")).collect();
     write(&model.join("m.mtl"), &library);
     let path = write(&model.join("m.obj"), format!("{}{OBJ_TRIANGLE}usemtl m1\nf 1 2 3\n", "mtllib m.mtl\n".repeat(1000)));
-    match load_obj(&path, &ObjOptions::default()) {
-        Err(Error::Limit { limit: "objects", at, .. }) => assert_eq!(at, "line 66 (mtllib)"),
+    assert_eq!(load_obj(&path, &ObjOptions::default()).unwrap().materials.len(), 1000);
+    for k in 0..300 {
+        write(&model.join(format!("m{k}.mtl")), &library);
+    }
+    let libraries: String = (0..300).map(|k| format!("mtllib m{k}.mtl\n")).collect();
+    let path = write(&model.join("m.obj"), format!("{libraries}{OBJ_TRIANGLE}usemtl m1\nf 1 2 3\n"));
+    match load_obj(&path, &ObjOptions { limits: LoadLimits { decoded_bytes: 64 << 20, ..Default::default() }, ..Default::default() }) {
+        Err(Error::Limit { limit: "decoded_bytes", at, .. }) => assert_eq!(at, "line 88 (mtllib)"),
         other => panic!("{}", other.map(|_| "loaded".to_string()).unwrap_or_else(|e| e.to_string())),
     }
-    // 100,000 objects of one face each: counted before tobj parses a line.
+    // 100,000 objects of one face each: 100,000 meshes and a default material to make.
     let objects: String = (0..100_000).map(|i| format!("o x{i}\nf 1 2 3\n")).collect();
     let path = write(&model.join("many.obj"), format!("{OBJ_TRIANGLE}{objects}"));
     match load_obj(&path, &ObjOptions::default()) {

@@ -16,8 +16,9 @@ use super::obj_text::{census, decode, material_statement_line};
 use super::reference::Confinement;
 use crate::error::{Error, Result};
 
-/// Bytes one parsed material may take (tobj's `Material`, its strings and parameter map).
-const MATERIAL_BYTES: u64 = 512;
+/// Bytes one parsed material may take: tobj's `Material` (its strings and parameter map) and
+/// lucerna's `MaterialData`. Only the materials a mesh uses become GPU objects.
+const MATERIAL_BYTES: u64 = 768;
 
 /// The material libraries of one OBJ load, read as tobj asks for them.
 pub(crate) struct Libraries<'a> {
@@ -72,6 +73,10 @@ impl<'a> Libraries<'a> {
                 return fail(self, refused);
             }
         };
+        // Named again: its materials are tobj's already (by name), so nothing is added.
+        if self.read.iter().any(|library| library.path == path) {
+            return Ok((Vec::new(), std::collections::HashMap::new()));
+        }
         let bytes = match file::read(&path, budget) {
             Ok(bytes) => bytes,
             Err(FileError::Io(e)) => {
@@ -86,9 +91,7 @@ impl<'a> Libraries<'a> {
         };
         let text = decode(&bytes).into_owned();
         let materials = census(&text).materials;
-        let charged = budget
-            .objects(|| format!("{}'s {materials} materials", path.display()), materials)
-            .and_then(|()| budget.decoded(|| format!("{}'s {materials} materials, parsed", path.display()), materials * MATERIAL_BYTES));
+        let charged = budget.decoded(|| format!("{}'s {materials} materials, parsed", path.display()), materials * MATERIAL_BYTES);
         if let Err(over) = charged {
             return fail(self, over.into_error(self.model, at));
         }
@@ -125,27 +128,30 @@ impl<'a> Libraries<'a> {
 fn convert(m: &tobj::Material, library: &Library, model: &Path, confinement: &Confinement) -> Result<MaterialData> {
     let folder = library.path.parent().unwrap_or(Path::new(""));
     let file_name = library.path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+    // Lines are looked for only when there is an error to place: a scan of the library each.
     let line = |keywords: &[&str]| material_statement_line(&library.text, &m.name, keywords);
-    let statement = |keywords: &[&str], t: Option<&String>| -> Result<Option<(MapStatement, Option<usize>)>> {
+    let statement = |keywords: &'static [&'static str], t: Option<&String>| -> Result<Option<(MapStatement, &'static [&'static str])>> {
         match t.map(|s| s.trim()).filter(|s| !s.is_empty()) {
             None => Ok(None),
-            Some(text) => parse_map_statement(text).map(|s| Some((s, line(keywords)))).map_err(|why| Error::Model {
+            Some(text) => parse_map_statement(text).map(|s| Some((s, keywords))).map_err(|why| Error::Model {
                 path: library.path.clone(),
                 line: line(keywords),
                 reason: format!("material {}: {} {text}: {why}", m.name, keywords[0]),
             }),
         }
     };
-    let resolve = |keyword: &str, found: Option<(MapStatement, Option<usize>)>| -> Result<Option<(PathBuf, f32)>> {
-        let Some((s, line)) = found else { return Ok(None) };
-        let at = line.map_or_else(|| format!("{file_name} ({keyword})"), |l| format!("{file_name} line {l} ({keyword})"));
+    let resolve = |keyword: &str, found: Option<(MapStatement, &[&str])>| -> Result<Option<(PathBuf, f32)>> {
+        let Some((s, keywords)) = found else { return Ok(None) };
         match confinement.resolve(folder, &normalize_path(&s.file)) {
             Ok(path) => Ok(Some((path, s.bump_multiplier))),
-            Err(reason) => Err(Error::Reference { model: model.to_path_buf(), at, reference: s.file, reason }),
+            Err(reason) => {
+                let at = line(keywords).map_or_else(|| format!("{file_name} ({keyword})"), |l| format!("{file_name} line {l} ({keyword})"));
+                Err(Error::Reference { model: model.to_path_buf(), at, reference: s.file, reason })
+            }
         }
     };
-    let map = |keyword: &'static str, t: Option<&String>| -> Result<Option<PathBuf>> {
-        Ok(resolve(keyword, statement(&[keyword], t)?)?.map(|(p, _)| p))
+    let map = |keywords: &'static [&'static str], t: Option<&String>| -> Result<Option<PathBuf>> {
+        Ok(resolve(keywords[0], statement(keywords, t)?)?.map(|(p, _)| p))
     };
     // `norm` is the normal map's own keyword; exporters (Blender among them) write map_Bump.
     let normal = match m.unknown_param.get("norm") {
@@ -159,12 +165,12 @@ fn convert(m: &tobj::Material, library: &Library, model: &Path, confinement: &Co
         specular: m.specular.map(Vec3::from).unwrap_or(d.specular),
         shininess: m.shininess.filter(|s| s.is_finite() && *s > 0.0).unwrap_or(d.shininess),
         alpha: m.dissolve.filter(|a| a.is_finite()).map(|a| a.clamp(0.0, 1.0)).unwrap_or(1.0),
-        diffuse_map: map("map_Kd", m.diffuse_texture.as_ref())?,
-        specular_map: map("map_Ks", m.specular_texture.as_ref())?,
+        diffuse_map: map(&["map_Kd"], m.diffuse_texture.as_ref())?,
+        specular_map: map(&["map_Ks"], m.specular_texture.as_ref())?,
         normal_scale: normal.as_ref().map_or(1.0, |(_, scale)| *scale),
         normal_map: normal.map(|(p, _)| p),
         emissive: m.emissive.map(Vec3::from).filter(|e| e.is_finite()).unwrap_or(d.emissive),
-        emissive_map: map("map_Ke", m.unknown_param.get("map_Ke"))?,
+        emissive_map: map(&["map_Ke"], m.unknown_param.get("map_Ke"))?,
     })
 }
 

@@ -106,6 +106,9 @@ impl ModelData {
 const CORNER_BYTES: u64 = 128;
 /// Bytes one `v`, `vt` or `vn` statement may cost once parsed (three floats, and a colour).
 const VERTEX_BYTES: u64 = 24;
+/// Bytes an `o`, `g` or `usemtl` statement may cost once parsed: a tobj model and the mesh it
+/// becomes, empty.
+const GROUP_BYTES: u64 = 256;
 
 /// Loads an OBJ file (and its MTL libraries) as an untrusted file: every library and texture
 /// it names must lie where `options.references` allows, and the load stays within
@@ -122,11 +125,16 @@ pub fn load_obj(path: impl AsRef<Path>, options: &ObjOptions) -> Result<ModelDat
     let census = super::obj_text::census(&text);
     // A file of bare vertices becomes a point per vertex.
     let corners = if census.corners == 0 { census.positions } else { census.corners };
-    let charged =
-        budget.objects(|| format!("its {} objects, groups and material switches", census.groups + 1), census.groups + 1).and_then(|()| {
-            let bytes = census.vertices * VERTEX_BYTES + corners * CORNER_BYTES;
-            budget.decoded(|| format!("its {} vertices and {corners} face corners, parsed", census.vertices), bytes)
-        });
+    let bytes = census.vertices * VERTEX_BYTES + corners * CORNER_BYTES + census.groups * GROUP_BYTES;
+    let charged = budget.decoded(
+        || {
+            format!(
+                "its {} vertices, {corners} face corners and {} objects, groups and material switches, parsed",
+                census.vertices, census.groups
+            )
+        },
+        bytes,
+    );
     charged.map_err(|over| over.into_error(path, "the file"))?;
     let text = super::obj_text::points_for_bare_vertices(&text);
     let text = super::obj_text::complete_vertex_colours(&text);
@@ -141,7 +149,7 @@ pub fn load_obj(path: impl AsRef<Path>, options: &ObjOptions) -> Result<ModelDat
         let (libraries, budget) = &mut *state.borrow_mut();
         libraries.load(mtl, budget)
     });
-    let (libraries, _) = state.into_inner();
+    let (libraries, mut budget) = state.into_inner();
     let (models, materials) = loaded.map_err(|e| diagnose(path, &text, e))?;
     let materials = match materials {
         Ok(list) => libraries.materials(&list)?,
@@ -165,6 +173,14 @@ pub fn load_obj(path: impl AsRef<Path>, options: &ObjOptions) -> Result<ModelDat
     if out.meshes.is_empty() {
         return Err(model_error(path, None, "no faces, lines or points"));
     }
+    // What the model will make on the GPU: its meshes and the materials they use.
+    let mut used: Vec<Option<usize>> = out.meshes.iter().map(|m| m.material).collect();
+    used.sort_unstable();
+    used.dedup();
+    let (meshes, materials) = (out.meshes.len() as u64, used.len() as u64);
+    budget
+        .objects(|| format!("its {meshes} meshes and the {materials} materials they use"), meshes + materials)
+        .map_err(|over| over.into_error(path, "the file"))?;
     Ok(out)
 }
 

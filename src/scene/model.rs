@@ -56,21 +56,29 @@ impl Model {
         })
     }
 
-    /// Uploads model data loaded earlier, its textures read within `options.limits`.
+    /// Uploads model data loaded earlier, its textures read within `options.limits`. Only the
+    /// materials some mesh uses are made (a library may hold thousands).
     pub fn from_data(gfx: &Gfx, name: &str, data: &ModelData, options: &ModelOptions) -> Result<Model> {
         let mut budget = Budget::new(&options.limits);
+        // Each mesh's material: its own (made on first use), or the default one.
+        let mut made: Vec<Option<usize>> = vec![None; data.materials.len() + 1];
+        let default = MaterialData::default();
         let mut materials = Vec::new();
-        for (i, m) in data.materials.iter().enumerate() {
-            materials.push(Arc::new(upload_material(gfx, &format!("{name}.material {i} ({})", m.name), m, options, &mut budget)?));
-        }
-        let fallback = materials.len();
-        if data.meshes.iter().any(|m| m.material.is_none()) {
-            let default = MaterialData::default();
-            materials.push(Arc::new(upload_material(gfx, &format!("{name}.default material"), &default, options, &mut budget)?));
-        }
         let mut meshes = Vec::new();
         for (i, mesh) in data.meshes.iter().enumerate() {
-            let material = mesh.material.unwrap_or(fallback);
+            let source = mesh.material.filter(|&m| m < data.materials.len()).unwrap_or(data.materials.len());
+            let material = match made[source] {
+                Some(index) => index,
+                None => {
+                    let (label, m) = match data.materials.get(source) {
+                        Some(m) => (format!("{name}.material {source} ({})", m.name), m),
+                        None => (format!("{name}.default material"), &default),
+                    };
+                    materials.push(Arc::new(upload_material(gfx, &label, m, options, &mut budget)?));
+                    made[source] = Some(materials.len() - 1);
+                    materials.len() - 1
+                }
+            };
             let mesh_name = format!("{name}.mesh {i} ({})", mesh.name);
             let normal_mapped = materials.get(material).is_some_and(|m| m.maps[2]);
             let gpu = gfx.create_mesh(&mesh_name, &*with_tangents(&mesh_name, &mesh.data, normal_mapped)?)?;
