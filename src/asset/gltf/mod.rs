@@ -306,6 +306,13 @@ fn split(mut bytes: Vec<u8>, budget: &mut Budget) -> Result<(gltf::json::Root, O
         let root = gltf::json::deserialize::from_slice(&bytes).map_err(|e| parse_error(e.into()))?;
         return Ok((root, None));
     }
+    // The gltf crate (1.4.1) subtracts the header's 12 bytes from the length it declares
+    // unchecked: a smaller length is refused here first.
+    if let Some(length) = bytes.get(8..12).map(|b| u32::from_le_bytes([b[0], b[1], b[2], b[3]]))
+        && length < 12
+    {
+        return Err(Located::new("GLB", format!("the header declares {length} bytes in all, less than the header's own 12")));
+    }
     let (root, bin) = {
         let glb = gltf::binary::Glb::from_slice(&bytes).map_err(parse_error)?;
         budget::json(&glb.json, budget)?;
