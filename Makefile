@@ -138,7 +138,7 @@ pictures: deps
 	$(CARGO) run --release --features physics --example physics -- --headless --frames 300 --size 400x300 --out examples/pictures/physics.png
 	for e in terrain voxels caves; do $(CARGO) run --release --example $$e -- --headless --size 400x300 --out examples/pictures/$$e.png; done
 
-# Untrusted model files, tried as a hostile user would (issue 29): 38 cases through the release
+# Untrusted model files, tried as a hostile user would (issue 29): 44 cases through the release
 # viewer, each within 10 s and 2 GiB with a picture or a named error. Not part of `make test`
 # (minutes, and 100 GiB sparse files on the disk while it runs).
 hostile: deps

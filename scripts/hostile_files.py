@@ -276,6 +276,25 @@ def cases():
 
         return write(d, "m.gltf", gltf(extra=many))
 
+    @case("gltf-400k-nodes-one-mesh", "picture-or-error")
+    def _(d):
+        def many(doc):
+            n = 400000
+            doc["nodes"] = [{"mesh": 0, "translation": [i % 1000, i // 1000, 0]} for i in range(n)]
+            doc["scenes"] = [{"nodes": list(range(n))}]
+
+        return write(d, "m.gltf", gltf(extra=many))
+
+    @case("gltf-deep-node-chain-100k", "picture-or-error")
+    def _(d):
+        def deep(doc):
+            n = 100000
+            # Each a step along x from its parent: transforms 100,000 deep, the triangles apart.
+            doc["nodes"] = [{"mesh": 0, "translation": [1, 0, 0], "children": [i + 1]} for i in range(n - 1)] + [{"mesh": 0}]
+            doc["scenes"] = [{"nodes": [0]}]
+
+        return write(d, "m.gltf", gltf(extra=deep))
+
     @case("gltf-many-meshes", "picture-or-error")
     def _(d):
         def many(doc):
