@@ -33,17 +33,17 @@ TRI = struct.pack("<9f", 0, 0, 0, 1, 0, 0, 0, 1, 0) + struct.pack("<3H", 0, 1, 2
 TRI_URI = "data:application/octet-stream;base64," + base64.b64encode(TRI).decode()
 
 
-def png(width, height, colour_type=0):
-    """A PNG of `width × height` 8-bit pixels (grey by default), all mid-grey."""
+def png(width, height, colour_type=0, depth=8):
+    """A PNG of `width × height` pixels of `depth` bits a channel (grey by default), all mid-grey."""
     channels = {0: 1, 2: 3, 4: 2, 6: 4}[colour_type]
-    row = b"\0" + b"\x80" * (width * channels)
+    row = b"\0" + b"\x80" * (width * channels * depth // 8)
     comp = zlib.compressobj(9)
     data = b"".join(comp.compress(row) for _ in range(height)) + comp.flush()
 
     def chunk(kind, body):
         return struct.pack(">I", len(body)) + kind + body + struct.pack(">I", zlib.crc32(kind + body) & 0xFFFFFFFF)
 
-    ihdr = struct.pack(">IIBBBBB", width, height, 8, colour_type, 0, 0, 0)
+    ihdr = struct.pack(">IIBBBBB", width, height, depth, colour_type, 0, 0, 0)
     return b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", ihdr) + chunk(b"IDAT", data) + chunk(b"IEND", b"")
 
 
@@ -184,16 +184,7 @@ def cases():
 
     @case("gltf-png-8k-16bit", "picture-or-error")
     def _(d):
-        width = 8192
-        row = b"\0" + b"\x12\x34" * 4 * width
-        comp = zlib.compressobj(9)
-        data = b"".join(comp.compress(row) for _ in range(width)) + comp.flush()
-
-        def chunk(kind, body):
-            return struct.pack(">I", len(body)) + kind + body + struct.pack(">I", zlib.crc32(kind + body) & 0xFFFFFFFF)
-
-        ihdr = struct.pack(">IIBBBBB", width, width, 16, 6, 0, 0, 0)
-        write(d, "deep.png", b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", ihdr) + chunk(b"IDAT", data) + chunk(b"IEND", b""))
+        write(d, "deep.png", png(8192, 8192, 6, 16))
         return write(d, "m.gltf", gltf(images=[{"uri": "deep.png"}]))
 
     @case("gltf-file-is-dev-zero", "error")
