@@ -31,8 +31,9 @@ pub struct LoadLimits {
     /// Bytes of everything one load decodes: images (4 per pixel, RGBA8), vertices, indices,
     /// animation keys and skins. Default 512 MiB.
     pub decoded_bytes: u64,
-    /// Meshes, materials, textures and animations one load may make (each is GPU objects or
-    /// tracks of its own, whatever its size). Default 65,536.
+    /// Objects one load may make, each GPU objects or tracks of its own whatever its size:
+    /// meshes (a glTF primitive each), materials (an OBJ's: those its meshes use), textures,
+    /// skins and animation channels. Default 65,536.
     pub objects: u64,
 }
 
