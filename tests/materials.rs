@@ -324,3 +324,33 @@ fn anisotropy_keeps_stripes_at_a_grazing_angle_and_is_off_by_default() {
         assert!(message.contains("grazing") && message.contains(&format!("anisotropy {bad}")), "{message}");
     }
 }
+
+#[test]
+fn a_texture_larger_than_its_staging_buffer_goes_up_whole() {
+    // 16384 × 2048 RGBA8 (128 MiB), which Vulkan uploads in chunks of rows through a 64 MiB
+    // staging buffer: the first half of the rows red, the second (the last chunk) green. The
+    // quad's top shows row 0, its bottom the last row; the mip chain is built from both.
+    let (w, h) = (16384u32, 2048u32);
+    let mut texels = vec![0u8; w as usize * h as usize * 4];
+    for (row, line) in texels.chunks_exact_mut(w as usize * 4).enumerate() {
+        let colour: [u8; 4] = if row < h as usize / 2 { [255, 0, 0, 255] } else { [0, 255, 0, 255] };
+        line.chunks_exact_mut(4).for_each(|px| px.copy_from_slice(&colour));
+    }
+    let report = render_scene(&settings(), |gfx| {
+        let options = TextureOptions { srgb: true, mipmaps: true, linear: true, wrap: Wrap::Clamp, anisotropy: 1 };
+        let map = Arc::new(gfx.create_texture_rgba("tall", w, h, &texels, options)?);
+        assert_eq!(map.mip_levels(), 15);
+        let desc = MaterialDesc { diffuse: Vec4::ONE, diffuse_map: Some(map), lit: false, ..Default::default() };
+        Ok(Lit {
+            mesh: gfx.create_mesh("quad", &quad())?,
+            material: gfx.create_material("tall", &desc)?,
+            ambient: Vec3::ZERO,
+            light: false,
+        })
+    })
+    .unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(report.validation.errors + report.validation.warnings, 0);
+    let (top, bottom) = (report.image.get_pixel(16, 4).0, report.image.get_pixel(16, 28).0);
+    assert!(top[0] > 250 && top[1] < 5, "the first chunk's rows at the top: {top:?}");
+    assert!(bottom[1] > 250 && bottom[0] < 5, "the last chunk's rows at the bottom: {bottom:?}");
+}

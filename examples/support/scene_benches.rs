@@ -130,11 +130,24 @@ pub fn large_png_decode() -> lucerna::Result<()> {
     let decode_s = start.elapsed().as_secs_f64();
     let decoded = decoded?;
     let rgba_mib = decoded.as_raw().len() as f64 / (1 << 20) as f64;
+    // Then to the GPU (mipmapped), the CPU copy held meanwhile: on lavapipe the image is host
+    // memory too (4/3 of the pixels with its mips), and the staging buffer at most 64 MiB.
+    let settings =
+        lucerna::Settings { width: 64, height: 64, headless: true, validation: lucerna::ValidationMode::Off, ..Default::default() };
+    let (mut upload_s, mut upload_added) = (0.0, 0.0);
+    lucerna::run_headless(&settings, |gfx| {
+        let start = Instant::now();
+        let (texture, _, added) = peak_rss(|| gfx.create_texture("16k grey", &decoded, lucerna::render::TextureOptions::default()));
+        (upload_s, upload_added) = (start.elapsed().as_secs_f64(), added);
+        drop(texture?);
+        Ok(Nothing)
+    })?;
     println!(
-        "scene=gltf-load image=png-16k-grey png_kb={} rgba_mib={rgba_mib:.0} decode_ms={:.0} decode_peak_rss_mib={peak:.0} decode_added_rss_mib={added:.0} copies={:.2}",
+        "scene=gltf-load image=png-16k-grey png_kb={} rgba_mib={rgba_mib:.0} decode_ms={:.0} decode_peak_rss_mib={peak:.0} decode_added_rss_mib={added:.0} copies={:.2} upload_ms={:.0} upload_added_rss_mib={upload_added:.0}",
         png.len() / 1024,
         decode_s * 1e3,
-        added / rgba_mib
+        added / rgba_mib,
+        upload_s * 1e3
     );
     Ok(())
 }

@@ -1,4 +1,5 @@
-//! Sampled textures: upload through staging, mipmaps generated with linear blits, samplers.
+//! Sampled textures: upload through a bounded staging buffer (chunks of rows), mipmaps generated
+//! with linear blits, samplers.
 
 use ash::vk;
 
@@ -7,6 +8,35 @@ use super::buffer::{BufferDesc, MemoryIntent};
 use super::device::Device;
 use super::image::{ImageDesc, RawImage};
 use crate::error::{Error, Result, VkResultExt};
+
+/// Most bytes a texture's staging buffer holds: larger textures go up in chunks of rows.
+const STAGING_BYTES: u64 = 64 << 20;
+
+/// The copies of rows `first..first + rows` of a texture whose layers of `height` rows lie one
+/// after the other (a copy per layer the rows touch), from the start of the staging buffer.
+fn chunk_regions(first: u64, rows: u64, width: u32, height: u32) -> Vec<vk::BufferImageCopy> {
+    let height = u64::from(height);
+    let mut regions = Vec::new();
+    let mut row = first;
+    while row < first + rows {
+        let (layer, y) = (row / height, row % height);
+        let count = (height - y).min(first + rows - row);
+        regions.push(vk::BufferImageCopy {
+            buffer_offset: (row - first) * u64::from(width) * 4,
+            image_subresource: vk::ImageSubresourceLayers {
+                aspect_mask: vk::ImageAspectFlags::COLOR,
+                mip_level: 0,
+                base_array_layer: layer as u32,
+                layer_count: 1,
+            },
+            image_offset: vk::Offset3D { x: 0, y: y as i32, z: 0 },
+            image_extent: vk::Extent3D { width, height: count as u32, depth: 1 },
+            ..Default::default()
+        });
+        row += count;
+    }
+    regions
+}
 
 /// Mip levels of a full chain for `width × height`.
 pub fn mip_count(width: u32, height: u32) -> u32 {
@@ -63,9 +93,14 @@ impl Device {
             cube,
         })?;
         let staging_name = format!("{name}.staging");
+        // Rows go up through a staging buffer of at most STAGING_BYTES, one submission per
+        // chunk: a 16384² texture needs 64 MiB of it at once, not a second gigabyte.
+        let row_bytes = u64::from(width) * 4;
+        let total_rows = u64::from(height) * layers;
+        let chunk_rows = (STAGING_BYTES / row_bytes).clamp(1, total_rows);
         let staging = self.create_buffer(&BufferDesc {
             name: &staging_name,
-            size: rgba.len() as u64,
+            size: chunk_rows * row_bytes,
             usage: vk::BufferUsageFlags::TRANSFER_SRC,
             intent: MemoryIntent::Upload,
         });
@@ -76,10 +111,21 @@ impl Device {
                 return Err(e);
             }
         };
-        if let Some(bytes) = staging.mapped_mut() {
-            bytes.copy_from_slice(rgba);
+        let mut result = Ok(());
+        let mut row = 0;
+        while row < total_rows && result.is_ok() {
+            let rows = chunk_rows.min(total_rows - row);
+            if let Some(bytes) = staging.mapped_mut() {
+                let chunk = &rgba[(row * row_bytes) as usize..((row + rows) * row_bytes) as usize];
+                bytes[..chunk.len()].copy_from_slice(chunk);
+            }
+            let regions = chunk_regions(row, rows, width, height);
+            let (first, last) = (row == 0, row + rows == total_rows);
+            result = self.one_shot(&staging_name, |cmd| unsafe {
+                self.record_upload(cmd, &image, staging.handle, &regions, (first, last), width, height)
+            });
+            row += rows;
         }
-        let result = self.one_shot(&staging_name, |cmd| unsafe { self.record_upload_and_mips(cmd, &image, staging.handle, width, height) });
         unsafe { self.destroy_buffer(staging) };
         match result {
             Ok(()) => Ok(image),
@@ -91,24 +137,31 @@ impl Device {
     }
 
     /// # Safety
-    /// `cmd` is recording; `image` was just created with `mip_levels` levels in the undefined
-    /// layout and `staging` holds its `width × height` RGBA8 pixels, each layer's in turn.
-    unsafe fn record_upload_and_mips(&self, cmd: vk::CommandBuffer, image: &RawImage, staging: vk::Buffer, width: u32, height: u32) {
+    /// `cmd` is recording; `image` was created with `mip_levels` levels and is in the
+    /// undefined layout when this is the first chunk (else transfer-destination, from the
+    /// chunks before); `staging` holds the rows `regions` copy. After the last chunk the mip
+    /// chain is made from level 0 and every level left ready for shaders.
+    #[allow(clippy::too_many_arguments)]
+    unsafe fn record_upload(
+        &self,
+        cmd: vk::CommandBuffer,
+        image: &RawImage,
+        staging: vk::Buffer,
+        regions: &[vk::BufferImageCopy],
+        (first, last): (bool, bool),
+        width: u32,
+        height: u32,
+    ) {
         let levels = image.mip_levels;
         let raw = &self.raw;
         unsafe {
-            transition(raw, cmd, &[image_barrier_levels(image.handle, ImageState::Undefined, ImageState::TransferDst, 0, levels)]);
-            let region = vk::BufferImageCopy {
-                image_subresource: vk::ImageSubresourceLayers {
-                    aspect_mask: vk::ImageAspectFlags::COLOR,
-                    mip_level: 0,
-                    base_array_layer: 0,
-                    layer_count: image.layers,
-                },
-                image_extent: vk::Extent3D { width, height, depth: 1 },
-                ..Default::default()
-            };
-            raw.cmd_copy_buffer_to_image(cmd, staging, image.handle, vk::ImageLayout::TRANSFER_DST_OPTIMAL, &[region]);
+            if first {
+                transition(raw, cmd, &[image_barrier_levels(image.handle, ImageState::Undefined, ImageState::TransferDst, 0, levels)]);
+            }
+            raw.cmd_copy_buffer_to_image(cmd, staging, image.handle, vk::ImageLayout::TRANSFER_DST_OPTIMAL, regions);
+            if !last {
+                return;
+            }
             let (mut w, mut h) = (width as i32, height as i32);
             for level in 1..levels {
                 transition(raw, cmd, &[image_barrier_levels(image.handle, ImageState::TransferDst, ImageState::TransferSrc, level - 1, 1)]);
@@ -170,7 +223,19 @@ impl Device {
 
 #[cfg(test)]
 mod tests {
-    use super::mip_count;
+    use super::{chunk_regions, mip_count};
+
+    #[test]
+    fn chunks_of_rows_split_at_layers() {
+        // Six faces of 4 rows, rows 2..11: the end of face 0, all of face 1, the start of face 2.
+        let regions = chunk_regions(2, 9, 4, 4);
+        let spans: Vec<(u32, i32, u32, u64)> = regions
+            .iter()
+            .map(|r| (r.image_subresource.base_array_layer, r.image_offset.y, r.image_extent.height, r.buffer_offset))
+            .collect();
+        assert_eq!(spans, vec![(0, 2, 2, 0), (1, 0, 4, 32), (2, 0, 3, 96)]);
+        assert_eq!(chunk_regions(0, 4, 8, 4).len(), 1, "a whole 2D texture is one copy");
+    }
 
     #[test]
     fn mip_chains_go_down_to_one_pixel() {
